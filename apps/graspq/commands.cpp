@@ -1,0 +1,166 @@
+#include "commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "graspq/grasp/grasp_file.h"
+
+namespace graspq::cli {
+namespace {
+
+nlohmann::json toJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+void warn(const std::string& message) { std::cerr << "graspq: warning: " << message << "\n"; }
+
+/// Loads the mesh, prints the loader's warnings and the open-mesh warning of DESIGN.md.
+std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {
+  LoadedMesh loaded = loadMesh(arguments.mesh, MeshLoadOptions{.strict_stl = !arguments.lenient_stl});
+  for (const std::string& w : loaded.warnings) warn(w);
+  auto owned = std::make_unique<const GraspedObject>(std::move(loaded.mesh));
+  const GraspedObject& object = *owned;
+  const MeshProperties& p = object.properties();
+  if (!p.closed) {
+    warn(arguments.mesh + ": mesh is open (" + std::to_string(p.boundary_edges) + " boundary and " +
+         std::to_string(p.nonmanifold_edges) +
+         " non-manifold edges): centre of mass taken as the area centroid, volume not meaningful");
+  } else if (p.center_is_area_centroid) {
+    warn(arguments.mesh + ": closed mesh encloses no volume: centre of mass taken as the area centroid");
+  }
+  if (p.normal_vertices.size() < static_cast<std::size_t>(object.mesh().vertices.rows())) {
+    warn(arguments.mesh + ": " + std::to_string(object.mesh().vertices.rows() - static_cast<Eigen::Index>(p.normal_vertices.size())) +
+         " vertices have a zero normal and are skipped in the object wrench space");
+  }
+  return owned;
+}
+
+MetricSelection parseMetrics(const std::string& text) {
+  MetricSelection selection{false, false};
+  std::stringstream stream(text);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    if (name == "q1") {
+      selection.q1 = true;
+    } else if (name == "qows") {
+      selection.qows = true;
+    } else {
+      throw InputError("unknown metric '" + name + "' in --metric (available: q1, qows)");
+    }
+  }
+  return selection;
+}
+
+std::string formatValue(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+}  // namespace
+
+int runInfo(const InfoArguments& arguments) {
+  if (arguments.cone_edges < 3) throw InputError("a friction cone needs at least 3 edges, got " + std::to_string(arguments.cone_edges));
+  const auto owned = loadObject(arguments.mesh);
+  const GraspedObject& object = *owned;
+  const MeshProperties& p = object.properties();
+  nlohmann::json out = {
+      {"mesh", arguments.mesh.mesh},
+      {"vertices", object.mesh().vertices.rows()},
+      {"triangles", object.mesh().triangles.rows()},
+      {"closed", p.closed},
+      {"boundary_edges", p.boundary_edges},
+      {"nonmanifold_edges", p.nonmanifold_edges},
+      {"degenerate_triangles", p.degenerate_triangles},
+      {"orientation_flipped", p.orientation_flipped},
+      {"area", p.area},
+      {"volume", p.closed ? nlohmann::json(p.volume) : nlohmann::json(nullptr)},
+      {"area_centroid", toJson(p.area_centroid)},
+      {"center_of_mass", toJson(p.center_of_mass)},
+      {"center_of_mass_is_area_centroid", p.center_is_area_centroid},
+      {"rho", p.rho},
+      {"ows_vertices", p.normal_vertices.size()},
+      {"cone_edges", arguments.cone_edges},
+      {"ows_points", p.normal_vertices.size() * static_cast<std::size_t>(arguments.cone_edges)},
+  };
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+int runEval(const EvalArguments& arguments) {
+  EvaluationOptions options;
+  options.metrics = parseMetrics(arguments.metrics);
+  options.method = arguments.method;
+  options.friction.friction = arguments.friction;
+  options.friction.cone_edges = arguments.cone_edges;
+  options.friction.convention =
+      arguments.cone_convention == "unit-normal" ? ConeConvention::kUnitNormalComponent : ConeConvention::kUnitEdges;
+  options.torque_scale = arguments.torque_scale;
+  validateEvaluationOptions(options);
+  const std::vector<GraspLine> lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
+  const auto owned = loadObject(arguments.mesh);
+  const GraspedObject& object = *owned;
+  const double torque_scale = options.torque_scale.value_or(object.properties().rho);
+
+  const bool table = arguments.format == "table";
+  if (table) {
+    std::printf("%-12s %-5s %-13s %-13s %-18s %10s\n", "id", "fc", "q1", "qows", "status", "time_us");
+  }
+  std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0;
+  double total_us = 0.0;
+  for (const GraspLine& line : lines) {
+    nlohmann::json record = {{"id", line.id}};
+    std::string status;
+    if (!line.grasp) {
+      status = "error";
+      record["status"] = status;
+      record["message"] = line.error;
+      ++errors;
+      warn(line.error);
+    } else {
+      FrictionModel model = options.friction;
+      if (line.grasp->friction) model.friction = *line.grasp->friction;
+      if (line.grasp->cone_edges) model.cone_edges = *line.grasp->cone_edges;
+      if (options.metrics.qows) object.objectWrenchPoints(model, torque_scale);  // object set-up, not timed
+      const auto start = std::chrono::steady_clock::now();
+      const GraspQuality quality = object.evaluate(line.grasp->contacts, model, options);
+      const double time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+      total_us += time_us;
+      status = std::string(toString(quality.status));
+      record["force_closure"] = quality.force_closure;
+      if (options.metrics.q1) record["q1"] = quality.q1;
+      if (options.metrics.qows) record["qows"] = quality.qows;
+      record["method"] = quality.method;
+      record["status"] = status;
+      record["time_us"] = time_us;
+      record["facets_built"] = quality.facets_built;
+      record["full_hull_facets"] = quality.full_hull_facets;
+      record["friction"] = model.friction;
+      record["cone_edges"] = model.cone_edges;
+      if (!quality.message.empty()) record["message"] = quality.message;
+      switch (quality.status) {
+        case QualityStatus::kOk: ++ok; break;
+        case QualityStatus::kNotForceClosure: ++not_closure; break;
+        default: ++failed; break;
+      }
+    }
+    if (table) {
+      auto value = [&](const char* key) { return record.contains(key) ? formatValue(record[key].get<double>()) : std::string("-"); };
+      const std::string fc = record.contains("force_closure") ? (record["force_closure"].get<bool>() ? "yes" : "no") : "-";
+      const std::string time = record.contains("time_us") ? formatValue(record["time_us"].get<double>()) : "-";
+      std::printf("%-12s %-5s %-13s %-13s %-18s %10s\n", line.id.c_str(), fc.c_str(), value("q1").c_str(),
+                  value("qows").c_str(), status.c_str(), time.c_str());
+    } else {
+      std::cout << record.dump() << "\n";
+    }
+  }
+  std::cout.flush();
+  std::cerr << "graspq: " << lines.size() << " grasps: " << ok << " force closure, " << not_closure
+            << " not force closure, " << failed << " numerical failures, " << errors << " malformed; method "
+            << options.method << ", " << formatValue(total_us / 1000.0) << " ms in metrics (object set-up excluded)\n";
+  return errors > 0 ? 2 : 0;
+}
+
+}  // namespace graspq::cli

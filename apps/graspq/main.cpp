@@ -1,0 +1,57 @@
+// graspq: grasp quality from the command line. Thin over the library: parse, dispatch, report.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.h"
+#include "graspq/types.h"
+
+int main(int argc, char** argv) {
+  using namespace graspq::cli;
+  CLI::App app{"graspq: exact grasp quality (Ferrari-Canny Q1, object-wrench-space Q_OWS)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "graspq 0.1.0");
+
+  auto add_mesh = [](CLI::App* command, MeshArguments& mesh) {
+    command->add_option("--mesh,-m", mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
+    command->add_flag("--lenient-stl", mesh.lenient_stl,
+                      "read STL files that break the format's soft rules (stored normals, 'solid' names, binary "
+                      "header), with warnings");
+  };
+
+  InfoArguments info;
+  CLI::App* info_command = app.add_subcommand("info", "print a mesh's properties as JSON (closed, volume, centre of mass, rho)");
+  add_mesh(info_command, info.mesh);
+  info_command->add_option("--cone-edges", info.cone_edges, "cone edges d, for the OWS point count")->default_val(8);
+
+  EvalArguments eval;
+  CLI::App* eval_command = app.add_subcommand("eval", "evaluate the grasps of a JSON Lines file; JSON Lines out");
+  add_mesh(eval_command, eval.mesh);
+  eval_command->add_option("--grasps,-g", eval.grasps, "grasp file, JSON Lines (one grasp a line)")->required();
+  eval_command->add_option("--metric", eval.metrics, "comma-separated metrics: q1, qows")->default_val("q1,qows");
+  eval_command->add_option("--method", eval.method, "brute")->default_val("brute");
+  eval_command->add_option("--friction,--mu", eval.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
+      ->default_val(0.5);
+  eval_command->add_option("--cone-edges,-d", eval.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
+      ->default_val(8);
+  eval_command->add_option("--torque-scale", eval.torque_scale, "divide torques by this length for Q1 (default: rho)");
+  eval_command->add_option("--cone-convention", eval.cone_convention,
+                           "unit-edges (unit forces, the paper) or unit-normal (GraspIt!/Dex-Net)")
+      ->check(CLI::IsMember({"unit-edges", "unit-normal"}))
+      ->default_val("unit-edges");
+  eval_command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
+      ->check(CLI::IsMember({"jsonl", "table"}))
+      ->default_val("jsonl");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (info_command->parsed()) return runInfo(info);
+    if (eval_command->parsed()) return runEval(eval);
+  } catch (const graspq::InputError& error) {
+    std::cerr << "graspq: error: " << error.what() << "\n";
+    return 1;
+  } catch (const std::exception& error) {
+    std::cerr << "graspq: internal error: " << error.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,62 @@
+/// @file
+/// @brief An object to grasp: its mesh, its DESIGN.md mass properties and its object wrench
+/// spaces, built once and shared by every grasp (and every thread).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <tuple>
+
+#include "graspq/mesh/mass_properties.h"
+#include "graspq/metrics/brute_force.h"
+#include "graspq/metrics/grasp_quality.h"
+#include "graspq/wrench/wrench_space.h"
+
+namespace graspq {
+
+/// How grasps are evaluated.
+struct EvaluationOptions {
+  FrictionModel friction;             ///< default friction model (a grasp may override mu and d)
+  MetricSelection metrics;            ///< which metrics
+  std::string method = "brute";       ///< see availableMethods()
+  /// Torques are divided by this for Q1 (and, harmlessly, for Q_OWS). Default: the object's rho.
+  std::optional<double> torque_scale;
+  BruteForceOptions brute;            ///< tolerances of the reference method
+};
+
+/// The method names `evaluate` accepts.
+std::span<const std::string_view> availableMethods();
+
+/// @throws InputError for an unknown method, a bad friction model or a torque scale <= 0.
+void validateEvaluationOptions(const EvaluationOptions& options);
+
+/// An object with everything grasp evaluation needs from it. Thread-safe: OWS sets are built on
+/// first use under a lock and then only read.
+class GraspedObject {
+ public:
+  explicit GraspedObject(TriangleMesh mesh);
+
+  const TriangleMesh& mesh() const { return mesh_; }
+  const MeshProperties& properties() const { return properties_; }
+
+  /// The OWS points for a friction model with torques divided by `torque_scale`; built once per
+  /// (mu, d, convention, torque_scale) and cached.
+  const WrenchPoints& objectWrenchPoints(const FrictionModel& model, double torque_scale) const;
+
+  /// Quality of a grasp with `contacts` under `model` (the grasp's own mu and d), by the method of
+  /// `options`. Numerical outcomes are statuses; invalid contacts throw InputError.
+  GraspQuality evaluate(std::span<const Contact> contacts, const FrictionModel& model,
+                        const EvaluationOptions& options) const;
+
+ private:
+  TriangleMesh mesh_;
+  MeshProperties properties_;
+  using OwsKey = std::tuple<double, int, int, double>;
+  mutable std::mutex ows_mutex_;
+  mutable std::map<OwsKey, std::unique_ptr<WrenchPoints>> ows_;
+};
+
+}  // namespace graspq

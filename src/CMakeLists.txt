@@ -1,0 +1,13 @@
+file(GLOB_RECURSE GRASPQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(graspq ${GRASPQ_SOURCES})
+add_library(graspq::graspq ALIAS graspq)
+target_include_directories(graspq PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(graspq
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads)
+set_target_properties(graspq PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Debian's libqhullcpp 2020.2 headers use template-ids on constructors, which C++20 rejects; the
+# one file that includes them is compiled as C++17 (its own header is C++17-clean).
+set_source_files_properties(hull/convex_hull.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")

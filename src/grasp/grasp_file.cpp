@@ -1,0 +1,110 @@
+#include "graspq/grasp/grasp_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace graspq {
+namespace {
+
+Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const std::string& where) {
+  const auto it = object.find(key);
+  if (it == object.end()) throw InputError(where + ": missing \"" + key + "\"");
+  if (!it->is_array() || it->size() != 3) throw InputError(where + ": \"" + key + "\" must be an array of 3 numbers");
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    const nlohmann::json& value = (*it)[static_cast<std::size_t>(k)];
+    if (!value.is_number()) throw InputError(where + ": \"" + key + "\" must be an array of 3 numbers");
+    v[k] = value.get<double>();
+    if (!std::isfinite(v[k])) throw InputError(where + ": \"" + key + "\" is not finite");
+  }
+  return v;
+}
+
+}  // namespace
+
+GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, const std::string& default_id) {
+  if (!object.is_object()) throw InputError(where + ": a grasp must be a JSON object");
+  GraspSpec grasp;
+  grasp.id = default_id;
+  if (const auto id = object.find("id"); id != object.end()) {
+    if (id->is_string()) {
+      grasp.id = id->get<std::string>();
+    } else if (id->is_number_integer()) {
+      grasp.id = std::to_string(id->get<long long>());
+    } else {
+      throw InputError(where + ": \"id\" must be a string or an integer");
+    }
+  }
+  const std::string at = where + " (grasp " + grasp.id + ")";
+  const auto contacts = object.find("contacts");
+  if (contacts == object.end() || !contacts->is_array()) throw InputError(at + ": missing \"contacts\" array");
+  if (contacts->empty()) throw InputError(at + ": a grasp needs at least 1 contact");
+  for (std::size_t i = 0; i < contacts->size(); ++i) {
+    const nlohmann::json& c = (*contacts)[i];
+    const std::string contact_where = at + " contact " + std::to_string(i);
+    if (!c.is_object()) throw InputError(contact_where + ": must be an object with \"position\" and \"normal\"");
+    Contact contact{readVector3(c, "position", contact_where), readVector3(c, "normal", contact_where)};
+    validateContact(contact, contact_where);
+    grasp.contacts.push_back(contact);
+  }
+  if (const auto mu = object.find("friction"); mu != object.end()) {
+    if (!mu->is_number()) throw InputError(at + ": \"friction\" must be a number");
+    grasp.friction = mu->get<double>();
+    if (!std::isfinite(*grasp.friction) || *grasp.friction <= 0.0) {
+      throw InputError(at + ": \"friction\" must be finite and > 0, got " + mu->dump());
+    }
+  }
+  if (const auto d = object.find("cone_edges"); d != object.end()) {
+    if (!d->is_number_integer()) throw InputError(at + ": \"cone_edges\" must be an integer");
+    const long long edges = d->get<long long>();
+    if (edges < 3 || edges > 4096) throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + d->dump());
+    grasp.cone_edges = static_cast<int>(edges);
+  }
+  return grasp;
+}
+
+std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": is a directory, not a grasp file");
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open grasp file");
+  std::vector<GraspLine> lines;
+  std::string text;
+  for (std::size_t number = 1; std::getline(in, text); ++number) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    GraspLine line;
+    line.line = number;
+    line.id = "line " + std::to_string(number);
+    const std::string where = path.string() + ":" + std::to_string(number);
+    try {
+      const nlohmann::json object = nlohmann::json::parse(text);
+      if (object.is_object()) {
+        if (const auto id = object.find("id"); id != object.end() && (id->is_string() || id->is_number_integer())) {
+          line.id = id->is_string() ? id->get<std::string>() : std::to_string(id->get<long long>());
+        }
+      }
+      line.grasp = parseGrasp(object, where, line.id);
+    } catch (const nlohmann::json::parse_error& e) {
+      line.error = where + ": not valid JSON: " + e.what();
+    } catch (const InputError& e) {
+      line.error = e.what();
+    }
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+nlohmann::json graspToJson(const GraspSpec& grasp) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const Contact& c : grasp.contacts) {
+    contacts.push_back({{"position", {c.position.x(), c.position.y(), c.position.z()}},
+                        {"normal", {c.normal.x(), c.normal.y(), c.normal.z()}}});
+  }
+  nlohmann::json out = {{"id", grasp.id}, {"contacts", contacts}};
+  if (grasp.friction) out["friction"] = *grasp.friction;
+  if (grasp.cone_edges) out["cone_edges"] = *grasp.cone_edges;
+  return out;
+}
+
+}  // namespace graspq

@@ -1,0 +1,41 @@
+#include "graspq/wrench/friction_cone.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace graspq {
+
+void validateFrictionModel(const FrictionModel& model) {
+  if (!std::isfinite(model.friction) || model.friction <= 0.0) {
+    throw InputError("friction coefficient must be finite and > 0, got " + std::to_string(model.friction));
+  }
+  if (model.cone_edges < 3) {
+    throw InputError("a friction cone needs at least 3 edges, got " + std::to_string(model.cone_edges));
+  }
+}
+
+void tangentBasis(const Eigen::Vector3d& axis, Eigen::Vector3d& t1, Eigen::Vector3d& t2) {
+  int k = 0;  // index of the smallest |u_k|, first on ties
+  for (int i = 1; i < 3; ++i) {
+    if (std::abs(axis[i]) < std::abs(axis[k])) k = i;
+  }
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
+  t1 = (e - e.dot(axis) * axis).normalized();
+  t2 = axis.cross(t1);
+}
+
+Points3 frictionConeEdges(const Eigen::Vector3d& outward_normal, const FrictionModel& model) {
+  const Eigen::Vector3d u = -outward_normal;
+  Eigen::Vector3d t1, t2;
+  tangentBasis(u, t1, t2);
+  Points3 edges(model.cone_edges, 3);
+  for (int j = 0; j < model.cone_edges; ++j) {
+    const double theta = 2.0 * std::numbers::pi * j / model.cone_edges;
+    const Eigen::Vector3d f = u + model.friction * (std::cos(theta) * t1 + std::sin(theta) * t2);
+    edges.row(j) = (model.convention == ConeConvention::kUnitEdges ? f.normalized() : f).transpose();
+  }
+  return edges;
+}
+
+}  // namespace graspq
