@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -59,6 +60,23 @@ std::string formatValue(double value) {
   return buffer;
 }
 
+/// Prints rows as left-aligned columns, the first row as the header, with a rule under it.
+void printTable(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> widths(rows.front().size(), 0);
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::string line;
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      line += rows[r][c] + std::string(widths[c] - rows[r][c].size() + (c + 1 < rows[r].size() ? 2 : 0), ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    std::cout << line << "\n";
+    if (r == 0) std::cout << std::string(line.size(), '-') << "\n";
+  }
+}
+
 }  // namespace
 
 int runInfo(const InfoArguments& arguments) {
@@ -105,9 +123,7 @@ int runEval(const EvalArguments& arguments) {
   const double torque_scale = options.torque_scale.value_or(object.properties().rho);
 
   const bool table = arguments.format == "table";
-  if (table) {
-    std::printf("%-12s %-5s %-13s %-13s %-18s %10s\n", "id", "fc", "q1", "qows", "status", "time_us");
-  }
+  std::vector<std::vector<std::string>> rows = {{"id", "fc", "q1", "qows", "mu", "d", "status", "facets", "time_us"}};
   std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0;
   double total_us = 0.0;
   for (const GraspLine& line : lines) {
@@ -149,13 +165,13 @@ int runEval(const EvalArguments& arguments) {
     if (table) {
       auto value = [&](const char* key) { return record.contains(key) ? formatValue(record[key].get<double>()) : std::string("-"); };
       const std::string fc = record.contains("force_closure") ? (record["force_closure"].get<bool>() ? "yes" : "no") : "-";
-      const std::string time = record.contains("time_us") ? formatValue(record["time_us"].get<double>()) : "-";
-      std::printf("%-12s %-5s %-13s %-13s %-18s %10s\n", line.id.c_str(), fc.c_str(), value("q1").c_str(),
-                  value("qows").c_str(), status.c_str(), time.c_str());
+      rows.push_back({line.id, fc, value("q1"), value("qows"), value("friction"), value("cone_edges"), status,
+                      value("facets_built"), value("time_us")});
     } else {
       std::cout << record.dump() << "\n";
     }
   }
+  if (table) printTable(rows);
   std::cout.flush();
   std::cerr << "graspq: " << lines.size() << " grasps: " << ok << " force closure, " << not_closure
             << " not force closure, " << failed << " numerical failures, " << errors << " malformed; method "

@@ -36,13 +36,13 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
       throw InputError(where + ": \"id\" must be a string or an integer");
     }
   }
-  const std::string at = where + " (grasp " + grasp.id + ")";
+  const std::string at = where + ": grasp " + grasp.id;
   const auto contacts = object.find("contacts");
   if (contacts == object.end() || !contacts->is_array()) throw InputError(at + ": missing \"contacts\" array");
   if (contacts->empty()) throw InputError(at + ": a grasp needs at least 1 contact");
   for (std::size_t i = 0; i < contacts->size(); ++i) {
     const nlohmann::json& c = (*contacts)[i];
-    const std::string contact_where = at + " contact " + std::to_string(i);
+    const std::string contact_where = at + ": contact " + std::to_string(i);
     if (!c.is_object()) throw InputError(contact_where + ": must be an object with \"position\" and \"normal\"");
     Contact contact{readVector3(c, "position", contact_where), readVector3(c, "normal", contact_where)};
     validateContact(contact, contact_where);
@@ -85,7 +85,7 @@ std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
         }
       }
       line.grasp = parseGrasp(object, where, line.id);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse errors and number overflow
       line.error = where + ": not valid JSON: " + e.what();
     } catch (const InputError& e) {
       line.error = e.what();

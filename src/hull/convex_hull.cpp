@@ -15,9 +15,26 @@
 
 namespace graspq {
 
+namespace {
+/// The first `count` non-empty lines of qhull's report, joined with "; ".
+std::string firstLines(const std::string& text, int count) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (count > 0 && std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    out += (out.empty() ? "" : "; ") + line.substr(line.find_first_not_of(" \t"));
+    --count;
+  }
+  return out;
+}
+}  // namespace
+
 int numericalRank(const Eigen::Ref<const WrenchPoints>& points, double relative_tolerance) {
   if (points.rows() == 0) return 0;
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(points);
+  // Affine rank: the spread of the points about their mean (a set on a hyperplane that misses the
+  // origin has full linear rank but is flat).
+  const Eigen::MatrixXd centred = points.rowwise() - points.colwise().mean();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(centred);
   const Eigen::VectorXd& sigma = svd.singularValues();
   if (sigma(0) == 0.0) return 0;
   int rank = 0;
@@ -30,9 +47,8 @@ int numericalRank(const Eigen::Ref<const WrenchPoints>& points, double relative_
 ConvexHull convexHull6(const Eigen::Ref<const WrenchPoints>& points, const ConvexHullOptions& options) {
   ConvexHull hull;
   hull.options = options.qhull_options;
-  hull.rank = points.rows() < 7 ? std::min<int>(numericalRank(points, options.rank_tolerance), static_cast<int>(points.rows()))
-                                : numericalRank(points, options.rank_tolerance);
-  if (points.rows() < 7 || hull.rank < 6) {
+  hull.rank = numericalRank(points, options.rank_tolerance);
+  if (hull.rank < 6) {  // also every set of fewer than 7 points
     hull.status = ConvexHullStatus::kRankDeficient;
     hull.message = "points span " + std::to_string(hull.rank) + " of 6 dimensions";
     return hull;
@@ -62,7 +78,9 @@ ConvexHull convexHull6(const Eigen::Ref<const WrenchPoints>& points, const Conve
     }
   } catch (const orgQhull::QhullError& error) {
     hull.status = ConvexHullStatus::kQhullError;
-    hull.message = error.what();
+    // qhull writes its explanation to the error stream; what() holds only the code.
+    const std::string detail = qhull_messages.str();
+    hull.message = detail.empty() ? std::string(error.what()) : firstLines(detail, 3);
     hull.normals.resize(0, 6);
     hull.offsets.resize(0);
     hull.vertices.clear();

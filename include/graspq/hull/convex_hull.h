@@ -16,9 +16,8 @@ struct ConvexHullOptions {
   /// comparable with the partial hull's. qhull adds its defaults for 5-D and up: "Qx" (exact
   /// pre-merges, which handles the coplanar cone edges of each contact) and "C-0".
   std::string qhull_options = "Qt";
-  /// The input is declared rank deficient (flat) when its smallest singular value is at most
-  /// this times the largest; qhull is not run. Points are used as given (not centred): for a hull
-  /// that contains the origin the linear and affine spans agree.
+  /// The input is declared rank deficient (flat) when the smallest singular value of the points
+  /// about their mean (the affine rank) is at most this times the largest; qhull is not run.
   double rank_tolerance = 1e-10;
   /// Also return the indices of the hull's vertices (V(CH(P))).
   bool want_vertices = false;
@@ -47,7 +46,8 @@ struct ConvexHull {
 ConvexHull convexHull6(const Eigen::Ref<const WrenchPoints>& points,
                        const ConvexHullOptions& options = {});
 
-/// The numerical rank of a point set (rows): singular values above tolerance * the largest.
+/// The numerical affine rank of a point set (rows): singular values of the points about their mean
+/// above relative_tolerance * the largest.
 int numericalRank(const Eigen::Ref<const WrenchPoints>& points, double relative_tolerance);
 
 }  // namespace graspq

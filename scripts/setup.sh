@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs what graspq needs from Debian (only the packages that are missing), then configures and
+# builds it. Usage: scripts/setup.sh [--build-dir DIR] [--sanitize] [--benchmarks]
+#   --build-dir DIR  where to build (default: build, or build-asan with --sanitize)
+#   --sanitize       AddressSanitizer + UndefinedBehaviorSanitizer test build (Debug)
+#   --benchmarks     also build the Google Benchmark programs
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build_dir=""
+sanitize=OFF
+benchmarks=OFF
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build-dir) build_dir="$2"; shift 2 ;;
+    --sanitize) sanitize=ON; shift ;;
+    --benchmarks) benchmarks=ON; shift ;;
+    *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+done
+if [ -z "$build_dir" ]; then
+  if [ "$sanitize" = ON ]; then build_dir=build-asan; else build_dir=build; fi
+fi
+
+packages=(cmake g++ make pkg-config libeigen3-dev libqhull-dev libassimp-dev libcli11-dev
+          nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libglpk-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  if [ "$(id -u)" -eq 0 ]; then sudo=(); elif command -v sudo >/dev/null; then sudo=(sudo); else
+    echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+build_type=Release
+[ "$sanitize" = ON ] && build_type=Debug
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
+  -DGRASPQ_BUILD_BENCHMARKS="$benchmarks" >/dev/null
+cmake --build "$build_dir" -j"$(nproc)"

@@ -1,0 +1,197 @@
+// The graspq command line, run as a user runs it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "support/paths.h"
+
+namespace graspq {
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+/// Runs graspq with `arguments` (shell words), capturing stdout and stderr.
+CliRun graspq(const std::string& arguments) {
+  const auto err_path = std::filesystem::temp_directory_path() / "graspq-cli-test.err";
+  const std::string command = testing::cliPath().string() + " " + arguments + " 2>" + err_path.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("popen failed");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  std::ifstream err_file(err_path);
+  std::stringstream err;
+  err << err_file.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
+}
+
+std::string example(const std::string& name) { return (testing::sourceDir() / "examples" / name).string(); }
+
+std::vector<nlohmann::json> jsonLines(const std::string& text) {
+  std::vector<nlohmann::json> records;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) records.push_back(nlohmann::json::parse(line));
+  return records;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (testing::cliPath().empty()) GTEST_SKIP() << "graspq executable not built (GRASPQ_BUILD_APPS=OFF)";
+  }
+};
+
+TEST_F(Cli, InfoPrintsMeshProperties) {
+  const CliRun run = graspq("info --mesh " + example("ellipsoid.off"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json info = nlohmann::json::parse(run.out);
+  EXPECT_EQ(info["vertices"], 642);
+  EXPECT_EQ(info["triangles"], 1280);
+  EXPECT_EQ(info["closed"], true);
+  EXPECT_EQ(info["ows_points"], 642 * 8);
+  // The inscribed polyhedron holds a little less than the ellipsoid's 4/3 pi abc.
+  const double ratio = info["volume"].get<double>() / (4.0 / 3.0 * 3.14159265358979 * 0.06 * 0.04 * 0.03);
+  EXPECT_GT(ratio, 0.98);
+  EXPECT_LT(ratio, 1.0);
+  EXPECT_LT(std::abs(info["center_of_mass"][0].get<double>()), 1e-12);
+}
+
+TEST_F(Cli, EvalWritesOneRecordPerGraspInOrder) {
+  const CliRun run = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto records = jsonLines(run.out);
+  ASSERT_EQ(records.size(), 10u);
+  EXPECT_EQ(records[0]["id"], "pinch");
+  EXPECT_EQ(records[0]["force_closure"], false);
+  EXPECT_EQ(records[0]["q1"], 0.0);
+  EXPECT_EQ(records[1]["id"], "tripod");
+  EXPECT_EQ(records[1]["force_closure"], true);
+  EXPECT_EQ(records[1]["status"], "ok");
+  EXPECT_EQ(records[1]["method"], "brute");
+  EXPECT_GT(records[1]["qows"].get<double>(), 0.0);
+  EXPECT_GT(records[1]["time_us"].get<double>(), 0.0);
+  EXPECT_EQ(records[2]["friction"], 1.0);   // per-grasp override
+  EXPECT_EQ(records[4]["cone_edges"], 16);  // per-grasp override
+  EXPECT_NE(run.err.find("10 grasps"), std::string::npos) << run.err;
+  // --metric q1 alone, and flags as defaults.
+  const CliRun q1 = graspq("eval --metric q1 --friction 0.8 -d 6 --mesh " + example("ellipsoid.off") + " --grasps " +
+                        example("ellipsoid.grasps.jsonl"));
+  ASSERT_EQ(q1.exit_code, 0) << q1.err;
+  const auto q1_records = jsonLines(q1.out);
+  EXPECT_FALSE(q1_records[1].contains("qows"));
+  EXPECT_EQ(q1_records[1]["friction"], 0.8);
+  EXPECT_EQ(q1_records[1]["cone_edges"], 6);
+  EXPECT_EQ(q1_records[2]["friction"], 1.0);
+}
+
+TEST_F(Cli, TableFormatIsReadable) {
+  const CliRun run = graspq("eval --format table --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out.rfind("id ", 0), 0u);
+  EXPECT_NE(run.out.find("tripod "), std::string::npos);
+  EXPECT_NE(run.out.find("not_force_closure"), std::string::npos);
+}
+
+TEST_F(Cli, MalformedGraspLineIsAnErrorRecordAndTheOthersAreEvaluated) {
+  const auto path = std::filesystem::temp_directory_path() / "graspq-cli-mixed.jsonl";
+  {
+    std::ifstream good(example("ellipsoid.grasps.jsonl"));
+    std::string first, second;
+    std::getline(good, first);
+    std::getline(good, second);
+    std::ofstream(path) << first << "\n{\"id\": \"broken\", \"contacts\": [{\"position\": [0, 0]}]}\n" << second << "\n";
+  }
+  const CliRun run = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " + path.string());
+  EXPECT_EQ(run.exit_code, 2);
+  const auto records = jsonLines(run.out);
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[1]["id"], "broken");
+  EXPECT_EQ(records[1]["status"], "error");
+  EXPECT_NE(records[1]["message"].get<std::string>().find(path.string() + ":2:"), std::string::npos);
+  EXPECT_EQ(records[2]["id"], "tripod");
+  EXPECT_EQ(records[2]["status"], "ok");
+}
+
+TEST_F(Cli, BadArgumentsAndFilesGiveOneLineErrors) {
+  const std::string grasps = " --grasps " + example("ellipsoid.grasps.jsonl");
+  const std::string mesh = " --mesh " + example("ellipsoid.off");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"eval --mesh /nonexistent.off" + grasps, "/nonexistent.off: no such file"},
+      {"eval" + mesh + " --grasps /nonexistent.jsonl", "/nonexistent.jsonl: cannot open grasp file"},
+      {"eval --friction 0" + mesh + grasps, "friction coefficient must be finite and > 0"},
+      {"eval --friction -0.5" + mesh + grasps, "friction coefficient must be finite and > 0"},
+      {"eval --cone-edges 2" + mesh + grasps, "at least 3 edges"},
+      {"eval --method magic" + mesh + grasps, "unknown method 'magic'"},
+      {"eval --metric q7" + mesh + grasps, "unknown metric 'q7'"},
+      {"eval --torque-scale 0" + mesh + grasps, "torque scale must be finite and > 0"},
+  };
+  for (const auto& [arguments, expected] : cases) {
+    SCOPED_TRACE(arguments);
+    const CliRun run = graspq(arguments);
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_EQ(run.err.rfind("graspq: error: ", 0), 0u) << run.err;
+    EXPECT_NE(run.err.find(expected), std::string::npos) << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+    EXPECT_TRUE(run.out.empty());
+  }
+}
+
+TEST_F(Cli, EverySharedBadInputIsRefusedOrWarned) {
+  GRASPQ_REQUIRE_SHARED();
+  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "bad-inputs")) {
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    const CliRun run = graspq("info --mesh " + entry.path().string());
+    if (name == "missingFace.ascii.stl" || name == "singleFace.ascii.stl") {
+      EXPECT_EQ(run.exit_code, 0) << run.err;
+      EXPECT_NE(run.err.find("mesh is open"), std::string::npos) << run.err;
+    } else {
+      EXPECT_EQ(run.exit_code, 1) << run.err;
+      EXPECT_EQ(run.err.rfind("graspq: error: " + entry.path().string(), 0), 0u) << run.err;
+      EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+    }
+  }
+}
+
+TEST_F(Cli, InfoAndEvalWorkOnEverySharedMesh) {
+  GRASPQ_REQUIRE_SHARED();
+  const auto grasps = std::filesystem::temp_directory_path() / "graspq-cli-shared.jsonl";
+  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "meshes")) {
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    const CliRun info = graspq("info --mesh " + entry.path().string());
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    const nlohmann::json properties = nlohmann::json::parse(info.out);
+    if (!properties["closed"].get<bool>()) EXPECT_NE(info.err.find("mesh is open"), std::string::npos);
+    // A grasp around the centre of mass, contacts at rho in six directions.
+    const double rho = properties["rho"];
+    const auto& c = properties["center_of_mass"];
+    std::ofstream(grasps) << nlohmann::json{{"id", "around"},
+                                           {"contacts",
+                                            {{{"position", {c[0].get<double>() + rho, c[1], c[2]}}, {"normal", {1, 0, 0}}},
+                                             {{"position", {c[0].get<double>() - rho, c[1], c[2]}}, {"normal", {-1, 0, 0}}},
+                                             {{"position", {c[0], c[1].get<double>() + rho, c[2]}}, {"normal", {0, 1, 0}}},
+                                             {{"position", {c[0], c[1].get<double>() - rho, c[2]}}, {"normal", {0, -1, 0}}}}}}
+                                 .dump()
+                          << "\n";
+    const CliRun eval = graspq("eval --mesh " + entry.path().string() + " --grasps " + grasps.string());
+    ASSERT_EQ(eval.exit_code, 0) << eval.err;
+    const auto records = jsonLines(eval.out);
+    ASSERT_EQ(records.size(), 1u);
+    EXPECT_TRUE(records[0]["status"] == "ok" || records[0]["status"] == "not_force_closure") << records[0].dump();
+  }
+}
+
+}  // namespace
+}  // namespace graspq

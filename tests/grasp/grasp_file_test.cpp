@@ -1,0 +1,74 @@
+#include "graspq/grasp/grasp_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace graspq {
+namespace {
+
+std::filesystem::path writeTemp(const std::string& name, const std::string& content) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << content;
+  return path;
+}
+
+TEST(GraspFile, ReadsGraspsOverridesAndIds) {
+  const auto path = writeTemp("graspq-grasps-ok.jsonl",
+                              R"({"id": "g0", "contacts": [{"position": [1, 0, 0], "normal": [1, 0, 0]}], "friction": 0.3, "cone_edges": 6})"
+                              "\n\n"
+                              R"({"contacts": [{"position": [0, 1, 0], "normal": [0, 2, 0]}]})"
+                              "\n"
+                              R"({"id": 17, "contacts": [{"position": [0, 1, 0], "normal": [0, 1, 0]}]})"
+                              "\n");
+  const std::vector<GraspLine> lines = readGraspFile(path);
+  ASSERT_EQ(lines.size(), 3u);
+  ASSERT_TRUE(lines[0].grasp);
+  EXPECT_EQ(lines[0].id, "g0");
+  EXPECT_EQ(*lines[0].grasp->friction, 0.3);
+  EXPECT_EQ(*lines[0].grasp->cone_edges, 6);
+  EXPECT_EQ(lines[1].line, 3u);  // blank line skipped, numbering kept
+  EXPECT_EQ(lines[1].id, "line 3");
+  EXPECT_FALSE(lines[1].grasp->friction);
+  EXPECT_EQ(lines[2].id, "17");
+  // Round trip through the JSON form.
+  const GraspSpec back = parseGrasp(graspToJson(*lines[0].grasp), "x", "y");
+  EXPECT_EQ(back.id, "g0");
+  EXPECT_EQ(back.contacts[0].position, lines[0].grasp->contacts[0].position);
+}
+
+TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{not json", "not valid JSON"},
+      {R"({"id": "a"})", "missing \"contacts\" array"},
+      {R"({"id": "a", "contacts": []})", "at least 1 contact"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0], "normal": [1, 0, 0]}]})", "\"position\" must be an array of 3 numbers"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0]}]})", "missing \"normal\""},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [0, 0, 0]}]})", "contact normal has zero length"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, "x"], "normal": [1, 0, 0]}]})", "must be an array of 3 numbers"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 1e999], "normal": [1, 0, 0]}]})", "not valid JSON"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": 0})", "\"friction\" must be finite and > 0"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": -1})", "\"friction\" must be finite and > 0"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": 2})", "\"cone_edges\" must be in [3, 4096]"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": 4.5})", "\"cone_edges\" must be an integer"},
+      {R"([1, 2, 3])", "a grasp must be a JSON object"},
+  };
+  std::string content;
+  for (const auto& [line, expected] : cases) content += line + "\n";
+  content += R"({"id": "good", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}]})";
+  const auto path = writeTemp("graspq-grasps-bad.jsonl", content);
+  const std::vector<GraspLine> lines = readGraspFile(path);
+  ASSERT_EQ(lines.size(), cases.size() + 1);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(cases[i].first);
+    EXPECT_FALSE(lines[i].grasp);
+    EXPECT_NE(lines[i].error.find(path.string() + ":" + std::to_string(i + 1) + ":"), std::string::npos) << lines[i].error;
+    EXPECT_NE(lines[i].error.find(cases[i].second), std::string::npos) << lines[i].error;
+  }
+  EXPECT_TRUE(lines.back().grasp);
+  EXPECT_THROW(readGraspFile("/nonexistent/graspq.jsonl"), InputError);
+}
+
+}  // namespace
+}  // namespace graspq
