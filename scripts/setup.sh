@@ -2,7 +2,7 @@
 # Installs what graspq needs from Debian (only the packages that are missing), then configures and
 # builds it. Usage: scripts/setup.sh [--build-dir DIR] [--sanitize] [--benchmarks]
 #   --build-dir DIR  where to build (default: build, or build-asan with --sanitize)
-#   --sanitize       AddressSanitizer + UndefinedBehaviorSanitizer test build (Debug)
+#   --sanitize       AddressSanitizer + UndefinedBehaviorSanitizer test build (RelWithDebInfo)
 #   --benchmarks     also build the Google Benchmark programs
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,7 +39,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 build_type=Release
-[ "$sanitize" = ON ] && build_type=Debug
+[ "$sanitize" = ON ] && build_type=RelWithDebInfo  # optimised: Eigen at -O0 is too slow for the suite
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
   -DGRASPQ_BUILD_BENCHMARKS="$benchmarks" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"

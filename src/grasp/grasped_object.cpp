@@ -27,11 +27,13 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
 
 GraspedObject::GraspedObject(TriangleMesh mesh) : mesh_(std::move(mesh)), properties_(computeMeshProperties(mesh_)) {}
 
-const WrenchPoints& GraspedObject::objectWrenchPoints(const FrictionModel& model, double torque_scale) const {
+const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& model, double torque_scale) const {
   const OwsKey key{model.friction, model.cone_edges, static_cast<int>(model.convention), torque_scale};
   std::lock_guard lock(ows_mutex_);
   auto& slot = ows_[key];
-  if (!slot) slot = std::make_unique<WrenchPoints>(graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale));
+  if (!slot) {
+    slot = std::make_unique<ObjectWrenchSpace>(graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale));
+  }
   return *slot;
 }
 

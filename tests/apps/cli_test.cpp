@@ -173,7 +173,9 @@ TEST_F(Cli, InfoAndEvalWorkOnEverySharedMesh) {
     const CliRun info = graspq("info --mesh " + entry.path().string());
     ASSERT_EQ(info.exit_code, 0) << info.err;
     const nlohmann::json properties = nlohmann::json::parse(info.out);
-    if (!properties["closed"].get<bool>()) EXPECT_NE(info.err.find("mesh is open"), std::string::npos);
+    if (!properties["closed"].get<bool>()) {
+      EXPECT_NE(info.err.find("mesh is open"), std::string::npos);
+    }
     // A grasp around the centre of mass, contacts at rho in six directions.
     const double rho = properties["rho"];
     const auto& c = properties["center_of_mass"];

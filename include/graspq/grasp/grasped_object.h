@@ -13,6 +13,7 @@
 #include "graspq/mesh/mass_properties.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/grasp_quality.h"
+#include "graspq/wrench/object_wrench_space.h"
 #include "graspq/wrench/wrench_space.h"
 
 namespace graspq {
@@ -42,9 +43,13 @@ class GraspedObject {
   const TriangleMesh& mesh() const { return mesh_; }
   const MeshProperties& properties() const { return properties_; }
 
-  /// The OWS points for a friction model with torques divided by `torque_scale`; built once per
+  /// The OWS for a friction model with torques divided by `torque_scale`; built once per
   /// (mu, d, convention, torque_scale) and cached.
-  const WrenchPoints& objectWrenchPoints(const FrictionModel& model, double torque_scale) const;
+  const ObjectWrenchSpace& objectWrenchSpace(const FrictionModel& model, double torque_scale) const;
+  /// Its points.
+  const WrenchPoints& objectWrenchPoints(const FrictionModel& model, double torque_scale) const {
+    return objectWrenchSpace(model, torque_scale).points();
+  }
 
   /// Quality of a grasp with `contacts` under `model` (the grasp's own mu and d), by the method of
   /// `options`. Numerical outcomes are statuses; invalid contacts throw InputError.
@@ -56,7 +61,7 @@ class GraspedObject {
   MeshProperties properties_;
   using OwsKey = std::tuple<double, int, int, double>;
   mutable std::mutex ows_mutex_;
-  mutable std::map<OwsKey, std::unique_ptr<WrenchPoints>> ows_;
+  mutable std::map<OwsKey, std::unique_ptr<ObjectWrenchSpace>> ows_;
 };
 
 }  // namespace graspq

@@ -20,8 +20,10 @@ std::string_view toString(QualityStatus status);
 
 /// Which metrics to compute.
 struct MetricSelection {
-  bool q1 = true;    ///< Ferrari-Canny Q1 (largest ball in the torque-scaled GWS)
-  bool qows = true;  ///< Q_OWS (largest inflation of the OWS inside the GWS)
+  bool q1 = true;           ///< Ferrari-Canny Q1 (largest ball in the torque-scaled GWS)
+  bool qows = true;         ///< Q_OWS (largest inflation of the OWS inside the GWS)
+  bool qellipsoid = false;  ///< largest inflation of the OWS's enclosing ellipsoid (Borst et al.; approximate)
+  bool qtws = false;        ///< largest inflation of a task wrench space (given as points) inside the GWS
 };
 
 /// One grasp's quality.
@@ -30,6 +32,8 @@ struct GraspQuality {
   bool force_closure = false;
   double q1 = 0.0;    ///< min_j o_j over the torque-scaled GWS facets; 0 unless force closure
   double qows = 0.0;  ///< min_j o_j / h_OWS(n_j) (Eq. 3 of the seed paper); 0 unless force closure
+  double qellipsoid = 0.0;  ///< min_j o_j / h_E(n_j), E the OWS's enclosing ellipsoid; <= qows
+  double qtws = 0.0;        ///< min_j o_j / h_TWS(n_j); 0 unless force closure
   std::string method;        ///< "brute", ...
   std::size_t facets_built = 0;      ///< facets the method created (0 for qhull-free formulas)
   std::size_t full_hull_facets = 0;  ///< facets of the full GWS when it was built

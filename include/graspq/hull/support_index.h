@@ -1,0 +1,80 @@
+/// @file
+/// @brief Exact support queries h(n) = max_v v . n over a large fixed set of 6-D points (the OWS),
+/// answered by branch and bound on a bounding-volume tree instead of a scan.
+///
+/// The OWS of a mesh has m*d points (22,200 for elephant.off, 278,672 for bunny-70k.stl at d = 8)
+/// and every facet of a partial hull asks for its support. The points lie on a 3-D manifold in
+/// R^6 (a 2-D surface times a 1-D ring of cone edges), so a tree of axis-aligned boxes over them is
+/// shallow in effect: most of it is pruned for any query direction.
+///
+/// Exactness: a node's bound B(node, n) = min(box bound, ball bound) satisfies B >= v . n for every
+/// point v below the node (box: sum_k max(n_k lo_k, n_k hi_k); ball: c . n + r |n|). Best-first
+/// search keeps the best exact value found, and stops when the largest bound on the frontier is at
+/// most that value, so the result is the maximum over all points. A search stopped early (a node
+/// budget) still returns a valid interval [lower, upper] containing h(n); see docs/support-index.md.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "graspq/types.h"
+
+namespace graspq {
+
+/// Tuning of a SupportIndex. Defaults are what the benchmarks chose.
+struct SupportIndexOptions {
+  int leaf_size = 16;  ///< points per leaf (scanned with dot products)
+};
+
+/// Result of one query: lower <= h(n) <= upper; exact when lower == upper.
+struct SupportBound {
+  double lower;
+  double upper;
+  int argmax = -1;             ///< index (into the original points) of the point attaining `lower`
+  std::size_t nodes_visited = 0;
+  std::size_t points_scanned = 0;
+  bool exact() const { return lower == upper; }
+};
+
+/// A bounding-volume tree over a fixed point set, built once (O(N log N)) and then read-only, so it
+/// can be shared by threads.
+class SupportIndex {
+ public:
+  explicit SupportIndex(const Eigen::Ref<const WrenchPoints>& points, const SupportIndexOptions& options = {});
+
+  /// The exact support h(n) = max_v v . n.
+  double support(const Wrench& direction) const { return query(direction).upper; }
+
+  /// Best-first search; with `node_budget` > 0 it stops after that many nodes and returns an
+  /// interval (upper is then a valid, cheaper, upper bound). `hint` (a point index) seeds the
+  /// lower bound, for example the argmax of a neighbouring facet's query.
+  SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const;
+
+  /// A cheap upper bound: the largest node bound over a fixed cut of the tree (about 64 nodes).
+  double upperBound(const Wrench& direction) const;
+
+  std::size_t size() const { return order_.size(); }
+  std::size_t nodeCount() const { return nodes_.size(); }
+  /// Memory held by the index, in bytes.
+  std::size_t memoryBytes() const;
+
+ private:
+  struct Node {
+    Eigen::Matrix<double, 6, 1> lo, hi, centre;
+    double radius;
+    int begin, end;    // range in the permuted point order
+    int left = -1;     // children; -1 for a leaf
+    int right = -1;
+  };
+  int build(int begin, int end, int depth);
+  double bound(const Node& node, const Wrench& n) const;
+
+  SupportIndexOptions options_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> points_;  // permuted, one column a point (contiguous)
+  std::vector<int> order_;                            // permuted position -> original index
+  std::vector<int> position_;                         // original index -> permuted position
+  std::vector<Node> nodes_;
+  std::vector<int> cut_;                              // node indices of the upperBound cut
+};
+
+}  // namespace graspq

@@ -1,0 +1,59 @@
+/// @file
+/// @brief The object wrench space of an object under one friction model, with the structures the
+/// methods build on it, each built on first use and then shared read-only (thread-safe).
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "graspq/hull/support_index.h"
+#include "graspq/types.h"
+
+namespace graspq {
+
+/// What building CH(OWS) would cost, estimated before trying (the paper's `hull` vertex set).
+struct OwsHullEstimate {
+  std::size_t points = 0;
+  std::size_t facets = 0;   ///< estimated facets of CH(OWS)
+  std::size_t bytes = 0;    ///< estimated peak memory of qhull
+};
+
+/// The OWS points (m*d rows, torques divided by the torque scale) and, built lazily:
+/// - a SupportIndex for exact support queries (method `support`);
+/// - V(CH(OWS)), the indices of the points that are vertices of their convex hull (method
+///   `paper` with --ows-vertices hull), by qhull, refused beyond a memory budget.
+class ObjectWrenchSpace {
+ public:
+  explicit ObjectWrenchSpace(WrenchPoints points) : points_(std::move(points)) {}
+  ObjectWrenchSpace(const ObjectWrenchSpace&) = delete;
+  ObjectWrenchSpace& operator=(const ObjectWrenchSpace&) = delete;
+
+  const WrenchPoints& points() const { return points_; }
+  bool empty() const { return points_.rows() == 0; }
+
+  /// The support index, built on first call (O(m d log(m d))).
+  const SupportIndex& supportIndex() const;
+
+  /// qhull's memory for CH(OWS), estimated from DESIGN.md's measurements (2.8 million facets for
+  /// 22,200 points of elephant.off, 4.4 million for 18,696 of mushroom.off: up to ~250 facets a
+  /// point in 6-D) at ~600 bytes a facet (qhull's facet, its vertex and neighbour sets, ridges).
+  static OwsHullEstimate estimateHull(std::size_t points);
+
+  /// V(CH(OWS)) as point indices (sorted), built on first call by qhull.
+  /// @throws InputError when estimateHull() exceeds `memory_budget_bytes` (the message prints the
+  /// estimate), or when qhull fails.
+  const std::vector<int>& hullVertices(std::size_t memory_budget_bytes) const;
+  /// The points of hullVertices(), as a point set.
+  const WrenchPoints& hullVertexPoints(std::size_t memory_budget_bytes) const;
+
+ private:
+  WrenchPoints points_;
+  mutable std::once_flag index_once_;
+  mutable std::unique_ptr<SupportIndex> index_;
+  mutable std::mutex hull_mutex_;
+  mutable std::unique_ptr<std::vector<int>> hull_vertices_;
+  mutable std::unique_ptr<WrenchPoints> hull_vertex_points_;
+};
+
+}  // namespace graspq

@@ -1,0 +1,48 @@
+#include "graspq/wrench/object_wrench_space.h"
+
+#include <string>
+
+#include "graspq/hull/convex_hull.h"
+
+namespace graspq {
+
+const SupportIndex& ObjectWrenchSpace::supportIndex() const {
+  std::call_once(index_once_, [this] { index_ = std::make_unique<SupportIndex>(points_); });
+  return *index_;
+}
+
+OwsHullEstimate ObjectWrenchSpace::estimateHull(std::size_t points) {
+  OwsHullEstimate estimate;
+  estimate.points = points;
+  estimate.facets = 250 * points;
+  estimate.bytes = 600 * estimate.facets;
+  return estimate;
+}
+
+const std::vector<int>& ObjectWrenchSpace::hullVertices(std::size_t memory_budget_bytes) const {
+  std::lock_guard lock(hull_mutex_);
+  if (!hull_vertices_) {
+    const OwsHullEstimate estimate = estimateHull(static_cast<std::size_t>(points_.rows()));
+    if (estimate.bytes > memory_budget_bytes) {
+      throw InputError("CH(OWS) of " + std::to_string(estimate.points) + " points is estimated at " +
+                       std::to_string(estimate.facets / 1000000.0).substr(0, 5) + " million facets and " +
+                       std::to_string(estimate.bytes >> 20) + " MiB, over the memory budget of " +
+                       std::to_string(memory_budget_bytes >> 20) +
+                       " MiB; use --ows-vertices all (equally exact) or raise --memory-budget");
+    }
+    ConvexHullOptions options;
+    options.want_vertices = true;
+    const ConvexHull hull = convexHull6(points_, options);
+    if (hull.status != ConvexHullStatus::kOk) throw InputError("CH(OWS) by qhull failed: " + hull.message);
+    hull_vertices_ = std::make_unique<std::vector<int>>(hull.vertices);
+    hull_vertex_points_ = std::make_unique<WrenchPoints>(points_(hull.vertices, Eigen::all));
+  }
+  return *hull_vertices_;
+}
+
+const WrenchPoints& ObjectWrenchSpace::hullVertexPoints(std::size_t memory_budget_bytes) const {
+  hullVertices(memory_budget_bytes);
+  return *hull_vertex_points_;
+}
+
+}  // namespace graspq
