@@ -1,0 +1,774 @@
+// The 6-D partial QuickHull engine (see include/graspq/hull/partial_hull.h for the math).
+#include "graspq/hull/partial_hull.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+namespace graspq {
+namespace {
+
+constexpr std::size_t kMaxPoints = 65535;  // sub-ridge keys pack 4 indices in 16 bits each
+constexpr std::int32_t kDim = 6;
+
+}  // namespace
+
+std::string_view toString(PartialHullStatus status) {
+  switch (status) {
+    case PartialHullStatus::kOk:
+      return "ok";
+    case PartialHullStatus::kRankDeficient:
+      return "rank deficient";
+    case PartialHullStatus::kOriginOutside:
+      return "origin outside";
+    case PartialHullStatus::kIterationLimit:
+      return "iteration limit";
+    case PartialHullStatus::kFacetLimit:
+      return "facet limit";
+    case PartialHullStatus::kNumericalFailure:
+      return "numerical failure";
+  }
+  return "unknown";
+}
+
+PartialHull::PartialHull(const PartialHullOptions& options) : options_(options) {}
+
+PartialHullStatus PartialHull::fail(PartialHullStatus status, std::string message) {
+  status_ = status;
+  message_ = std::move(message);
+  return status;
+}
+
+FacetId PartialHull::allocateFacet() {
+  FacetId id;
+  if (!free_slots_.empty()) {
+    id = free_slots_.back();
+    free_slots_.pop_back();
+  } else {
+    id = static_cast<FacetId>(facets_.size());
+    facets_.emplace_back();
+    key_version_.push_back(0);
+    visit_mark_.push_back(0);
+    visit_distance_.push_back(0.0);
+    outside_bits_.resize(outside_bits_.size() + words_, 0);
+  }
+  HullFacet& f = facets_[static_cast<std::size_t>(id)];
+  f.alive = true;
+  f.serial = ++facets_built_;
+  f.farthest_point = -1;
+  f.farthest_distance = 0.0;
+  f.outside_count = 0;
+  f.neighbors.fill(kNoFacet);
+  ++key_version_[static_cast<std::size_t>(id)];
+  ++alive_count_;
+  return id;
+}
+
+void PartialHull::freeFacet(FacetId id) {
+  HullFacet& f = facets_[static_cast<std::size_t>(id)];
+  f.alive = false;
+  ++key_version_[static_cast<std::size_t>(id)];
+  --alive_count_;
+  free_slots_.push_back(id);
+}
+
+bool PartialHull::computePlane(HullFacet& facet) const {
+  // The normal spans the null space of the 5 x 6 matrix of edge vectors v_k - v_0: Gaussian
+  // elimination with complete pivoting, then back substitution with the free variable = 1.
+  const Wrench& v0 = points_[static_cast<std::size_t>(facet.vertices[0])];
+  Eigen::Matrix<double, 5, 6> e;
+  for (int k = 0; k < 5; ++k) {
+    e.row(k) = (points_[static_cast<std::size_t>(facet.vertices[k + 1])] - v0).transpose();
+  }
+  std::array<int, 6> perm{0, 1, 2, 3, 4, 5};
+  for (int k = 0; k < 5; ++k) {
+    int pr = k, pc = k;
+    double best = -1.0;
+    for (int r = k; r < 5; ++r) {
+      for (int c = k; c < 6; ++c) {
+        const double a = std::abs(e(r, c));
+        if (a > best) {
+          best = a;
+          pr = r;
+          pc = c;
+        }
+      }
+    }
+    if (!(best > 0.0)) return false;
+    if (pr != k) e.row(pr).swap(e.row(k));
+    if (pc != k) {
+      e.col(pc).swap(e.col(k));
+      std::swap(perm[static_cast<std::size_t>(pc)], perm[static_cast<std::size_t>(k)]);
+    }
+    const double inv = 1.0 / e(k, k);
+    for (int r = k + 1; r < 5; ++r) {
+      const double factor = e(r, k) * inv;
+      if (factor != 0.0) {
+        for (int c = k + 1; c < 6; ++c) e(r, c) -= factor * e(k, c);
+      }
+      e(r, k) = 0.0;
+    }
+  }
+  std::array<double, 6> y{};
+  y[5] = 1.0;
+  for (int k = 4; k >= 0; --k) {
+    double s = 0.0;
+    for (int c = k + 1; c < 6; ++c) s += e(k, c) * y[static_cast<std::size_t>(c)];
+    y[static_cast<std::size_t>(k)] = -s / e(k, k);
+  }
+  Wrench n;
+  for (int c = 0; c < 6; ++c) n[perm[static_cast<std::size_t>(c)]] = y[static_cast<std::size_t>(c)];
+  const double norm = n.norm();
+  if (!(norm > 0.0) || !std::isfinite(norm)) return false;
+  n /= norm;
+  double offset = 0.0;
+  std::array<double, 6> dots{};
+  for (int k = 0; k < 6; ++k) {
+    dots[static_cast<std::size_t>(k)] = n.dot(points_[static_cast<std::size_t>(facet.vertices[k])]);
+    offset += dots[static_cast<std::size_t>(k)];
+  }
+  offset /= 6.0;
+  double residual = 0.0;
+  for (double d : dots) residual = std::max(residual, std::abs(d - offset));
+  if (!(residual <= eps_)) return false;
+  // Orient away from the interior point.
+  const double side = n.dot(interior_) - offset;
+  if (side > 0.0) {
+    n = -n;
+    offset = -offset;
+  }
+  facet.normal = n;
+  facet.offset = offset;
+  return true;
+}
+
+bool PartialHull::rotatePlane(HullFacet& facet, const HullFacet& visible, const HullFacet& kept,
+                              double visible_distance, double kept_distance) {
+  // Both planes contain the ridge R, so n_V and n_N span the normals of the 4-flat of R; the
+  // combination orthogonal to (apex - r0) is n = d_V n_N - d_N n_V, with d_V = n_V.p - o_V > eps
+  // and d_N = n_N.p - o_N <= eps. It points outward: both coefficients weigh outward normals,
+  // and the interior point is below both planes.
+  Wrench n = visible_distance * kept.normal - kept_distance * visible.normal;
+  const double norm = n.norm();
+  if (norm > 0.0 && std::isfinite(norm)) {
+    n /= norm;
+    std::array<double, 6> dots{};
+    double offset = 0.0;
+    for (int k = 0; k < kDim; ++k) {
+      dots[static_cast<std::size_t>(k)] = n.dot(points_[static_cast<std::size_t>(facet.vertices[static_cast<std::size_t>(k)])]);
+      offset += dots[static_cast<std::size_t>(k)];
+    }
+    offset /= 6.0;
+    double residual = 0.0;
+    for (double d : dots) residual = std::max(residual, std::abs(d - offset));
+    if (residual <= options_.plane_tolerance * scale_ && n.dot(interior_) < offset) {
+      facet.normal = n;
+      facet.offset = offset;
+      return true;
+    }
+  }
+  ++plane_recomputations_;
+  return computePlane(facet);
+}
+
+void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
+  HullFacet& f = facets_[static_cast<std::size_t>(id)];
+  std::uint64_t* bits = outsideBits(id);
+  std::int32_t best = -1;
+  double best_distance = 0.0;
+  std::int32_t count = 0;
+  for (std::size_t w = 0; w < words_; ++w) {
+    std::uint64_t word = candidates[w];
+    std::uint64_t out = 0;
+    while (word != 0) {
+      const int b = std::countr_zero(word);
+      word &= word - 1;
+      const auto i = static_cast<std::int32_t>(w * 64 + static_cast<std::size_t>(b));
+      const double d = f.normal.dot(points_[static_cast<std::size_t>(i)]) - f.offset;
+      if (d > eps_) {
+        out |= std::uint64_t{1} << b;
+        ++count;
+        if (d > best_distance) {
+          best_distance = d;
+          best = i;
+        }
+      }
+    }
+    bits[w] = out;
+  }
+  f.farthest_point = best;
+  f.farthest_distance = best >= 0 ? best_distance : 0.0;
+  f.outside_count = count;
+}
+
+void PartialHull::pushKey(FacetId id) {
+  const auto slot = static_cast<std::size_t>(id);
+  double key = (*key_)(facets_[slot]);
+  if (std::isnan(key)) key = std::numeric_limits<double>::infinity();
+  const std::uint32_t version = ++key_version_[slot];
+  heap_.push_back({key, id, version});
+  std::push_heap(heap_.begin(), heap_.end(),
+                 [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
+}
+
+FacetId PartialHull::heapTop() {
+  const auto greater = [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; };
+  while (!heap_.empty()) {
+    const HeapEntry& top = heap_.front();
+    const auto slot = static_cast<std::size_t>(top.facet);
+    if (facets_[slot].alive && key_version_[slot] == top.version) return top.facet;
+    std::pop_heap(heap_.begin(), heap_.end(), greater);
+    heap_.pop_back();
+  }
+  return kNoFacet;
+}
+
+void PartialHull::setKey(const FacetKey& key) {
+  key_ = &key;
+  heap_.clear();
+  for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+    if (!facets_[slot].alive) continue;
+    double k = key(facets_[slot]);
+    if (std::isnan(k)) k = std::numeric_limits<double>::infinity();
+    heap_.push_back({k, static_cast<FacetId>(slot), ++key_version_[slot]});
+  }
+  std::make_heap(heap_.begin(), heap_.end(),
+                 [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
+}
+
+PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& points) {
+  const auto n = static_cast<std::size_t>(points.rows());
+  if (n > kMaxPoints) {
+    throw InputError("PartialHull: " + std::to_string(n) + " points, at most " +
+                     std::to_string(kMaxPoints) + " are supported");
+  }
+  if (!points.allFinite()) throw InputError("PartialHull: a point coordinate is not finite");
+
+  status_ = PartialHullStatus::kOk;
+  message_.clear();
+  facets_.clear();
+  free_slots_.clear();
+  heap_.clear();
+  key_version_.clear();
+  visit_mark_.clear();
+  visit_distance_.clear();
+  outside_bits_.clear();
+  alive_count_ = 0;
+  facets_built_ = 0;
+  iterations_ = 0;
+  outside_repairs_ = 0;
+  plane_recomputations_ = 0;
+  epoch_ = 1;
+  key_ = &offset_key_;
+  max_iterations_ = options_.max_iterations != 0 ? options_.max_iterations : n + 16;
+
+  points_.resize(n);
+  scale_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    points_[i] = points.row(static_cast<Eigen::Index>(i)).transpose();
+    scale_ = std::max(scale_, points_[i].norm());
+  }
+  eps_ = options_.distance_tolerance * scale_;
+  consistency_eps_ = std::max(options_.consistency_tolerance, options_.distance_tolerance) * scale_;
+  words_ = (n + 63) / 64;
+  used_bits_.assign(words_, 0);
+  candidate_bits_.assign(words_, 0);
+
+  if (n < 7 || !(scale_ > 0.0)) {
+    return fail(PartialHullStatus::kRankDeficient,
+                n < 7 ? "fewer than 7 points" : "every point is at the origin");
+  }
+
+  // Initial simplex: greedy pivoted Gram-Schmidt (approximately the largest-volume simplex).
+  // The first vertex is the point farthest from the centroid; each next vertex is the point
+  // farthest from the affine span of those picked so far.
+  Wrench centroid = Wrench::Zero();
+  for (const Wrench& p : points_) centroid += p;
+  centroid /= static_cast<double>(n);
+  std::array<std::int32_t, 7> simplex{};
+  {
+    std::size_t first = 0;
+    double best = -1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = (points_[i] - centroid).squaredNorm();
+      if (d > best) {
+        best = d;
+        first = i;
+      }
+    }
+    simplex[0] = static_cast<std::int32_t>(first);
+  }
+  // residuals of x_i - x_first against the orthonormal basis picked so far
+  std::vector<Wrench>& residual = residual_scratch_;
+  residual.resize(n);
+  for (std::size_t i = 0; i < n; ++i) residual[i] = points_[i] - points_[static_cast<std::size_t>(simplex[0])];
+  std::array<Wrench, 6> basis;
+  const double rank_tolerance = options_.rank_tolerance * scale_;
+  for (int k = 0; k < kDim; ++k) {
+    std::size_t pick = 0;
+    double best = -1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = residual[i].squaredNorm();
+      if (d > best) {
+        best = d;
+        pick = i;
+      }
+    }
+    const double length = std::sqrt(best);
+    if (!(length > rank_tolerance)) {
+      std::ostringstream os;
+      os << "the points span an affine subspace of dimension " << k
+         << " (distance of the farthest point from it " << length << " <= rank tolerance "
+         << rank_tolerance << ")";
+      return fail(PartialHullStatus::kRankDeficient, os.str());
+    }
+    Wrench q = residual[pick] / length;
+    for (int j = 0; j < k; ++j) q -= basis[static_cast<std::size_t>(j)].dot(q) * basis[static_cast<std::size_t>(j)];  // re-orthogonalize
+    q.normalize();
+    basis[static_cast<std::size_t>(k)] = q;
+    simplex[static_cast<std::size_t>(k + 1)] = static_cast<std::int32_t>(pick);
+    for (std::size_t i = 0; i < n; ++i) residual[i] -= residual[i].dot(q) * q;
+  }
+
+  interior_ = Wrench::Zero();
+  for (std::int32_t s : simplex) interior_ += points_[static_cast<std::size_t>(s)];
+  interior_ /= 7.0;
+  for (std::int32_t s : simplex) used_bits_[static_cast<std::size_t>(s) / 64] |= std::uint64_t{1} << (s % 64);
+
+  // Facet i omits simplex vertex i; across its vertex slot holding simplex vertex j lies facet j.
+  std::array<FacetId, 7> ids{};
+  for (int i = 0; i < 7; ++i) ids[static_cast<std::size_t>(i)] = allocateFacet();
+  for (int i = 0; i < 7; ++i) {
+    HullFacet& f = facets_[static_cast<std::size_t>(ids[static_cast<std::size_t>(i)])];
+    int slot = 0;
+    for (int j = 0; j < 7; ++j) {
+      if (j == i) continue;
+      f.vertices[static_cast<std::size_t>(slot)] = simplex[static_cast<std::size_t>(j)];
+      f.neighbors[static_cast<std::size_t>(slot)] = ids[static_cast<std::size_t>(j)];
+      ++slot;
+    }
+    if (!computePlane(f) || !(f.offset - f.normal.dot(interior_) > eps_)) {
+      return fail(PartialHullStatus::kNumericalFailure,
+                  "the initial simplex is too flat for the distance tolerance");
+    }
+  }
+  for (std::size_t w = 0; w < words_; ++w) {
+    std::uint64_t all = ~std::uint64_t{0};
+    if (w + 1 == words_ && n % 64 != 0) all = (std::uint64_t{1} << (n % 64)) - 1;
+    candidate_bits_[w] = all & ~used_bits_[w];
+  }
+  for (FacetId id : ids) fillOutside(id, candidate_bits_.data());
+  setKey(offset_key_);
+  return status_;
+}
+
+bool PartialHull::certify(FacetId id, bool& found_outside) {
+  found_outside = false;
+  HullFacet& f = facets_[static_cast<std::size_t>(id)];
+  std::uint64_t* bits = outsideBits(id);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const double d = f.normal.dot(points_[i]) - f.offset;
+    if (!(d > eps_)) continue;
+    const bool used = (used_bits_[i / 64] >> (i % 64)) & 1U;
+    if (used && d <= consistency_eps_) continue;  // rounding of nearly coplanar facets
+    if ((bits[i / 64] >> (i % 64)) & 1U) continue;  // already in the outside set
+    if (used) {
+      std::ostringstream os;
+      os << "hull vertex " << i << " lies " << d << " above facet " << id
+         << " (the hull is not convex to the consistency tolerance " << consistency_eps_ << ")";
+      fail(PartialHullStatus::kNumericalFailure, os.str());
+      return false;
+    }
+    bits[i / 64] |= std::uint64_t{1} << (i % 64);
+    ++f.outside_count;
+    found_outside = true;
+    if (d > f.farthest_distance || f.farthest_point < 0) {
+      f.farthest_distance = d;
+      f.farthest_point = static_cast<std::int32_t>(i);
+    }
+  }
+  return true;
+}
+
+PartialHullStatus PartialHull::expand(FacetId start) {
+  if (status_ != PartialHullStatus::kOk) return status_;
+  if (iterations_ >= max_iterations_) {
+    return fail(PartialHullStatus::kIterationLimit,
+                "reached max_iterations = " + std::to_string(max_iterations_));
+  }
+  ++iterations_;
+  const std::int32_t apex = facets_[static_cast<std::size_t>(start)].farthest_point;
+  if (apex < 0) return fail(PartialHullStatus::kNumericalFailure, "expand(): empty outside set");
+  used_bits_[static_cast<std::size_t>(apex) / 64] |= std::uint64_t{1} << (apex % 64);
+  const Wrench& p = points_[static_cast<std::size_t>(apex)];
+
+  // 1. Visible facets: search from `start` over facets that p sees by more than eps.
+  if (epoch_ >= (std::uint32_t{1} << 30)) {
+    std::fill(visit_mark_.begin(), visit_mark_.end(), 0U);
+    epoch_ = 1;
+  }
+  ++epoch_;
+  const std::uint32_t mark_visible = epoch_ * 2 + 1;
+  const std::uint32_t mark_hidden = epoch_ * 2;
+  visible_.clear();
+  horizon_.clear();
+  stack_.clear();
+  visit_mark_[static_cast<std::size_t>(start)] = mark_visible;
+  visit_distance_[static_cast<std::size_t>(start)] = distance(start, apex);
+  visible_.push_back(start);
+  stack_.push_back(start);
+  while (!stack_.empty()) {
+    const FacetId v = stack_.back();
+    stack_.pop_back();
+    for (int k = 0; k < kDim; ++k) {
+      const FacetId g = facets_[static_cast<std::size_t>(v)].neighbors[static_cast<std::size_t>(k)];
+      std::uint32_t& mark = visit_mark_[static_cast<std::size_t>(g)];
+      if (mark == mark_visible) continue;
+      if (mark != mark_hidden) {
+        const HullFacet& gf = facets_[static_cast<std::size_t>(g)];
+        const double d = gf.normal.dot(p) - gf.offset;
+        visit_distance_[static_cast<std::size_t>(g)] = d;
+        if (d > eps_) {
+          mark = mark_visible;
+          visible_.push_back(g);
+          stack_.push_back(g);
+          continue;
+        }
+        mark = mark_hidden;
+      }
+      horizon_.push_back({v, k, g});
+    }
+  }
+  if (horizon_.empty()) {
+    return fail(PartialHullStatus::kNumericalFailure, "every facet is visible from the new point");
+  }
+  if (alive_count_ + horizon_.size() > options_.max_facets) {
+    return fail(PartialHullStatus::kFacetLimit,
+                "reached max_facets = " + std::to_string(options_.max_facets));
+  }
+
+  // 2. New facets: each horizon ridge coned to the apex, which takes the slot of the vertex of
+  // the visible facet that the ridge omits, so the kept facet is across that slot.
+  new_facets_.clear();
+  // no reallocation while references into the pool are held below; grow geometrically
+  if (facets_.capacity() < facets_.size() + horizon_.size()) {
+    facets_.reserve(std::max(2 * facets_.capacity(), facets_.size() + horizon_.size()));
+  }
+  // hash table of sub-ridges: 5 per new facet, load factor <= 1/2
+  std::size_t table_size = 16;
+  while (table_size < 10 * horizon_.size()) table_size *= 2;
+  const int table_shift = 64 - std::countr_zero(table_size);
+  sub_ridges_.assign(table_size, SubRidge{~std::uint64_t{0}, kNoFacet, 0, 0});
+  std::size_t unmatched = 0;
+  bool overmatched = false;
+  const bool check_convexity = options_.check_convexity;
+  auto concave = [this](double d) {
+    std::ostringstream os;
+    os << "concave ridge: a neighbour's vertex lies " << d << " above a new facet (tolerance "
+       << consistency_eps_ << ")";
+    return fail(PartialHullStatus::kNumericalFailure, os.str());
+  };
+  for (const Horizon& h : horizon_) {
+    const FacetId id = allocateFacet();
+    HullFacet& nf = facets_[static_cast<std::size_t>(id)];
+    const HullFacet& vf = facets_[static_cast<std::size_t>(h.visible)];
+    nf.vertices = vf.vertices;
+    nf.vertices[static_cast<std::size_t>(h.slot)] = apex;
+    nf.neighbors[static_cast<std::size_t>(h.slot)] = h.kept;
+    HullFacet& kf = facets_[static_cast<std::size_t>(h.kept)];
+    int back = -1;
+    for (int j = 0; j < kDim; ++j) {
+      if (kf.neighbors[static_cast<std::size_t>(j)] == h.visible) back = j;
+    }
+    if (back < 0) return fail(PartialHullStatus::kNumericalFailure, "adjacency is not symmetric");
+    kf.neighbors[static_cast<std::size_t>(back)] = id;
+    new_facets_.push_back(id);
+    if (!rotatePlane(nf, vf, kf, visit_distance_[static_cast<std::size_t>(h.visible)],
+                     visit_distance_[static_cast<std::size_t>(h.kept)])) {
+      return fail(PartialHullStatus::kNumericalFailure,
+                  "a new facet is degenerate (its vertices do not fit a plane to the tolerance)");
+    }
+    if (!(nf.offset - nf.normal.dot(interior_) > eps_)) {
+      return fail(PartialHullStatus::kNumericalFailure,
+                  "the interior point is not strictly below a new facet");
+    }
+    // Convexity across the horizon ridge: the kept facet's opposite vertex is not above the new
+    // facet (the apex is not above the kept facet by construction).
+    if (check_convexity) {
+      const double d = distance(id, kf.vertices[static_cast<std::size_t>(back)]);
+      if (d > consistency_eps_) return concave(d);
+    }
+    // Outside set: conflict(R + p) is inside conflict(visible) + conflict(kept).
+    const std::uint64_t* a = outsideBits(h.visible);
+    const std::uint64_t* b = outsideBits(h.kept);
+    for (std::size_t w = 0; w < words_; ++w) candidate_bits_[w] = (a[w] | b[w]) & ~used_bits_[w];
+    fillOutside(id, candidate_bits_.data());
+
+    // Adjacency among the new facets: the ridge of a new facet opposite a non-apex vertex is
+    // the apex plus a 4-face (sub-ridge) of the horizon ridge, which must belong to exactly two
+    // horizon ridges when the horizon is a closed ridge cycle. Keys: the ridge's 5 point
+    // indices sorted once, each sub-ridge omitting one of them.
+    std::array<std::uint64_t, 5> ridge{};
+    std::array<std::int32_t, 5> ridge_slot{};
+    int r = 0;
+    for (int m = 0; m < kDim; ++m) {
+      if (m == h.slot) continue;
+      // insertion into the sorted prefix
+      const auto value = static_cast<std::uint64_t>(nf.vertices[static_cast<std::size_t>(m)]);
+      int at = r++;
+      while (at > 0 && ridge[static_cast<std::size_t>(at - 1)] > value) {
+        ridge[static_cast<std::size_t>(at)] = ridge[static_cast<std::size_t>(at - 1)];
+        ridge_slot[static_cast<std::size_t>(at)] = ridge_slot[static_cast<std::size_t>(at - 1)];
+        --at;
+      }
+      ridge[static_cast<std::size_t>(at)] = value;
+      ridge_slot[static_cast<std::size_t>(at)] = m;
+    }
+    const std::uint64_t all = (ridge[0] << 48) | (ridge[1] << 32) | (ridge[2] << 16) | ridge[3];
+    for (int omit = 0; omit < 5; ++omit) {
+      // the packed 4 of the 5 sorted indices without ridge[omit]
+      std::uint64_t key;
+      switch (omit) {
+        case 0: key = (all << 16) | ridge[4]; break;
+        case 1: key = (ridge[0] << 48) | ((all << 16) & 0x0000FFFFFFFF0000ULL) | ridge[4]; break;
+        case 2: key = (all & 0xFFFF'FFFF'0000'0000ULL) | (ridge[3] << 16) | ridge[4]; break;
+        case 3: key = (all & 0xFFFF'FFFF'FFFF'0000ULL) | ridge[4]; break;
+        default: key = all; break;
+      }
+      const std::int32_t m = ridge_slot[static_cast<std::size_t>(omit)];
+      std::size_t at = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> table_shift);
+      for (;;) {
+        SubRidge& e = sub_ridges_[at];
+        if (e.count == 0) {
+          e = {key, id, m, 1};
+          ++unmatched;
+          break;
+        }
+        if (e.key == key) {
+          if (e.count == 1) {
+            HullFacet& other = facets_[static_cast<std::size_t>(e.facet)];
+            other.neighbors[static_cast<std::size_t>(e.slot)] = id;
+            nf.neighbors[static_cast<std::size_t>(m)] = e.facet;
+            e.count = 2;
+            --unmatched;
+            if (check_convexity) {
+              const double d1 = distance(id, other.vertices[static_cast<std::size_t>(e.slot)]);
+              const double d2 = distance(e.facet, nf.vertices[static_cast<std::size_t>(m)]);
+              if (d1 > consistency_eps_) return concave(d1);
+              if (d2 > consistency_eps_) return concave(d2);
+            }
+          } else {
+            overmatched = true;
+          }
+          break;
+        }
+        at = (at + 1) & (table_size - 1);
+      }
+    }
+  }
+  if (unmatched != 0 || overmatched) {
+    return fail(PartialHullStatus::kNumericalFailure,
+                "the horizon is not a closed ridge cycle (inconsistent visibility)");
+  }
+
+  // 3. Delete the visible facets, then order the new ones.
+  for (FacetId v : visible_) freeFacet(v);
+  for (FacetId id : new_facets_) pushKey(id);
+  return PartialHullStatus::kOk;
+}
+
+MinimizeResult PartialHull::minimize(const FacetKey& key, double stop_above) {
+  if (status_ == PartialHullStatus::kOk) setKey(key);
+  return resume(stop_above);
+}
+
+MinimizeResult PartialHull::resume(double stop_above) {
+  MinimizeResult result;
+  if (status_ != PartialHullStatus::kOk) {
+    result.status = status_;
+    return result;
+  }
+  for (;;) {
+    const FacetId top = heapTop();
+    if (top == kNoFacet) {
+      result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
+      return result;
+    }
+    result.facet = top;
+    result.key = heap_.front().key;
+    if (result.key > stop_above) return result;
+    if (!facets_[static_cast<std::size_t>(top)].hasOutside()) {
+      bool found = false;
+      if (!certify(top, found)) {
+        result.status = status_;
+        return result;
+      }
+      if (!found) {
+        result.converged = true;
+        return result;
+      }
+      ++outside_repairs_;
+      pushKey(top);  // the key may depend on the outside set; the old entry becomes stale
+      continue;
+    }
+    const PartialHullStatus s = expand(top);
+    if (s != PartialHullStatus::kOk) {
+      result.status = s;
+      return result;
+    }
+  }
+}
+
+MinimizeResult PartialHull::top() {
+  MinimizeResult result;
+  if (status_ != PartialHullStatus::kOk) {
+    result.status = status_;
+    return result;
+  }
+  result.facet = heapTop();
+  if (result.facet == kNoFacet) {
+    result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
+    return result;
+  }
+  result.key = heap_.front().key;
+  return result;
+}
+
+PartialHullStatus PartialHull::containOrigin(double tolerance) {
+  if (key_ != &offset_key_) setKey(offset_key_);
+  const MinimizeResult r = resume(tolerance);
+  if (r.status != PartialHullStatus::kOk) return r.status;
+  return r.converged ? PartialHullStatus::kOriginOutside : PartialHullStatus::kOk;
+}
+
+PartialHullStatus PartialHull::growToCompletion() {
+  for (std::size_t round = 0;; ++round) {
+    if (round > max_iterations_) {
+      return fail(PartialHullStatus::kIterationLimit, "growToCompletion(): certification does not settle");
+    }
+    if (key_ != &farthest_key_) setKey(farthest_key_);
+    const MinimizeResult r = resume();
+    if (r.status != PartialHullStatus::kOk) return r.status;
+    // Every facet has an empty outside set; certify each against every point.
+    bool repaired = false;
+    for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+      if (!facets_[slot].alive) continue;
+      bool found = false;
+      if (!certify(static_cast<FacetId>(slot), found)) return status_;
+      if (found) {
+        ++outside_repairs_;
+        pushKey(static_cast<FacetId>(slot));
+        repaired = true;
+      }
+    }
+    if (!repaired) return PartialHullStatus::kOk;
+  }
+}
+
+std::vector<FacetId> PartialHull::aliveFacets() const {
+  std::vector<FacetId> ids;
+  ids.reserve(alive_count_);
+  for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+    if (facets_[slot].alive) ids.push_back(static_cast<FacetId>(slot));
+  }
+  return ids;
+}
+
+std::vector<std::int32_t> PartialHull::vertexIndices() const {
+  std::vector<std::int32_t> v;
+  for (const HullFacet& f : facets_) {
+    if (f.alive) v.insert(v.end(), f.vertices.begin(), f.vertices.end());
+  }
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+std::string PartialHull::validate(double slack) const {
+  std::ostringstream os;
+  const double tol = slack * eps_;
+  std::size_t alive = 0;
+  for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+    const HullFacet& f = facets_[slot];
+    if (!f.alive) continue;
+    ++alive;
+    const auto id = static_cast<FacetId>(slot);
+    if (std::abs(f.normal.norm() - 1.0) > 1e-12) {
+      os << "facet " << id << ": normal not unit";
+      return os.str();
+    }
+    if (!(f.offset - f.normal.dot(interior_) > 0.0)) {
+      os << "facet " << id << ": interior point not below";
+      return os.str();
+    }
+    for (int i = 0; i < kDim; ++i) {
+      const double d = distance(id, f.vertices[static_cast<std::size_t>(i)]);
+      if (std::abs(d) > tol) {
+        os << "facet " << id << ": vertex " << i << " is " << d << " off the plane";
+        return os.str();
+      }
+      const FacetId g = f.neighbors[static_cast<std::size_t>(i)];
+      if (g < 0 || static_cast<std::size_t>(g) >= facets_.size() || !facets_[static_cast<std::size_t>(g)].alive) {
+        os << "facet " << id << ": neighbour " << i << " is not an alive facet";
+        return os.str();
+      }
+      const HullFacet& gf = facets_[static_cast<std::size_t>(g)];
+      int back = -1, count = 0;
+      for (int j = 0; j < kDim; ++j) {
+        if (gf.neighbors[static_cast<std::size_t>(j)] == id) {
+          back = j;
+          ++count;
+        }
+      }
+      if (count != 1) {
+        os << "facet " << id << ": neighbour " << g << " lists it " << count << " times";
+        return os.str();
+      }
+      // the shared ridge: f without vertex i equals g without vertex back
+      std::array<std::int32_t, 5> a{}, b{};
+      int na = 0, nb = 0;
+      for (int j = 0; j < kDim; ++j) {
+        if (j != i) a[static_cast<std::size_t>(na++)] = f.vertices[static_cast<std::size_t>(j)];
+        if (j != back) b[static_cast<std::size_t>(nb++)] = gf.vertices[static_cast<std::size_t>(j)];
+      }
+      std::sort(a.begin(), a.end());
+      std::sort(b.begin(), b.end());
+      if (a != b) {
+        os << "facet " << id << ": ridge with neighbour " << g << " does not match";
+        return os.str();
+      }
+    }
+    const std::uint64_t* bits = outsideBits(id);
+    std::int32_t count = 0;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const double d = f.normal.dot(points_[i]) - f.offset;
+      const bool in_set = (bits[i / 64] >> (i % 64)) & 1U;
+      if (in_set) {
+        ++count;
+        if (!(d > eps_)) {
+          os << "facet " << id << ": point " << i << " in its outside set is not outside";
+          return os.str();
+        }
+      } else if (!f.hasOutside() && d > tol) {
+        // only facets reported final (empty outside set) promise that nothing is above them
+        // beyond the slack; others may miss points within the tolerance effects
+        os << "facet " << id << " has an empty outside set but point " << i << " is " << d
+           << " above it";
+        return os.str();
+      }
+    }
+    if (count != f.outside_count) {
+      os << "facet " << id << ": outside count " << f.outside_count << " != " << count;
+      return os.str();
+    }
+  }
+  if (alive != alive_count_) {
+    os << "alive count " << alive_count_ << " != " << alive;
+    return os.str();
+  }
+  return {};
+}
+
+}  // namespace graspq
