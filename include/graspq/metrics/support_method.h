@@ -1,0 +1,161 @@
+/// @file
+/// @brief Exact grasp metrics on the partial hull: `pqh` (Q1) and `support` (Q_K for a convex
+/// disturbance set K given by its support function), DESIGN.md section 2.
+///
+/// Let P be the partial hull of the GWS points (PartialHull), with facets F of unit outward
+/// normal n_F and offset o_F. For a compact convex disturbance set K with support function
+/// h_K(n) = max_{x in K} n . x, the largest scaling of K that fits in the GWS is
+///
+///     Q_K = max { t >= 0 : t K inside GWS } = min over GWS facets j with h_K(n_j) > 0 of
+///           o_j / h_K(n_j).
+///
+/// The `support` method orders the facets of P by the key k(F) = o_F / h_K(n_F) (+inf when
+/// h_K(n_F) <= 0) and expands the facet with the smallest key until that facet's outside set
+/// is empty. Exactness (DESIGN.md): P is inside the GWS, so min_F k(F) <= Q_K; the stopping
+/// facet's plane supports every GWS point, so Q_K <= its key. Hence Q_K = its key.
+///  - K = unit ball, h = 1: Q_K = Q1, the Ferrari-Canny metric (method `pqh`, Liu and Carpin,
+///    "Fast grasp quality evaluation with partial convex hull computation", ICRA 2015).
+///  - K = the OWS points, h(n) = max_v v . n: Q_K = Q_OWS, Eq. 3 of the seed paper (Strandberg
+///    and Wahlberg, "A method for grasp evaluation based on disturbance force rejection",
+///    IEEE T-RO 2006), without ever building the hull of the OWS.
+///  - K = an origin-centred ellipsoid {x : x^T A x <= 1}: h(n) = sqrt(n^T A^-1 n) (Borst,
+///    Fischer and Hirzinger, ICRA 2004).
+///
+/// Force closure follows the rule of `brute` (bruteForceQuality): the origin is strictly inside
+/// the GWS, i.e. every facet offset > force_closure_tolerance. The partial hull is grown first
+/// until every one of its offsets exceeds the tolerance (then every GWS offset does, since
+/// P is inside the GWS), or until a facet of the full GWS with offset <= tolerance is found (then
+/// the grasp is not force closure). Every result carries a status, "pqh" or "support" as its
+/// method, and facets_built (facets the engine created, including the 7 of the initial simplex);
+/// full_hull_facets is 0 (the full hull is never built).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "graspq/hull/partial_hull.h"
+#include "graspq/metrics/grasp_quality.h"
+#include "graspq/types.h"
+
+namespace graspq {
+
+/// The support function h_K(n) = max_{x in K} n . x of a convex disturbance set K.
+/// Implementations must be thread safe for concurrent const calls.
+class SupportFunction {
+ public:
+  virtual ~SupportFunction() = default;
+  /// @param direction a unit vector (a facet normal)
+  virtual double operator()(const Wrench& direction) const = 0;
+  /// An upper bound H(n) >= h_K(n), for facets whose key only orders the work (a facet with a
+  /// non-empty outside set is never the stopping facet): see SupportKey. Default: exact.
+  virtual double upperBound(const Wrench& direction) const { return (*this)(direction); }
+};
+
+/// K = the ball of radius r centred at the origin: h(n) = r. With r = 1, Q_K = Q1.
+class BallSupport final : public SupportFunction {
+ public:
+  /// @throws InputError unless radius is finite and > 0.
+  explicit BallSupport(double radius = 1.0);
+  double operator()(const Wrench& direction) const override;
+
+ private:
+  double radius_;
+};
+
+/// K = the convex hull of a finite point set (for example the OWS points, or a task wrench
+/// space given as points): h(n) = max_v v . n, a plain scan over the points (vectorized).
+/// The points are copied once (coordinate-major), so build one per object and reuse it.
+class PointSetSupport final : public SupportFunction {
+ public:
+  /// @throws InputError if there are no points or a coordinate is not finite.
+  explicit PointSetSupport(const Eigen::Ref<const WrenchPoints>& points);
+  double operator()(const Wrench& direction) const override;
+  Eigen::Index size() const { return points_.rows(); }
+
+ private:
+  Eigen::Matrix<double, Eigen::Dynamic, 6> points_;  // column-major: each coordinate contiguous
+};
+
+/// K = the origin-centred ellipsoid {x : x^T A x <= 1}, A symmetric positive definite:
+/// h(n) = sqrt(n^T A^-1 n), evaluated as |L^-1 n| with A = L L^T.
+class EllipsoidSupport final : public SupportFunction {
+ public:
+  /// @throws InputError unless `shape` is finite, symmetric (to 1e-12 relative) and positive
+  /// definite.
+  explicit EllipsoidSupport(const Eigen::Matrix<double, 6, 6>& shape);
+  double operator()(const Wrench& direction) const override;
+
+ private:
+  Eigen::Matrix<double, 6, 6> cholesky_lower_;  // L with A = L L^T
+};
+
+/// The facet key k(F) = o_F / h_K(n_F), or +inf when h_K(n_F) <= 0.
+///
+/// A facet with a non-empty outside set gets the lower bound o_F / H(n_F) instead, with
+/// H = SupportFunction::upperBound >= h_K (after the origin is inside, o_F > 0). Exactness is
+/// unchanged: expanding any facet that has an outside set keeps P inside the GWS, and when the
+/// facet with the smallest key has an empty outside set its key is exact and at most every other
+/// facet's lower bound, hence at most every other facet's exact key (docs/support-index.md).
+class SupportKey final : public FacetKey {
+ public:
+  /// Keeps a reference: `support` must outlive the key.
+  explicit SupportKey(const SupportFunction& support) : support_(support) {}
+  double operator()(const HullFacet& facet) const override;
+
+ private:
+  const SupportFunction& support_;
+};
+
+/// Tolerances of the partial-hull methods.
+struct SupportMethodOptions {
+  /// Force closure iff every facet offset exceeds this; the same value and meaning as
+  /// BruteForceOptions::force_closure_tolerance.
+  double force_closure_tolerance = 1e-10;
+  /// Consistency with `brute`, which calls a GWS whose smallest singular value (uncentred) is
+  /// <= rank_tolerance times the largest rank deficient, hence not force closure (see
+  /// ConvexHullOptions::rank_tolerance). Such a GWS lies in a slab |u . x| <= sigma_6, so its
+  /// Q1 is <= rank_tolerance * |GWS|_F; only when the partial hull's smallest offset is below
+  /// that bound is the singular value decomposition computed, so the common case pays nothing.
+  double rank_tolerance = 1e-10;
+  /// When the engine stops with kNumericalFailure, kIterationLimit or kFacetLimit (which on
+  /// random grasps does not happen; it does on nearly degenerate input such as points
+  /// duplicated with a 1e-10 perturbation, whose facets are slivers), compute the result from
+  /// qhull's full hull instead (exact, as `brute`). The result keeps its method name, says so in
+  /// `message` and counts qhull's facets in facets_built and full_hull_facets. When false, such
+  /// a grasp is reported as kNumericalFailure.
+  bool qhull_fallback = true;
+  PartialHullOptions hull;  ///< tolerances and limits of the engine
+};
+
+/// Q1 by partial QuickHull (method "pqh"): Q1 = min_j o_j over the GWS facets.
+/// @param gws GWS points, torques divided by the torque scale (rho for the Q1 convention)
+/// @returns q1 and force_closure; status kNotForceClosure (also for rank < 6) or
+///          kNumericalFailure (message says why) otherwise.
+/// @throws InputError if a coordinate is not finite.
+/// The overload without an engine uses one engine per thread (no allocation once warm).
+GraspQuality partialHullQ1(const Eigen::Ref<const WrenchPoints>& gws,
+                           const SupportMethodOptions& options = {});
+GraspQuality partialHullQ1(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                           const SupportMethodOptions& options = {});
+
+/// Q_K for the disturbance set K of support function `h` (method "support"). The value is
+/// returned in `qows` (K stands for the disturbances; for K = the OWS points it is Q_OWS);
+/// q1 is not computed (0). Status kDegenerateInput if h <= 0 on every facet normal tried
+/// (K has no point on the positive side of any GWS facet: Q_K is unbounded).
+GraspQuality supportQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction& h,
+                            const SupportMethodOptions& options = {});
+GraspQuality supportQuality(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                            const SupportFunction& h, const SupportMethodOptions& options = {});
+
+/// Q1 and Q_OWS of a grasp on one partial hull (method "support"), the partial-hull
+/// counterpart of bruteForceQuality(): Q1 first (K = unit ball), then the same hull keeps
+/// growing for Q_OWS (K = the OWS points `ows`, a PointSetSupport built once per object).
+/// `ows` may be null when metrics.qows is false; an empty OWS cannot be passed (PointSetSupport
+/// refuses it), so kDegenerateInput is reported for a null `ows` with metrics.qows.
+GraspQuality supportMethodQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction* ows,
+                                  const MetricSelection& metrics,
+                                  const SupportMethodOptions& options = {});
+GraspQuality supportMethodQuality(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                                  const SupportFunction* ows, const MetricSelection& metrics,
+                                  const SupportMethodOptions& options = {});
+
+}  // namespace graspq

@@ -1,0 +1,273 @@
+// Exact Q1 and Q_K on the partial hull (see include/graspq/metrics/support_method.h).
+#include "graspq/metrics/support_method.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "graspq/hull/convex_hull.h"
+
+namespace graspq {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+QualityStatus qualityStatusOf(PartialHullStatus status) {
+  switch (status) {
+    case PartialHullStatus::kOk:
+      return QualityStatus::kOk;
+    case PartialHullStatus::kRankDeficient:
+    case PartialHullStatus::kOriginOutside:
+      return QualityStatus::kNotForceClosure;
+    case PartialHullStatus::kIterationLimit:
+    case PartialHullStatus::kFacetLimit:
+    case PartialHullStatus::kNumericalFailure:
+      return QualityStatus::kNumericalFailure;
+  }
+  return QualityStatus::kNumericalFailure;
+}
+
+// Sets a failed result: metrics 0, not force closure, the engine's message.
+void setFailure(GraspQuality& result, const PartialHull& engine, PartialHullStatus status,
+                const std::string& what) {
+  result.status = qualityStatusOf(status);
+  result.force_closure = false;
+  result.q1 = 0.0;
+  result.qows = 0.0;
+  std::string detail = engine.message();
+  result.message = what + ": " + std::string(toString(status)) + (detail.empty() ? "" : " (" + detail + ")");
+}
+
+// The result from qhull's full hull, after the engine failed (SupportMethodOptions::qhull_fallback).
+void fallBackToQhull(GraspQuality& result, const Eigen::Ref<const WrenchPoints>& gws, bool want_q1,
+                     const SupportFunction* disturbance, const SupportMethodOptions& options,
+                     const std::string& why) {
+  ConvexHullOptions hull_options;
+  hull_options.rank_tolerance = options.rank_tolerance;
+  const ConvexHull hull = convexHull6(gws, hull_options);
+  result.force_closure = false;
+  result.q1 = 0.0;
+  result.qows = 0.0;
+  result.facets_built += hull.facetCount();
+  result.full_hull_facets = hull.facetCount();
+  const std::string prefix = "the partial hull failed (" + why + "); ";
+  if (hull.status == ConvexHullStatus::kRankDeficient) {
+    result.status = QualityStatus::kNotForceClosure;
+    result.message = prefix + "qhull: GWS rank deficient: " + hull.message;
+    return;
+  }
+  if (hull.status != ConvexHullStatus::kOk || hull.facetCount() == 0) {
+    result.status = QualityStatus::kNumericalFailure;
+    result.message = prefix + "qhull failed too: " + hull.message;
+    return;
+  }
+  const double min_offset = hull.offsets.minCoeff();
+  if (!(min_offset > options.force_closure_tolerance)) {
+    result.status = QualityStatus::kNotForceClosure;
+    result.message = prefix + "qhull: origin not strictly inside the GWS";
+    return;
+  }
+  result.status = QualityStatus::kOk;
+  result.force_closure = true;
+  result.message = prefix + "values from qhull's full hull";
+  if (want_q1) result.q1 = min_offset;
+  if (disturbance != nullptr) {
+    double q = kInf;
+    for (Eigen::Index j = 0; j < hull.normals.rows(); ++j) {
+      const double h = (*disturbance)(hull.normals.row(j).transpose());
+      if (h > 0.0) q = std::min(q, hull.offsets(j) / h);
+    }
+    if (!(q < kInf)) {
+      result.status = QualityStatus::kDegenerateInput;
+      result.message = prefix + "the disturbance set has h(n) <= 0 on every GWS facet";
+      return;
+    }
+    result.qows = q;
+  }
+}
+
+// The generic loop of DESIGN.md section 2: grow until the origin is strictly inside, then
+// minimize o/h for the ball (Q1, if wanted) and for K (if given), on one hull.
+GraspQuality evaluateOnEngine(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                              bool want_q1, const SupportFunction* disturbance,
+                              const SupportMethodOptions& options, const char* method) {
+  GraspQuality result;
+  result.method = method;
+  engine.setOptions(options.hull);
+  PartialHullStatus status = engine.reset(gws);
+  result.facets_built = engine.facetsBuilt();
+  if (status != PartialHullStatus::kOk) {
+    setFailure(result, engine, status, "GWS");
+    return result;
+  }
+  status = engine.containOrigin(options.force_closure_tolerance);
+  result.facets_built = engine.facetsBuilt();
+  if (status == PartialHullStatus::kOriginOutside) {
+    const MinimizeResult top = engine.top();
+    std::ostringstream os;
+    os << "origin is not strictly inside the GWS (a GWS facet has offset " << top.key << ")";
+    result.status = QualityStatus::kNotForceClosure;
+    result.message = os.str();
+    return result;
+  }
+  if (status != PartialHullStatus::kOk) {
+    setFailure(result, engine, status, "growing the partial hull around the origin");
+    return result;
+  }
+  // Every partial offset > tolerance, so every GWS offset is: force closure, unless `brute`
+  // would call the GWS rank deficient, which needs Q1 <= sigma_6 <= rank_tolerance * |GWS|_F.
+  const MinimizeResult top = engine.top();
+  if (!(top.key > options.rank_tolerance * gws.norm()) &&
+      numericalRank(gws, options.rank_tolerance) < 6) {
+    result.status = QualityStatus::kNotForceClosure;
+    result.message = "GWS is rank deficient (smallest singular value <= rank_tolerance * largest)";
+    return result;
+  }
+  result.force_closure = true;
+  if (want_q1) {
+    OffsetKey key;
+    const MinimizeResult r = engine.minimize(key);
+    result.facets_built = engine.facetsBuilt();
+    if (r.status != PartialHullStatus::kOk || !r.converged) {
+      setFailure(result, engine, r.status, "Q1");
+      return result;
+    }
+    result.q1 = r.key;
+  }
+  if (disturbance != nullptr) {
+    SupportKey key(*disturbance);
+    const MinimizeResult r = engine.minimize(key);
+    result.facets_built = engine.facetsBuilt();
+    if (r.status != PartialHullStatus::kOk || !r.converged) {
+      setFailure(result, engine, r.status, "Q_K");
+      return result;
+    }
+    if (!(r.key < kInf)) {
+      result.status = QualityStatus::kDegenerateInput;
+      result.force_closure = true;
+      result.q1 = want_q1 ? result.q1 : 0.0;
+      result.message = "the disturbance set has h(n) <= 0 on every GWS facet: Q_K is unbounded";
+      return result;
+    }
+    result.qows = r.key;
+  }
+  return result;
+}
+
+GraspQuality evaluate(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws, bool want_q1,
+                      const SupportFunction* disturbance, const SupportMethodOptions& options,
+                      const char* method) {
+  GraspQuality result = evaluateOnEngine(engine, gws, want_q1, disturbance, options, method);
+  if (result.status == QualityStatus::kNumericalFailure && options.qhull_fallback) {
+    const std::string why = result.message;
+    fallBackToQhull(result, gws, want_q1, disturbance, options, why);
+  }
+  return result;
+}
+
+PartialHull& threadEngine() {
+  thread_local PartialHull engine;
+  return engine;
+}
+
+}  // namespace
+
+BallSupport::BallSupport(double radius) : radius_(radius) {
+  if (!(radius > 0.0) || !std::isfinite(radius)) {
+    throw InputError("BallSupport: the radius must be finite and > 0, got " + std::to_string(radius));
+  }
+}
+
+double BallSupport::operator()(const Wrench& /*direction*/) const { return radius_; }
+
+PointSetSupport::PointSetSupport(const Eigen::Ref<const WrenchPoints>& points) : points_(points) {
+  if (points.rows() == 0) throw InputError("PointSetSupport: the point set is empty");
+  if (!points.allFinite()) throw InputError("PointSetSupport: a point coordinate is not finite");
+}
+
+double PointSetSupport::operator()(const Wrench& direction) const {
+  // Blocks of rows: the product of a column-major block and n vectorizes over the points.
+  constexpr Eigen::Index kBlock = 256;
+  Eigen::Matrix<double, kBlock, 1> dots;
+  double best = -kInf;
+  const Eigen::Index rows = points_.rows();
+  for (Eigen::Index start = 0; start < rows; start += kBlock) {
+    const Eigen::Index m = std::min(kBlock, rows - start);
+    if (m == kBlock) {
+      dots.noalias() = points_.middleRows<kBlock>(start) * direction;
+      best = std::max(best, dots.maxCoeff());
+    } else {
+      auto head = dots.head(m);
+      head.noalias() = points_.middleRows(start, m) * direction;
+      best = std::max(best, head.maxCoeff());
+    }
+  }
+  return best;
+}
+
+EllipsoidSupport::EllipsoidSupport(const Eigen::Matrix<double, 6, 6>& shape) {
+  if (!shape.allFinite()) throw InputError("EllipsoidSupport: the shape matrix is not finite");
+  const double scale = shape.cwiseAbs().maxCoeff();
+  if (!((shape - shape.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * scale)) {
+    throw InputError("EllipsoidSupport: the shape matrix is not symmetric");
+  }
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(shape);
+  if (llt.info() != Eigen::Success || !(scale > 0.0) ||
+      !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0.0)) {
+    throw InputError("EllipsoidSupport: the shape matrix is not positive definite");
+  }
+  cholesky_lower_ = llt.matrixL().toDenseMatrix();
+}
+
+double EllipsoidSupport::operator()(const Wrench& direction) const {
+  // n^T A^-1 n = |L^-1 n|^2 with A = L L^T.
+  const Wrench y = cholesky_lower_.triangularView<Eigen::Lower>().solve(direction);
+  return y.norm();
+}
+
+double SupportKey::operator()(const HullFacet& facet) const {
+  const double h = facet.hasOutside() ? support_.upperBound(facet.normal) : support_(facet.normal);
+  return h > 0.0 ? facet.offset / h : kInf;
+}
+
+GraspQuality partialHullQ1(const Eigen::Ref<const WrenchPoints>& gws, const SupportMethodOptions& options) {
+  return partialHullQ1(threadEngine(), gws, options);
+}
+
+GraspQuality partialHullQ1(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                           const SupportMethodOptions& options) {
+  return evaluate(engine, gws, true, nullptr, options, "pqh");
+}
+
+GraspQuality supportQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction& h,
+                            const SupportMethodOptions& options) {
+  return supportQuality(threadEngine(), gws, h, options);
+}
+
+GraspQuality supportQuality(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                            const SupportFunction& h, const SupportMethodOptions& options) {
+  return evaluate(engine, gws, false, &h, options, "support");
+}
+
+GraspQuality supportMethodQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction* ows,
+                                  const MetricSelection& metrics, const SupportMethodOptions& options) {
+  return supportMethodQuality(threadEngine(), gws, ows, metrics, options);
+}
+
+GraspQuality supportMethodQuality(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
+                                  const SupportFunction* ows, const MetricSelection& metrics,
+                                  const SupportMethodOptions& options) {
+  if (metrics.qows && ows == nullptr) {
+    GraspQuality result;
+    result.method = "support";
+    result.status = QualityStatus::kDegenerateInput;
+    result.message = "Q_OWS asked for without an object wrench space";
+    return result;
+  }
+  return evaluate(engine, gws, metrics.q1, metrics.qows ? ows : nullptr, options, "support");
+}
+
+}  // namespace graspq
