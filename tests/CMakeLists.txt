@@ -24,3 +24,10 @@ target_compile_definitions(graspq_tests PRIVATE
   GRASPQ_CLI_PATH="$<$<TARGET_EXISTS:graspq_cli>:$<TARGET_FILE:graspq_cli>>")
 include(GoogleTest)
 gtest_discover_tests(graspq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The exactness sweep, run by hand (see tests/soak/soak_main.cpp); not registered with CTest.
+if(TARGET CLI11::CLI11)
+  add_executable(graspq_soak soak/soak_main.cpp support/grasp_sweep.cpp)
+  target_include_directories(graspq_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(graspq_soak PRIVATE graspq::graspq CLI11::CLI11)
+endif()

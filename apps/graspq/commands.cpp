@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "graspq/grasp/grasp_file.h"
+#include "graspq/grasp/task_wrench_file.h"
 
 namespace graspq::cli {
 namespace {
@@ -39,7 +40,7 @@ std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) 
 }
 
 MetricSelection parseMetrics(const std::string& text) {
-  MetricSelection selection{false, false};
+  MetricSelection selection{false, false, false, false};
   std::stringstream stream(text);
   std::string name;
   while (std::getline(stream, name, ',')) {
@@ -47,8 +48,12 @@ MetricSelection parseMetrics(const std::string& text) {
       selection.q1 = true;
     } else if (name == "qows") {
       selection.qows = true;
+    } else if (name == "qellipsoid") {
+      selection.qellipsoid = true;
+    } else if (name == "qtws") {
+      selection.qtws = true;
     } else {
-      throw InputError("unknown metric '" + name + "' in --metric (available: q1, qows)");
+      throw InputError("unknown metric '" + name + "' in --metric (available: q1, qows, qellipsoid, qtws)");
     }
   }
   return selection;
@@ -58,6 +63,24 @@ std::string formatValue(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6g", value);
   return buffer;
+}
+
+bool record_has(const MetricSelection& m, std::string_view metric) {
+  return (metric == "q1" && m.q1) || (metric == "qows" && m.qows) || (metric == "qellipsoid" && m.qellipsoid) ||
+         (metric == "qtws" && m.qtws);
+}
+
+/// Builds what the method needs from the object (OWS, its index, ellipsoid, CH(OWS)) before the
+/// grasp is timed: object set-up is reported apart.
+void prepareObject(const GraspedObject& object, const FrictionModel& model, double torque_scale,
+                   const EvaluationOptions& options) {
+  const MetricSelection& m = options.metrics;
+  if (!m.qows && !m.qellipsoid) return;
+  const ObjectWrenchSpace& ows = object.objectWrenchSpace(model, torque_scale);
+  if (ows.empty()) return;
+  if (options.method == "support" && m.qows) ows.supportIndex();
+  if (m.qellipsoid) ows.enclosingEllipsoid();
+  if (options.method == "paper" && options.ows_vertices == OwsVertices::kHull) ows.hullVertices(options.memory_budget_bytes);
 }
 
 /// Prints rows as left-aligned columns, the first row as the header, with a rule under it.
@@ -109,8 +132,18 @@ int runInfo(const InfoArguments& arguments) {
 
 int runEval(const EvalArguments& arguments) {
   EvaluationOptions options;
-  options.metrics = parseMetrics(arguments.metrics);
   options.method = arguments.method;
+  if (arguments.metrics.empty()) {
+    options.metrics = methodMetrics(options.method);
+    options.metrics.qtws = options.metrics.qtws && !arguments.tws.empty();
+  } else {
+    options.metrics = parseMetrics(arguments.metrics);
+  }
+  if (!arguments.tws.empty()) {
+    options.task_wrenches = std::make_shared<const WrenchPoints>(readTaskWrenchFile(arguments.tws));
+  }
+  options.ows_vertices = arguments.ows_vertices == "hull" ? OwsVertices::kHull : OwsVertices::kAll;
+  options.memory_budget_bytes = arguments.memory_budget_mib << 20;
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
   options.friction.convention =
@@ -123,7 +156,12 @@ int runEval(const EvalArguments& arguments) {
   const double torque_scale = options.torque_scale.value_or(object.properties().rho);
 
   const bool table = arguments.format == "table";
-  std::vector<std::vector<std::string>> rows = {{"id", "fc", "q1", "qows", "mu", "d", "status", "facets", "time_us"}};
+  std::vector<std::string> header = {"id", "fc"};
+  for (const char* metric : {"q1", "qows", "qellipsoid", "qtws"}) {
+    if (record_has(options.metrics, metric)) header.push_back(metric);
+  }
+  header.insert(header.end(), {"mu", "d", "status", "facets", "time_us"});
+  std::vector<std::vector<std::string>> rows = {header};
   std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0;
   double total_us = 0.0;
   for (const GraspLine& line : lines) {
@@ -139,7 +177,7 @@ int runEval(const EvalArguments& arguments) {
       FrictionModel model = options.friction;
       if (line.grasp->friction) model.friction = *line.grasp->friction;
       if (line.grasp->cone_edges) model.cone_edges = *line.grasp->cone_edges;
-      if (options.metrics.qows) object.objectWrenchPoints(model, torque_scale);  // object set-up, not timed
+      prepareObject(object, model, torque_scale, options);  // object set-up, not timed
       const auto start = std::chrono::steady_clock::now();
       const GraspQuality quality = object.evaluate(line.grasp->contacts, model, options);
       const double time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
@@ -148,6 +186,8 @@ int runEval(const EvalArguments& arguments) {
       record["force_closure"] = quality.force_closure;
       if (options.metrics.q1) record["q1"] = quality.q1;
       if (options.metrics.qows) record["qows"] = quality.qows;
+      if (options.metrics.qellipsoid) record["qellipsoid"] = quality.qellipsoid;
+      if (options.metrics.qtws) record["qtws"] = quality.qtws;
       record["method"] = quality.method;
       record["status"] = status;
       record["time_us"] = time_us;
@@ -165,8 +205,12 @@ int runEval(const EvalArguments& arguments) {
     if (table) {
       auto value = [&](const char* key) { return record.contains(key) ? formatValue(record[key].get<double>()) : std::string("-"); };
       const std::string fc = record.contains("force_closure") ? (record["force_closure"].get<bool>() ? "yes" : "no") : "-";
-      rows.push_back({line.id, fc, value("q1"), value("qows"), value("friction"), value("cone_edges"), status,
-                      value("facets_built"), value("time_us")});
+      std::vector<std::string> row = {line.id, fc};
+      for (const char* metric : {"q1", "qows", "qellipsoid", "qtws"}) {
+        if (record_has(options.metrics, metric)) row.push_back(value(metric));
+      }
+      row.insert(row.end(), {value("friction"), value("cone_edges"), status, value("facets_built"), value("time_us")});
+      rows.push_back(row);
     } else {
       std::cout << record.dump() << "\n";
     }

@@ -22,8 +22,11 @@ struct InfoArguments {
 struct EvalArguments {
   MeshArguments mesh;
   std::string grasps;
-  std::string metrics = "q1,qows";
-  std::string method = "brute";
+  std::string metrics;  // empty: every metric of q1, qows, qellipsoid the method computes
+  std::string method = "support";
+  std::string ows_vertices = "all";
+  std::size_t memory_budget_mib = 8192;
+  std::string tws;
   double friction = 0.5;
   int cone_edges = 8;
   std::optional<double> torque_scale;

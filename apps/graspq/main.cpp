@@ -27,8 +27,21 @@ int main(int argc, char** argv) {
   CLI::App* eval_command = app.add_subcommand("eval", "evaluate the grasps of a JSON Lines file; JSON Lines out");
   add_mesh(eval_command, eval.mesh);
   eval_command->add_option("--grasps,-g", eval.grasps, "grasp file, JSON Lines (one grasp a line)")->required();
-  eval_command->add_option("--metric", eval.metrics, "comma-separated metrics: q1, qows")->default_val("q1,qows");
-  eval_command->add_option("--method", eval.method, "brute")->default_val("brute");
+  eval_command->add_option("--metric", eval.metrics,
+                           "comma-separated metrics: q1, qows, qellipsoid, qtws (default: q1 and qows, or qellipsoid "
+                           "for the ellipsoid methods; qtws is added when --tws is given)");
+  eval_command->add_option("--method", eval.method,
+                           "support (exact, fastest), pqh (Q1), paper (Q_OWS, Algorithm 1), brute (full qhull), "
+                           "ellipsoid-qhull, ellipsoid-partial (approximate, Borst et al.)")
+      ->default_val("support");
+  eval_command->add_option("--ows-vertices", eval.ows_vertices,
+                           "paper: associate all OWS points (exact) or hull = V(CH(OWS)) by qhull, as in the paper")
+      ->check(CLI::IsMember({"all", "hull"}))
+      ->default_val("all");
+  eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for CH(OWS) with --ows-vertices hull")
+      ->default_val(8192);
+  eval_command->add_option("--tws", eval.tws,
+                           "task wrench space: a file of wrenches, one 'fx fy fz tx ty tz' a line (metric qtws)");
   eval_command->add_option("--friction,--mu", eval.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
       ->default_val(0.5);
   eval_command->add_option("--cone-edges,-d", eval.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")

@@ -11,6 +11,13 @@ const SupportIndex& ObjectWrenchSpace::supportIndex() const {
   return *index_;
 }
 
+const OriginEllipsoid& ObjectWrenchSpace::enclosingEllipsoid() const {
+  std::call_once(ellipsoid_once_, [this] {
+    ellipsoid_ = std::make_unique<OriginEllipsoid>(minimumVolumeEnclosingEllipsoid(points_));
+  });
+  return *ellipsoid_;
+}
+
 OwsHullEstimate ObjectWrenchSpace::estimateHull(std::size_t points) {
   OwsHullEstimate estimate;
   estimate.points = points;

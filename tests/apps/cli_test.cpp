@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "support/paths.h"
 
@@ -22,7 +23,10 @@ struct CliRun {
 
 /// Runs graspq with `arguments` (shell words), capturing stdout and stderr.
 CliRun graspq(const std::string& arguments) {
-  const auto err_path = std::filesystem::temp_directory_path() / "graspq-cli-test.err";
+  // One file per process and call: CTest runs the tests of this file in parallel processes.
+  static int calls = 0;
+  const auto err_path = std::filesystem::temp_directory_path() /
+                        ("graspq-cli-" + std::to_string(getpid()) + "-" + std::to_string(++calls) + ".err");
   const std::string command = testing::cliPath().string() + " " + arguments + " 2>" + err_path.string();
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) throw std::runtime_error("popen failed");
@@ -30,9 +34,12 @@ CliRun graspq(const std::string& arguments) {
   std::array<char, 4096> buffer;
   while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
   const int status = pclose(pipe);
-  std::ifstream err_file(err_path);
   std::stringstream err;
-  err << err_file.rdbuf();
+  {
+    std::ifstream err_file(err_path);
+    err << err_file.rdbuf();
+  }
+  std::filesystem::remove(err_path);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
 }
 
@@ -78,7 +85,7 @@ TEST_F(Cli, EvalWritesOneRecordPerGraspInOrder) {
   EXPECT_EQ(records[1]["id"], "tripod");
   EXPECT_EQ(records[1]["force_closure"], true);
   EXPECT_EQ(records[1]["status"], "ok");
-  EXPECT_EQ(records[1]["method"], "brute");
+  EXPECT_EQ(records[1]["method"], "support");  // the default method
   EXPECT_GT(records[1]["qows"].get<double>(), 0.0);
   EXPECT_GT(records[1]["time_us"].get<double>(), 0.0);
   EXPECT_EQ(records[2]["friction"], 1.0);   // per-grasp override
@@ -104,7 +111,7 @@ TEST_F(Cli, TableFormatIsReadable) {
 }
 
 TEST_F(Cli, MalformedGraspLineIsAnErrorRecordAndTheOthersAreEvaluated) {
-  const auto path = std::filesystem::temp_directory_path() / "graspq-cli-mixed.jsonl";
+  const auto path = std::filesystem::temp_directory_path() / ("graspq-cli-mixed-" + std::to_string(getpid()) + ".jsonl");
   {
     std::ifstream good(example("ellipsoid.grasps.jsonl"));
     std::string first, second;
@@ -166,7 +173,7 @@ TEST_F(Cli, EverySharedBadInputIsRefusedOrWarned) {
 
 TEST_F(Cli, InfoAndEvalWorkOnEverySharedMesh) {
   GRASPQ_REQUIRE_SHARED();
-  const auto grasps = std::filesystem::temp_directory_path() / "graspq-cli-shared.jsonl";
+  const auto grasps = std::filesystem::temp_directory_path() / ("graspq-cli-shared-" + std::to_string(getpid()) + ".jsonl");
   for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "meshes")) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);

@@ -18,20 +18,36 @@
 
 namespace graspq {
 
+/// Which OWS points the `paper` method associates with facets.
+enum class OwsVertices {
+  kAll,   ///< every OWS point (exact: a point inside CH(OWS) leaves later than some vertex)
+  kHull,  ///< V(CH(OWS)) by qhull, as in the paper (refused beyond memory_budget_bytes)
+};
+
 /// How grasps are evaluated.
 struct EvaluationOptions {
   FrictionModel friction;             ///< default friction model (a grasp may override mu and d)
-  MetricSelection metrics;            ///< which metrics
-  std::string method = "brute";       ///< see availableMethods()
-  /// Torques are divided by this for Q1 (and, harmlessly, for Q_OWS). Default: the object's rho.
+  MetricSelection metrics;            ///< which metrics (see methodMetrics())
+  std::string method = "support";     ///< see availableMethods()
+  /// Torques are divided by this for Q1 (and, harmlessly, for every other metric, which is
+  /// invariant). Default: the object's rho.
   std::optional<double> torque_scale;
-  BruteForceOptions brute;            ///< tolerances of the reference method
+  /// The task wrench space for metric qtws (rows [f; torque about the centre of mass], torques
+  /// not yet scaled), or null.
+  std::shared_ptr<const WrenchPoints> task_wrenches;
+  OwsVertices ows_vertices = OwsVertices::kAll;
+  std::size_t memory_budget_bytes = std::size_t{8} << 30;  ///< for CH(OWS) with kHull
+  BruteForceOptions brute;            ///< tolerances of the reference method (shared by all)
 };
 
-/// The method names `evaluate` accepts.
+/// The method names `evaluate` accepts, fastest exact method first.
 std::span<const std::string_view> availableMethods();
 
-/// @throws InputError for an unknown method, a bad friction model or a torque scale <= 0.
+/// The metrics a method can compute.
+MetricSelection methodMetrics(std::string_view method);
+
+/// @throws InputError for an unknown method, a metric the method does not compute, qtws without
+/// task wrenches, a bad friction model or a torque scale <= 0.
 void validateEvaluationOptions(const EvaluationOptions& options);
 
 /// An object with everything grasp evaluation needs from it. Thread-safe: OWS sets are built on

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "graspq/hull/support_index.h"
+#include "graspq/metrics/ellipsoid.h"
 #include "graspq/types.h"
 
 namespace graspq {
@@ -21,6 +22,7 @@ struct OwsHullEstimate {
 
 /// The OWS points (m*d rows, torques divided by the torque scale) and, built lazily:
 /// - a SupportIndex for exact support queries (method `support`);
+/// - its minimum-volume enclosing origin-centred ellipsoid (methods `ellipsoid-*`);
 /// - V(CH(OWS)), the indices of the points that are vertices of their convex hull (method
 ///   `paper` with --ows-vertices hull), by qhull, refused beyond a memory budget.
 class ObjectWrenchSpace {
@@ -34,6 +36,10 @@ class ObjectWrenchSpace {
 
   /// The support index, built on first call (O(m d log(m d))).
   const SupportIndex& supportIndex() const;
+
+  /// The minimum-volume origin-centred ellipsoid enclosing the OWS (Borst et al.), built on first
+  /// call by Khachiyan/Wolfe-Atwood.
+  const OriginEllipsoid& enclosingEllipsoid() const;
 
   /// qhull's memory for CH(OWS), estimated from DESIGN.md's measurements (2.8 million facets for
   /// 22,200 points of elephant.off, 4.4 million for 18,696 of mushroom.off: up to ~250 facets a
@@ -51,6 +57,8 @@ class ObjectWrenchSpace {
   WrenchPoints points_;
   mutable std::once_flag index_once_;
   mutable std::unique_ptr<SupportIndex> index_;
+  mutable std::once_flag ellipsoid_once_;
+  mutable std::unique_ptr<OriginEllipsoid> ellipsoid_;
   mutable std::mutex hull_mutex_;
   mutable std::unique_ptr<std::vector<int>> hull_vertices_;
   mutable std::unique_ptr<WrenchPoints> hull_vertex_points_;
