@@ -61,7 +61,9 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
   std::lock_guard lock(ows_mutex_);
   auto& slot = ows_[key];
   if (!slot) {
-    slot = std::make_unique<ObjectWrenchSpace>(graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale));
+    slot = std::make_unique<ObjectWrenchSpace>(graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale),
+                                               model.cone_edges,
+                                               graspq::objectWrenchArms(mesh_, properties_, torque_scale));
   }
   return *slot;
 }

@@ -203,12 +203,17 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
   f.outside_count = count;
 }
 
-void PartialHull::pushKey(FacetId id) {
+PartialHull::HeapEntry PartialHull::keyEntry(FacetId id, bool exact) {
   const auto slot = static_cast<std::size_t>(id);
-  double key = (*key_)(facets_[slot]);
+  const HullFacet& facet = facets_[slot];
+  exact = exact || !key_->lazy();
+  double key = exact ? (*key_)(facet) : key_->lowerBound(facet);
   if (std::isnan(key)) key = std::numeric_limits<double>::infinity();
-  const std::uint32_t version = ++key_version_[slot];
-  heap_.push_back({key, id, version});
+  return {key, id, ++key_version_[slot], exact};
+}
+
+void PartialHull::pushKey(FacetId id, bool exact) {
+  heap_.push_back(keyEntry(id, exact));
   std::push_heap(heap_.begin(), heap_.end(),
                  [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
 }
@@ -229,10 +234,7 @@ void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
   heap_.clear();
   for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
-    if (!facets_[slot].alive) continue;
-    double k = key(facets_[slot]);
-    if (std::isnan(k)) k = std::numeric_limits<double>::infinity();
-    heap_.push_back({k, static_cast<FacetId>(slot), ++key_version_[slot]});
+    if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), false));
   }
   std::make_heap(heap_.begin(), heap_.end(),
                  [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
@@ -251,6 +253,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   facets_.clear();
   free_slots_.clear();
   heap_.clear();
+  exact_keys_ = 0;
   key_version_.clear();
   visit_mark_.clear();
   visit_distance_.clear();
@@ -600,6 +603,11 @@ MinimizeResult PartialHull::resume(double stop_above) {
     result.key = heap_.front().key;
     if (result.key > stop_above) return result;
     if (!facets_[static_cast<std::size_t>(top)].hasOutside()) {
+      if (!heap_.front().exact) {  // a lazy key's bound: replace it by the exact key, re-queue
+        ++exact_keys_;
+        pushKey(top, true);
+        continue;
+      }
       bool found = false;
       if (!certify(top, found)) {
         result.status = status_;

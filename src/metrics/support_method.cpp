@@ -233,6 +233,11 @@ double SupportKey::operator()(const HullFacet& facet) const {
   return h > 0.0 ? facet.offset / h : kInf;
 }
 
+double SupportKey::lowerBound(const HullFacet& facet) const {
+  const double h = support_.upperBound(facet.normal);
+  return h > 0.0 ? facet.offset / h : kInf;
+}
+
 GraspQuality partialHullQ1(const Eigen::Ref<const WrenchPoints>& gws, const SupportMethodOptions& options) {
   return partialHullQ1(threadEngine(), gws, options);
 }

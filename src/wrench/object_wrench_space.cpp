@@ -6,8 +6,14 @@
 
 namespace graspq {
 
-const SupportIndex& ObjectWrenchSpace::supportIndex() const {
-  std::call_once(index_once_, [this] { index_ = std::make_unique<SupportIndex>(points_); });
+const SupportQueries& ObjectWrenchSpace::supportIndex() const {
+  std::call_once(index_once_, [this] {
+    if (cone_edges_ > 0) {
+      index_ = std::make_unique<SurfaceSupportIndex>(points_, cone_edges_, arms_);
+    } else {
+      index_ = std::make_unique<SupportIndex>(points_);
+    }
+  });
   return *index_;
 }
 

@@ -41,4 +41,14 @@ WrenchPoints objectWrenchPoints(const TriangleMesh& mesh, const MeshProperties& 
   return points;
 }
 
+Points3 objectWrenchArms(const TriangleMesh& mesh, const MeshProperties& properties, double torque_scale) {
+  Points3 arms(static_cast<Eigen::Index>(properties.normal_vertices.size()), 3);
+  Eigen::Index row = 0;
+  for (int v : properties.normal_vertices) {
+    // The same expression as wrenchOf, so that arm x f reproduces the torque to the last bits.
+    arms.row(row++) = (mesh.vertices.row(v).transpose() - properties.center_of_mass) / torque_scale;
+  }
+  return arms;
+}
+
 }  // namespace graspq

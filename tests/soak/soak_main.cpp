@@ -76,9 +76,12 @@ int main(int argc, char** argv) {
       object.objectWrenchSpace(model, object.properties().rho).supportIndex();  // set-up, not timed
       EvaluationOptions options;
       options.method = "brute";
+      options.metrics = methodMetrics("brute");
       const GraspQuality reference = object.evaluate(contacts, model, options);
       for (const std::string& method : methods) {
         options.method = method;
+        options.metrics = methodMetrics(method);  // pqh computes only q1, paper only qows
+        options.metrics.qtws = false;
         MethodStats& s = stats[method];
         const auto t0 = std::chrono::steady_clock::now();
         const GraspQuality q = object.evaluate(contacts, model, options);
@@ -97,7 +100,8 @@ int main(int argc, char** argv) {
         ++s.force_closure;
         s.facets += static_cast<double>(q.facets_built);
         s.brute_facets += static_cast<double>(reference.full_hull_facets);
-        const double d1 = relativeDifference(q.q1, reference.q1), dows = relativeDifference(q.qows, reference.qows);
+        const double d1 = options.metrics.q1 ? relativeDifference(q.q1, reference.q1) : 0.0;
+        const double dows = options.metrics.qows ? relativeDifference(q.qows, reference.qows) : 0.0;
         s.worst_q1 = std::max(s.worst_q1, d1);
         s.worst_qows = std::max(s.worst_qows, dows);
         if (d1 > tolerance || dows > tolerance) {

@@ -36,27 +36,37 @@ struct SupportBound {
   bool exact() const { return lower == upper; }
 };
 
-/// A bounding-volume tree over a fixed point set, built once (O(N log N)) and then read-only, so it
-/// can be shared by threads.
-class SupportIndex {
+/// Exact support queries over a fixed point set, by some index (the methods only need this).
+class SupportQueries {
  public:
-  explicit SupportIndex(const Eigen::Ref<const WrenchPoints>& points, const SupportIndexOptions& options = {});
-
-  /// The exact support h(n) = max_v v . n.
-  double support(const Wrench& direction) const { return query(direction).upper; }
-
+  virtual ~SupportQueries() = default;
   /// Best-first search; with `node_budget` > 0 it stops after that many nodes and returns an
   /// interval (upper is then a valid, cheaper, upper bound). `hint` (a point index) seeds the
   /// lower bound, for example the argmax of a neighbouring facet's query.
-  SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const;
+  virtual SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const = 0;
+  /// The exact support h(n) = max_v v . n.
+  double support(const Wrench& direction) const { return query(direction).upper; }
+  /// Number of points indexed.
+  virtual std::size_t size() const = 0;
+  /// Memory held by the index, in bytes.
+  virtual std::size_t memoryBytes() const = 0;
+};
+
+/// A bounding-volume tree of 6-D boxes and balls over any fixed point set, built once
+/// (O(N log N)) and then read-only, so it can be shared by threads. For the OWS of a mesh,
+/// SurfaceSupportIndex is much faster (it knows the points' structure).
+class SupportIndex final : public SupportQueries {
+ public:
+  explicit SupportIndex(const Eigen::Ref<const WrenchPoints>& points, const SupportIndexOptions& options = {});
+
+  SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
 
   /// A cheap upper bound: the largest node bound over a fixed cut of the tree (about 64 nodes).
   double upperBound(const Wrench& direction) const;
 
-  std::size_t size() const { return order_.size(); }
+  std::size_t size() const override { return order_.size(); }
   std::size_t nodeCount() const { return nodes_.size(); }
-  /// Memory held by the index, in bytes.
-  std::size_t memoryBytes() const;
+  std::size_t memoryBytes() const override;
 
  private:
   struct Node {

@@ -48,6 +48,8 @@ class SupportFunction {
   /// An upper bound H(n) >= h_K(n), for facets whose key only orders the work (a facet with a
   /// non-empty outside set is never the stopping facet): see SupportKey. Default: exact.
   virtual double upperBound(const Wrench& direction) const { return (*this)(direction); }
+  /// True when upperBound() is much cheaper than operator(): SupportKey is then lazy.
+  virtual bool hasCheapUpperBound() const { return false; }
 };
 
 /// K = the ball of radius r centred at the origin: h(n) = r. With r = 1, Q_K = Q1.
@@ -100,6 +102,10 @@ class SupportKey final : public FacetKey {
   /// Keeps a reference: `support` must outlive the key.
   explicit SupportKey(const SupportFunction& support) : support_(support) {}
   double operator()(const HullFacet& facet) const override;
+  /// o_F / H(n_F): the engine orders facets by this and asks for the exact key only for a facet
+  /// with an empty outside set at the top of the queue (lazy when upperBound is cheaper).
+  double lowerBound(const HullFacet& facet) const override;
+  bool lazy() const override { return support_.hasCheapUpperBound(); }
 
  private:
   const SupportFunction& support_;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "graspq/hull/support_index.h"
+#include "graspq/hull/surface_support_index.h"
 #include "graspq/metrics/ellipsoid.h"
 #include "graspq/types.h"
 
@@ -21,21 +22,27 @@ struct OwsHullEstimate {
 };
 
 /// The OWS points (m*d rows, torques divided by the torque scale) and, built lazily:
-/// - a SupportIndex for exact support queries (method `support`);
+/// - an index for exact support queries (method `support`): a SurfaceSupportIndex when the
+///   points' vertex arms are known (every OWS graspq builds from a mesh), else a SupportIndex;
 /// - its minimum-volume enclosing origin-centred ellipsoid (methods `ellipsoid-*`);
 /// - V(CH(OWS)), the indices of the points that are vertices of their convex hull (method
 ///   `paper` with --ows-vertices hull), by qhull, refused beyond a memory budget.
 class ObjectWrenchSpace {
  public:
+  /// Any point set (no structure assumed).
   explicit ObjectWrenchSpace(WrenchPoints points) : points_(std::move(points)) {}
+  /// The OWS of a mesh: `cone_edges` rows per vertex, with `arms` (one row per vertex: position
+  /// minus centre of mass, over the torque scale) such that each point is (f, arm x f).
+  ObjectWrenchSpace(WrenchPoints points, int cone_edges, Points3 arms)
+      : points_(std::move(points)), cone_edges_(cone_edges), arms_(std::move(arms)) {}
   ObjectWrenchSpace(const ObjectWrenchSpace&) = delete;
   ObjectWrenchSpace& operator=(const ObjectWrenchSpace&) = delete;
 
   const WrenchPoints& points() const { return points_; }
   bool empty() const { return points_.rows() == 0; }
 
-  /// The support index, built on first call (O(m d log(m d))).
-  const SupportIndex& supportIndex() const;
+  /// The support index, built on first call (O(m d log m)).
+  const SupportQueries& supportIndex() const;
 
   /// The minimum-volume origin-centred ellipsoid enclosing the OWS (Borst et al.), built on first
   /// call by Khachiyan/Wolfe-Atwood.
@@ -55,8 +62,10 @@ class ObjectWrenchSpace {
 
  private:
   WrenchPoints points_;
+  int cone_edges_ = 0;
+  Points3 arms_;
   mutable std::once_flag index_once_;
-  mutable std::unique_ptr<SupportIndex> index_;
+  mutable std::unique_ptr<SupportQueries> index_;
   mutable std::once_flag ellipsoid_once_;
   mutable std::unique_ptr<OriginEllipsoid> ellipsoid_;
   mutable std::mutex hull_mutex_;

@@ -43,4 +43,8 @@ WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::V
 WrenchPoints objectWrenchPoints(const TriangleMesh& mesh, const MeshProperties& properties,
                                 const FrictionModel& model, double torque_scale);
 
+/// The arms of those OWS points, one row per vertex of objectWrenchPoints (same order):
+/// (vertex - centre of mass) / torque_scale, so that each OWS point is (f, arm x f).
+Points3 objectWrenchArms(const TriangleMesh& mesh, const MeshProperties& properties, double torque_scale);
+
 }  // namespace graspq

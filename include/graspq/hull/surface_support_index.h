@@ -1,0 +1,63 @@
+/// @file
+/// @brief Exact support queries over the object wrench space of a mesh, by branch and bound on a
+/// tree of surface patches with friction-cone bounds (docs/support-index.md).
+///
+/// The OWS point of mesh vertex k and cone edge j is w = (f_kj, r_k x f_kj), with r_k the vertex's
+/// arm (position minus centre of mass, divided by the torque scale). For a direction n = (a, b),
+///   w . n = f_kj . a + (r_k x f_kj) . b = f_kj . g(r_k),   g(r) = a + b x r,
+/// so the support is the largest value of a unit cone edge against a field g that varies linearly
+/// over the object. A tree node holds a patch of vertices: a ball (centre c, radius R) around their
+/// arms and a cone (unit axis A, half-angle beta) around all their cone edges. For every edge f of
+/// a vertex below the node, with g0 = g(c) and theta0 the angle between g0 and A:
+///   f . g(r) = f . g0 + f . (b x (r - c)) <= |g0| cos(max(0, theta0 - beta)) + |b| R,
+/// because angle(f, g0) >= theta0 - beta and |f| = 1. This bound is what the search prunes with;
+/// leaves are scanned exactly. A patch is coherent in position and in normal, so the bound is tight
+/// where it matters, far tighter than any box around the 6-D points.
+#pragma once
+
+#include <vector>
+
+#include "graspq/hull/support_index.h"
+
+namespace graspq {
+
+/// Tuning of a SurfaceSupportIndex. Defaults are what the benchmarks chose.
+struct SurfaceSupportIndexOptions {
+  int leaf_vertices = 8;  ///< vertices per leaf (each with d cone edges, scanned exactly)
+};
+
+class SurfaceSupportIndex final : public SupportQueries {
+ public:
+  /// `points` are the OWS points in blocks of `cone_edges` rows per vertex (as objectWrenchPoints
+  /// builds them); `arms` holds one row per vertex, with points(k d + j) = (f, arms(k) x f).
+  /// @throws InputError if the shapes disagree or the points are not of that form (to 1e-9).
+  SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& points, int cone_edges, const Eigen::Ref<const Points3>& arms,
+                      const SurfaceSupportIndexOptions& options = {});
+
+  SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
+  std::size_t size() const override { return static_cast<std::size_t>(points_.cols()); }
+  std::size_t memoryBytes() const override;
+  std::size_t nodeCount() const { return nodes_.size(); }
+
+ private:
+  struct Node {
+    Eigen::Vector3d centre;  // of the arms' ball
+    Eigen::Vector3d axis;    // of the edges' cone (unit)
+    double radius;           // of the arms' ball
+    double cos_beta, sin_beta;  // half-angle of the edges' cone
+    int begin, end;          // range of vertices in tree order
+    int left = -1, right = -1;
+  };
+  int build(std::vector<int>& vertices, int begin, int end, const Eigen::Ref<const WrenchPoints>& points,
+            const Eigen::Ref<const Points3>& arms);
+  double bound(const Node& node, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double b_norm) const;
+
+  SurfaceSupportIndexOptions options_;
+  int d_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> points_;  // in tree order, d columns per vertex
+  std::vector<int> order_;                            // tree position of a point -> original row
+  std::vector<int> position_;                         // original row -> tree position
+  std::vector<Node> nodes_;
+};
+
+}  // namespace graspq

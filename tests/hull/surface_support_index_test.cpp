@@ -1,0 +1,111 @@
+#include "graspq/hull/surface_support_index.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "graspq/grasp/grasped_object.h"
+#include "graspq/mesh/load_mesh.h"
+#include "graspq/metrics/brute_force.h"
+#include "graspq/wrench/wrench_space.h"
+#include "support/paths.h"
+#include "support/shapes.h"
+
+namespace graspq {
+namespace {
+
+Wrench randomDirection(std::mt19937_64& random) {
+  std::normal_distribution<double> normal;
+  Wrench n;
+  for (int k = 0; k < 6; ++k) n[k] = normal(random);
+  return n.normalized();
+}
+
+// Exact against a scan, for random directions, every leaf size, bounded searches and hints.
+void expectExactAgainstScan(const GraspedObject& object, const FrictionModel& model, int directions_count,
+                            std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  const double s = object.properties().rho;
+  const WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), model, s);
+  const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+  WrenchPoints directions(directions_count, 6);
+  for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+    Wrench n = randomDirection(random);
+    if (j % 3 == 1) n.tail<3>() *= 1e-3;  // force-dominated, like most GWS facet normals
+    if (j % 3 == 2) n.head<3>() *= 1e-3;  // torque-dominated
+    directions.row(j) = n.normalized().transpose();
+  }
+  const Eigen::VectorXd scan = supportFunction(ows, directions);
+  const double tolerance = 1e-13 * (1.0 + ows.cwiseAbs().maxCoeff());
+  for (int leaf : {1, 8, 32}) {
+    const SurfaceSupportIndex index(ows, model.cone_edges, arms, {.leaf_vertices = leaf});
+    ASSERT_EQ(index.size(), static_cast<std::size_t>(ows.rows()));
+    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+      const Wrench n = directions.row(j).transpose();
+      const SupportBound exact = index.query(n);
+      ASSERT_TRUE(exact.exact());
+      EXPECT_NEAR(exact.upper, scan(j), tolerance) << "leaf " << leaf << " direction " << j;
+      EXPECT_NEAR(ows.row(exact.argmax).dot(n.transpose()), scan(j), tolerance);
+      for (std::size_t budget : {1, 2, 5}) {
+        const SupportBound partial = index.query(n, budget);
+        EXPECT_LE(partial.lower, scan(j) + tolerance);
+        EXPECT_GE(partial.upper, scan(j) - tolerance) << "a bounded search must bound from above";
+      }
+      const int hint = static_cast<int>(random() % static_cast<unsigned>(ows.rows()));
+      EXPECT_NEAR(index.query(n, 0, hint).upper, scan(j), tolerance) << "hint";
+    }
+  }
+}
+
+TEST(SurfaceSupportIndex, ExactOnGeneratedShapes) {
+  expectExactAgainstScan(GraspedObject(testing::ellipsoid(3, 1.0, 0.6, 0.4)), {0.5, 8}, 200, 1);
+  // Sharp edges and flat faces: many vertices share a normal, the cones of a box's corners are wide.
+  expectExactAgainstScan(GraspedObject(testing::box(0.5, 0.3, 0.2, 5)), {1.0, 4}, 200, 2);
+  expectExactAgainstScan(GraspedObject(testing::icosphere(2, 0.01)), {0.2, 16}, 200, 3);  // tiny object
+}
+
+TEST(SurfaceSupportIndex, ExactOnSharedMeshes) {
+  GRASPQ_REQUIRE_SHARED();
+  for (const char* name : {"elephant.off", "gearwheel.stl", "mesh_with_border.off"}) {
+    SCOPED_TRACE(name);
+    expectExactAgainstScan(GraspedObject(loadMesh(testing::sharedDir() / "meshes" / name).mesh), {0.5, 8}, 100, 4);
+  }
+}
+
+// The point of the index: a query visits a small part of the tree.
+TEST(SurfaceSupportIndex, PrunesMostOfAnOws) {
+  std::mt19937_64 random(5);
+  const GraspedObject object(testing::ellipsoid(4, 1.0, 0.6, 0.4));  // 2562 vertices, 20496 points
+  const double s = object.properties().rho;
+  const WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), {0.5, 8}, s);
+  const SurfaceSupportIndex index(ows, 8, objectWrenchArms(object.mesh(), object.properties(), s));
+  std::size_t scanned = 0;
+  for (int j = 0; j < 100; ++j) scanned += index.query(randomDirection(random)).points_scanned;
+  EXPECT_LT(static_cast<double>(scanned) / 100.0, 0.05 * static_cast<double>(ows.rows()));
+}
+
+TEST(SurfaceSupportIndex, RejectsPointsOfTheWrongForm) {
+  const GraspedObject object(testing::icosphere(1));
+  const double s = object.properties().rho;
+  WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), {0.5, 8}, s);
+  const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+  EXPECT_THROW(SurfaceSupportIndex(ows, 6, arms), InputError) << "row count is not vertices * d";
+  EXPECT_THROW(SurfaceSupportIndex(ows.topRows(0), 8, arms.topRows(0)), InputError) << "empty";
+  WrenchPoints shifted = ows;
+  shifted(17, 4) += 1e-3;  // a torque that is not arm x f
+  EXPECT_THROW(SurfaceSupportIndex(shifted, 8, arms), InputError);
+  WrenchPoints long_force = ows;
+  long_force.row(3).head<3>() *= 2.0;
+  EXPECT_THROW(SurfaceSupportIndex(long_force, 8, arms), InputError);
+  EXPECT_THROW(SurfaceSupportIndex(ows, 8, arms, {.leaf_vertices = 0}), InputError);
+}
+
+// GraspedObject builds the surface index for its OWS (not the generic 6-D tree).
+TEST(SurfaceSupportIndex, IsWhatGraspedObjectUses) {
+  const GraspedObject object(testing::icosphere(2));
+  const SupportQueries& index = object.objectWrenchSpace({0.5, 8}, object.properties().rho).supportIndex();
+  EXPECT_NE(dynamic_cast<const SurfaceSupportIndex*>(&index), nullptr);
+}
+
+}  // namespace
+}  // namespace graspq
