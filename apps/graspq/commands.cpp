@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "graspq/grasp/grasp_file.h"
+#include "graspq/grasp/quality_record.h"
 #include "graspq/grasp/task_wrench_file.h"
 
 namespace graspq::cli {
@@ -165,10 +166,11 @@ int runEval(const EvalArguments& arguments) {
   std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0;
   double total_us = 0.0;
   for (const GraspLine& line : lines) {
-    nlohmann::json record = {{"id", line.id}};
+    nlohmann::ordered_json record;
     std::string status;
     if (!line.grasp) {
       status = "error";
+      record["id"] = line.id;
       record["status"] = status;
       record["message"] = line.error;
       ++errors;
@@ -183,19 +185,7 @@ int runEval(const EvalArguments& arguments) {
       const double time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
       total_us += time_us;
       status = std::string(toString(quality.status));
-      record["force_closure"] = quality.force_closure;
-      if (options.metrics.q1) record["q1"] = quality.q1;
-      if (options.metrics.qows) record["qows"] = quality.qows;
-      if (options.metrics.qellipsoid) record["qellipsoid"] = quality.qellipsoid;
-      if (options.metrics.qtws) record["qtws"] = quality.qtws;
-      record["method"] = quality.method;
-      record["status"] = status;
-      record["time_us"] = time_us;
-      record["facets_built"] = quality.facets_built;
-      record["full_hull_facets"] = quality.full_hull_facets;
-      record["friction"] = model.friction;
-      record["cone_edges"] = model.cone_edges;
-      if (!quality.message.empty()) record["message"] = quality.message;
+      record = qualityRecord(line.id, quality, options.metrics, model, time_us);
       switch (quality.status) {
         case QualityStatus::kOk: ++ok; break;
         case QualityStatus::kNotForceClosure: ++not_closure; break;

@@ -70,6 +70,7 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
 
 GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const FrictionModel& model,
                                      const EvaluationOptions& options) const {
+  validateEvaluationOptions(options);  // a metric the method cannot compute, qtws without a TWS, ...
   validateFrictionModel(model);
   if (contacts.empty()) throw InputError("a grasp needs at least 1 contact");
   for (std::size_t i = 0; i < contacts.size(); ++i) validateContact(contacts[i], "contact " + std::to_string(i));

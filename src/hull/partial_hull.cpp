@@ -203,17 +203,17 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
   f.outside_count = count;
 }
 
-PartialHull::HeapEntry PartialHull::keyEntry(FacetId id, bool exact) {
+PartialHull::HeapEntry PartialHull::keyEntry(FacetId id, int level) {
   const auto slot = static_cast<std::size_t>(id);
   const HullFacet& facet = facets_[slot];
-  exact = exact || !key_->lazy();
-  double key = exact ? (*key_)(facet) : key_->lowerBound(facet);
+  level = std::min(level, key_->levels() - 1);
+  double key = level == key_->levels() - 1 ? (*key_)(facet) : key_->bound(facet, level);
   if (std::isnan(key)) key = std::numeric_limits<double>::infinity();
-  return {key, id, ++key_version_[slot], exact};
+  return {key, id, ++key_version_[slot], level};
 }
 
-void PartialHull::pushKey(FacetId id, bool exact) {
-  heap_.push_back(keyEntry(id, exact));
+void PartialHull::pushKey(FacetId id, int level) {
+  heap_.push_back(keyEntry(id, level));
   std::push_heap(heap_.begin(), heap_.end(),
                  [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
 }
@@ -234,7 +234,7 @@ void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
   heap_.clear();
   for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
-    if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), false));
+    if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
   }
   std::make_heap(heap_.begin(), heap_.end(),
                  [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
@@ -253,7 +253,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   facets_.clear();
   free_slots_.clear();
   heap_.clear();
-  exact_keys_ = 0;
+  key_refinements_ = 0;
   key_version_.clear();
   visit_mark_.clear();
   visit_distance_.clear();
@@ -602,12 +602,12 @@ MinimizeResult PartialHull::resume(double stop_above) {
     result.facet = top;
     result.key = heap_.front().key;
     if (result.key > stop_above) return result;
+    if (heap_.front().level < key_->levels() - 1) {  // a bound: tighten it, re-queue
+      ++key_refinements_;
+      pushKey(top, heap_.front().level + 1);
+      continue;
+    }
     if (!facets_[static_cast<std::size_t>(top)].hasOutside()) {
-      if (!heap_.front().exact) {  // a lazy key's bound: replace it by the exact key, re-queue
-        ++exact_keys_;
-        pushKey(top, true);
-        continue;
-      }
       bool found = false;
       if (!certify(top, found)) {
         result.status = status_;

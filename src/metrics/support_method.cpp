@@ -229,12 +229,12 @@ double EllipsoidSupport::operator()(const Wrench& direction) const {
 }
 
 double SupportKey::operator()(const HullFacet& facet) const {
-  const double h = facet.hasOutside() ? support_.upperBound(facet.normal) : support_(facet.normal);
+  const double h = support_(facet.normal);
   return h > 0.0 ? facet.offset / h : kInf;
 }
 
-double SupportKey::lowerBound(const HullFacet& facet) const {
-  const double h = support_.upperBound(facet.normal);
+double SupportKey::bound(const HullFacet& facet, int level) const {
+  const double h = support_.upperBound(facet.normal, level);
   return h > 0.0 ? facet.offset / h : kInf;
 }
 

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
       EvaluationOptions options;
       options.method = "brute";
       options.metrics = methodMetrics("brute");
+      options.metrics.qtws = false;
       const GraspQuality reference = object.evaluate(contacts, model, options);
       for (const std::string& method : methods) {
         options.method = method;

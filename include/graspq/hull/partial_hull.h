@@ -136,17 +136,21 @@ struct HullFacet {
 /// non-empty and the exact value once it is empty: only facets with empty sets can stop
 /// minimize()). Outside sets of alive facets never shrink.
 ///
-/// A key may also be lazy (lazy() true): the engine then orders every facet by lowerBound(),
-/// a cheaper lower bound of the key, and evaluates operator() only for a facet with an empty
-/// outside set that reaches the top of the queue; it re-queues the facet with that exact key and
-/// stops only on an exact key. Facets that never come near the top never pay for an exact key.
+/// A key may also be refinable (levels() > 1): the engine then queues every facet with the
+/// cheapest lower bound, key(facet, 0), and when a facet reaches the top of the queue with a
+/// level below levels() - 1 it re-queues it with the next, tighter bound, before expanding or
+/// certifying it. Only the last level, operator(), may stop minimize(). Facets that never come
+/// near the top never pay for a tight key, and a facet is expanded only when even its tightest
+/// key is the smallest.
 class FacetKey {
  public:
   virtual ~FacetKey() = default;
+  /// The exact key (the last level).
   virtual double operator()(const HullFacet& facet) const = 0;
-  /// A lower bound of operator() (for facets with an empty outside set), used when lazy().
-  virtual double lowerBound(const HullFacet& facet) const { return (*this)(facet); }
-  virtual bool lazy() const { return false; }
+  /// Number of levels, >= 1; the last level is operator().
+  virtual int levels() const { return 1; }
+  /// A lower bound of operator() at `level` < levels() - 1, non-decreasing in the level.
+  virtual double bound(const HullFacet& facet, int /*level*/) const { return (*this)(facet); }
 };
 
 /// k(F) = o_F: for Q1 and for growing until the origin is inside.
@@ -252,8 +256,8 @@ class PartialHull {
   const std::vector<FacetId>& lastNewFacets() const { return new_facets_; }
   /// Recomputes a facet's key (after the caller changed what the key reads) and reorders it.
   void refreshKey(FacetId id) { pushKey(id); }
-  /// Exact keys evaluated by minimize() for a lazy key (see FacetKey::lazy).
-  std::size_t exactKeys() const { return exact_keys_; }
+  /// Facets re-queued with a tighter key by minimize() (see FacetKey::levels).
+  std::size_t keyRefinements() const { return key_refinements_; }
   /// The id (pool slot) of a facet, from a reference handed to a FacetKey.
   FacetId idOf(const HullFacet& facet) const { return static_cast<FacetId>(&facet - facets_.data()); }
   std::size_t iterations() const { return iterations_; }
@@ -280,7 +284,7 @@ class PartialHull {
     double key;
     FacetId facet;
     std::uint32_t version;
-    bool exact;  // key is operator()'s value, not a lazy key's lowerBound()
+    int level;  // of a refinable key (FacetKey::levels); levels() - 1 is the exact key
   };
   struct Horizon {
     FacetId visible;  // the deleted facet owning the ridge
@@ -316,8 +320,8 @@ class PartialHull {
     const HullFacet& f = facets_[static_cast<std::size_t>(id)];
     return f.normal.dot(points_[static_cast<std::size_t>(point)]) - f.offset;
   }
-  void pushKey(FacetId id, bool exact = false);
-  HeapEntry keyEntry(FacetId id, bool exact);
+  void pushKey(FacetId id, int level = 0);
+  HeapEntry keyEntry(FacetId id, int level);
   /// Pops stale entries; returns the facet with the smallest key or kNoFacet.
   FacetId heapTop();
   /// Scans every point against the facet; adds the ones above it to its outside set.
@@ -350,7 +354,7 @@ class PartialHull {
   OffsetKey offset_key_;
   FarthestPointKey farthest_key_;
   std::vector<HeapEntry> heap_;
-  std::size_t exact_keys_ = 0;
+  std::size_t key_refinements_ = 0;
   std::vector<std::uint32_t> key_version_;  // per slot; heap entries carry the version
 
   // scratch of expand(), kept to avoid allocation

@@ -6,38 +6,39 @@
 #include "graspq/hull/support_index.h"
 #include "graspq/metrics/support_method.h"
 
+#include <vector>
+
 namespace graspq {
 
 /// h(n) = max_v v . n over a point set, exactly, by branch and bound on a support index.
 class IndexedPointSupport final : public SupportFunction {
  public:
-  /// Keeps a reference: `index` must outlive this object.
-  explicit IndexedPointSupport(const SupportQueries& index, std::size_t bound_node_budget = 2)
-      : index_(index), bound_node_budget_(bound_node_budget) {}
+  /// Keeps a reference: `index` must outlive this object. `bound_budgets` are the node budgets
+  /// of the cheaper upper bounds, increasing (see boundLevels()).
+  explicit IndexedPointSupport(const SupportQueries& index, std::vector<std::size_t> bound_budgets = {2, 8, 32})
+      : index_(index), bound_budgets_(std::move(bound_budgets)) {}
   /// Exact. The previous answer's point seeds the search (facets queried in a row are neighbours
   /// with close normals, so it is usually near the maximum and prunes most of the tree at once).
-  double operator()(const Wrench& direction) const override {
-    thread_local int hint = -1;
-    const SupportBound result = index_.query(direction, 0, hint);
-    hint = result.argmax;
-    return result.upper;
+  double operator()(const Wrench& direction) const override { return search(direction, 0); }
+  /// A search stopped after bound_budgets[level] nodes: its upper end bounds h from above.
+  /// Measured on elephant.off and bunny-70k.stl, a 2-node bound orders facets well enough, and a
+  /// facet that reaches the top of the queue is worth a 16-node bound before an exact query or an
+  /// expansion (docs/support-index.md).
+  double upperBound(const Wrench& direction, int level) const override {
+    return search(direction, bound_budgets_.at(static_cast<std::size_t>(level)));
   }
-  /// An upper bound from a search stopped after `bound_node_budget` nodes. Measured with the
-  /// SurfaceSupportIndex (100 force-closure grasps, n = 4, d = 8, mu = 0.5, median per grasp):
-  /// budgets 1 / 2 / 4 / 16 give 133 / 139 / 146 / 306 us on elephant.off and 351 / 264 / 267 /
-  /// 390 us on bunny-70k.stl: tighter bounds save facets but cost more than they save.
-  double upperBound(const Wrench& direction) const override {
-    thread_local int hint = -1;
-    const SupportBound result = index_.query(direction, bound_node_budget_, hint);
-    hint = result.argmax;
-    return result.upper;
-  }
-  bool hasCheapUpperBound() const override { return true; }
+  int boundLevels() const override { return static_cast<int>(bound_budgets_.size()); }
   const SupportQueries& index() const { return index_; }
 
  private:
+  double search(const Wrench& direction, std::size_t budget) const {
+    thread_local int hint = -1;
+    const SupportBound result = index_.query(direction, budget, hint);
+    hint = result.argmax;
+    return result.upper;
+  }
   const SupportQueries& index_;
-  std::size_t bound_node_budget_;
+  std::vector<std::size_t> bound_budgets_;
 };
 
 }  // namespace graspq

@@ -47,9 +47,12 @@ class SupportFunction {
   virtual double operator()(const Wrench& direction) const = 0;
   /// An upper bound H(n) >= h_K(n), for facets whose key only orders the work (a facet with a
   /// non-empty outside set is never the stopping facet): see SupportKey. Default: exact.
-  virtual double upperBound(const Wrench& direction) const { return (*this)(direction); }
-  /// True when upperBound() is much cheaper than operator(): SupportKey is then lazy.
-  virtual bool hasCheapUpperBound() const { return false; }
+  virtual double upperBound(const Wrench& direction) const { return upperBound(direction, 0); }
+  /// Number of levels of cheaper upper bounds (0: only the exact value). SupportKey refines a
+  /// facet's key through them (FacetKey::levels).
+  virtual int boundLevels() const { return 0; }
+  /// An upper bound H(n) >= h_K(n) at `level` < boundLevels(), non-increasing in the level.
+  virtual double upperBound(const Wrench& direction, int /*level*/) const { return (*this)(direction); }
 };
 
 /// K = the ball of radius r centred at the origin: h(n) = r. With r = 1, Q_K = Q1.
@@ -101,11 +104,11 @@ class SupportKey final : public FacetKey {
  public:
   /// Keeps a reference: `support` must outlive the key.
   explicit SupportKey(const SupportFunction& support) : support_(support) {}
+  /// o_F / h(n_F), exact.
   double operator()(const HullFacet& facet) const override;
-  /// o_F / H(n_F): the engine orders facets by this and asks for the exact key only for a facet
-  /// with an empty outside set at the top of the queue (lazy when upperBound is cheaper).
-  double lowerBound(const HullFacet& facet) const override;
-  bool lazy() const override { return support_.hasCheapUpperBound(); }
+  /// o_F / H_level(n_F) with the support function's upper bounds, cheapest first.
+  double bound(const HullFacet& facet, int level) const override;
+  int levels() const override { return support_.boundLevels() + 1; }
 
  private:
   const SupportFunction& support_;
