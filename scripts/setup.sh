@@ -23,7 +23,8 @@ if [ -z "$build_dir" ]; then
 fi
 
 packages=(cmake g++ make pkg-config libeigen3-dev libqhull-dev libassimp-dev libcli11-dev
-          nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libglpk-dev)
+          nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libglpk-dev libcgal-dev
+          python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

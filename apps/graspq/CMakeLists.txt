@@ -1,3 +1,5 @@
-add_executable(graspq_cli main.cpp commands.cpp)
+# One file per subcommand (main.cpp registers them); new command files are picked up by the glob.
+file(GLOB GRASPQ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(graspq_cli ${GRASPQ_CLI_SOURCES})
 set_target_properties(graspq_cli PROPERTIES OUTPUT_NAME graspq)
-target_link_libraries(graspq_cli PRIVATE graspq::graspq CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(graspq_cli PRIVATE graspq::graspq CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
