@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "bench_command.h"
 #include "commands.h"
 #include "graspq/types.h"
 
@@ -55,10 +56,34 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"jsonl", "table"}))
       ->default_val("jsonl");
 
+  BenchArguments bench;
+  CLI::App* bench_command = app.add_subcommand(
+      "bench", "time every method side by side on sampled force-closure grasps (the seed paper's Fig. 5)");
+  add_mesh(bench_command, bench.mesh);
+  bench_command->add_option("--grasps", bench.grasps, "force-closure grasps to sample and time")->default_val(100);
+  bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
+  bench_command->add_option("--friction,--mu", bench.friction, "friction coefficient mu > 0")->default_val(0.5);
+  bench_command->add_option("--cone-edges,-d", bench.cone_edges, "friction cone edges d >= 3")->default_val(8);
+  bench_command->add_option("--methods", bench.methods,
+                            "comma-separated: brute, paper, support (Q_OWS); ellipsoid-qhull, ellipsoid-partial "
+                            "(Borst et al.); qhull-q1, pqh, support-q1 (Q1)")
+      ->default_val(bench.methods);
+  bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")->default_val(1);
+  bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);
+  bench_command->add_option("--csv", bench.csv, "write one row per grasp and method");
+  bench_command->add_option("--plot", bench.plot, "write the Fig. 5 plot (PNG, by python3 -m graspq.plots)");
+  bench_command->add_option("--json", bench.json, "write the summary as JSON");
+  bench_command->add_flag("!--no-setup", bench.setup, "skip the object set-up comparison with CH(OWS) by qhull");
+  bench_command->add_option("--setup-timeout", bench.setup_timeout_s, "seconds allowed for CH(OWS) by qhull")->default_val(60);
+  bench_command->add_option("--setup-memory", bench.setup_memory_mib, "MiB allowed for CH(OWS) by qhull")->default_val(8192);
+  bench_command->add_option("--max-candidates", bench.max_candidates,
+                            "stop sampling after this many candidates (default 1000 per grasp)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info_command->parsed()) return runInfo(info);
     if (eval_command->parsed()) return runEval(eval);
+    if (bench_command->parsed()) return runBench(bench);
   } catch (const graspq::InputError& error) {
     std::cerr << "graspq: error: " << error.what() << "\n";
     return 1;

@@ -263,7 +263,8 @@ LoadedMesh readAsciiStl(const std::string& file, const std::string& data, const 
     const std::size_t solid_line = tokens[i - 1].line;
     std::string name;
     while (i < tokens.size() && tokens[i].line == solid_line) {
-      name += (name.empty() ? "" : " ") + std::string(tokens[i].text);
+      if (!name.empty()) name += ' ';  // (not `"" or " " + string`: GCC 12 warns -Wrestrict on it)
+      name += tokens[i].text;
       ++i;
     }
     while (true) {
@@ -299,7 +300,8 @@ LoadedMesh readAsciiStl(const std::string& file, const std::string& data, const 
     ++i;
     std::string end_name;
     while (i < tokens.size() && tokens[i].line == end_line) {
-      end_name += (end_name.empty() ? "" : " ") + std::string(tokens[i].text);
+      if (!end_name.empty()) end_name += ' ';
+      end_name += tokens[i].text;
       ++i;
     }
     if (!end_name.empty() && end_name != name) {

@@ -10,47 +10,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "support/cli.h"
 #include "support/paths.h"
 
 namespace graspq {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using testing::CliRun;
+using testing::example;
+using testing::jsonLines;
 
-/// Runs graspq with `arguments` (shell words), capturing stdout and stderr.
-CliRun graspq(const std::string& arguments) {
-  // One file per process and call: CTest runs the tests of this file in parallel processes.
-  static int calls = 0;
-  const auto err_path = std::filesystem::temp_directory_path() /
-                        ("graspq-cli-" + std::to_string(getpid()) + "-" + std::to_string(++calls) + ".err");
-  const std::string command = testing::cliPath().string() + " " + arguments + " 2>" + err_path.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("popen failed");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  std::stringstream err;
-  {
-    std::ifstream err_file(err_path);
-    err << err_file.rdbuf();
-  }
-  std::filesystem::remove(err_path);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
-
-std::string example(const std::string& name) { return (testing::sourceDir() / "examples" / name).string(); }
-
-std::vector<nlohmann::json> jsonLines(const std::string& text) {
-  std::vector<nlohmann::json> records;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) records.push_back(nlohmann::json::parse(line));
-  return records;
-}
+CliRun graspq(const std::string& arguments) { return testing::runCli(arguments); }
 
 class Cli : public ::testing::Test {
  protected:

@@ -149,7 +149,7 @@ class FacetKey {
   virtual double operator()(const HullFacet& facet) const = 0;
   /// Number of levels, >= 1; the last level is operator().
   virtual int levels() const { return 1; }
-  /// A lower bound of operator() at `level` < levels() - 1, non-decreasing in the level.
+  /// A lower bound of operator() at `level` < levels() - 1 (later levels usually tighter).
   virtual double bound(const HullFacet& facet, int /*level*/) const { return (*this)(facet); }
 };
 

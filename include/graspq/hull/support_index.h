@@ -70,9 +70,11 @@ class SupportIndex final : public SupportQueries {
 
  private:
   struct Node {
-    Eigen::Matrix<double, 6, 1> lo, hi, centre;
-    double radius;
-    int begin, end;    // range in the permuted point order
+    Eigen::Matrix<double, 6, 1> lo = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> hi = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> centre = Eigen::Matrix<double, 6, 1>::Zero();
+    double radius = 0.0;
+    int begin = 0, end = 0;  // range in the permuted point order
     int left = -1;     // children; -1 for a leaf
     int right = -1;
   };

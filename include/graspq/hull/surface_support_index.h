@@ -41,11 +41,11 @@ class SurfaceSupportIndex final : public SupportQueries {
 
  private:
   struct Node {
-    Eigen::Vector3d centre;  // of the arms' ball
-    Eigen::Vector3d axis;    // of the edges' cone (unit)
-    double radius;           // of the arms' ball
-    double cos_beta, sin_beta;  // half-angle of the edges' cone
-    int begin, end;          // range of vertices in tree order
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // of the arms' ball
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitX();   // of the edges' cone (unit)
+    double radius = 0.0;                               // of the arms' ball
+    double cos_beta = -1.0, sin_beta = 0.0;            // half-angle of the edges' cone
+    int begin = 0, end = 0;                            // range of vertices in tree order
     int left = -1, right = -1;
   };
   int build(std::vector<int>& vertices, int begin, int end, const Eigen::Ref<const WrenchPoints>& points,

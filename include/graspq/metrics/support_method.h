@@ -51,7 +51,7 @@ class SupportFunction {
   /// Number of levels of cheaper upper bounds (0: only the exact value). SupportKey refines a
   /// facet's key through them (FacetKey::levels).
   virtual int boundLevels() const { return 0; }
-  /// An upper bound H(n) >= h_K(n) at `level` < boundLevels(), non-increasing in the level.
+  /// An upper bound H(n) >= h_K(n) at `level` < boundLevels() (later levels usually tighter).
   virtual double upperBound(const Wrench& direction, int /*level*/) const { return (*this)(direction); }
 };
 
@@ -95,11 +95,11 @@ class EllipsoidSupport final : public SupportFunction {
 
 /// The facet key k(F) = o_F / h_K(n_F), or +inf when h_K(n_F) <= 0.
 ///
-/// A facet with a non-empty outside set gets the lower bound o_F / H(n_F) instead, with
-/// H = SupportFunction::upperBound >= h_K (after the origin is inside, o_F > 0). Exactness is
-/// unchanged: expanding any facet that has an outside set keeps P inside the GWS, and when the
-/// facet with the smallest key has an empty outside set its key is exact and at most every other
-/// facet's lower bound, hence at most every other facet's exact key (docs/support-index.md).
+/// When the support function has cheaper upper bounds H_l >= h_K (boundLevels() > 0), the key is
+/// refinable: facets are queued by o_F / H_0(n_F) and tightened level by level only when they
+/// reach the top of the queue (after the origin is inside, o_F > 0, so these are lower bounds).
+/// Exactness is unchanged: the engine acts only on exact keys, and the exact key at the top is at
+/// most every other facet's lower bound, hence at most its exact key (docs/support-index.md).
 class SupportKey final : public FacetKey {
  public:
   /// Keeps a reference: `support` must outlive the key.

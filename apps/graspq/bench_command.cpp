@@ -1,0 +1,468 @@
+#include "bench_command.h"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "cli_common.h"
+#include "graspq/hull/convex_hull.h"
+#include "graspq/hull/surface_support_index.h"
+#include "graspq/mesh/surface_sampling.h"
+#include "graspq/wrench/wrench_space.h"
+
+namespace graspq::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+/// One line of the benchmark: a method computing one metric.
+struct BenchMethod {
+  std::string label;   // as given to --methods
+  std::string method;  // as given to GraspedObject::evaluate
+  std::string metric;  // q1, qows or qellipsoid
+};
+
+/// The labels --methods accepts. Q_OWS by brute, paper and support; the ellipsoid of Borst et al.
+/// by full and partial hull; Q1 by qhull's full hull (qhull-q1), the partial QuickHull (pqh) and
+/// the support method with K = unit ball (support-q1).
+const std::vector<BenchMethod>& knownMethods() {
+  static const std::vector<BenchMethod> methods = {
+      {"brute", "brute", "qows"},
+      {"ellipsoid-qhull", "ellipsoid-qhull", "qellipsoid"},
+      {"ellipsoid-partial", "ellipsoid-partial", "qellipsoid"},
+      {"paper", "paper", "qows"},
+      {"support", "support", "qows"},
+      {"qhull-q1", "brute", "q1"},
+      {"pqh", "pqh", "q1"},
+      {"support-q1", "support", "q1"},
+  };
+  return methods;
+}
+
+std::vector<BenchMethod> parseMethods(const std::string& text) {
+  std::vector<BenchMethod> chosen;
+  std::stringstream stream(text);
+  std::string label;
+  while (std::getline(stream, label, ',')) {
+    const auto& known = knownMethods();
+    const auto it = std::find_if(known.begin(), known.end(), [&](const BenchMethod& m) { return m.label == label; });
+    if (it == known.end()) {
+      std::string list;
+      for (const BenchMethod& m : known) list += (list.empty() ? "" : ", ") + m.label;
+      throw InputError("unknown method '" + label + "' in --methods (available: " + list + ")");
+    }
+    if (std::none_of(chosen.begin(), chosen.end(), [&](const BenchMethod& m) { return m.label == label; })) {
+      chosen.push_back(*it);
+    }
+  }
+  if (chosen.empty()) throw InputError("--methods is empty");
+  return chosen;
+}
+
+MetricSelection selectionOf(const std::string& metric) {
+  return {.q1 = metric == "q1", .qows = metric == "qows", .qellipsoid = metric == "qellipsoid", .qtws = false};
+}
+
+double valueOf(const GraspQuality& q, const std::string& metric) {
+  return metric == "q1" ? q.q1 : metric == "qows" ? q.qows : q.qellipsoid;
+}
+
+/// splitmix64: a candidate's generator depends only on (seed, index), so the grasps sampled do not
+/// depend on the thread count.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const auto lower = static_cast<std::size_t>(std::floor(position));
+  const std::size_t upper = std::min(lower + 1, values.size() - 1);
+  return values[lower] + (position - static_cast<double>(lower)) * (values[upper] - values[lower]);
+}
+
+double relativeDifference(double a, double b) {
+  return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300});
+}
+
+/// Resident set size of this process now, in KiB (/proc/self/statm).
+long residentKiB() {
+  std::ifstream statm("/proc/self/statm");
+  long size = 0, resident = 0;
+  statm >> size >> resident;
+  return resident * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+/// Address space of this process now, in bytes.
+std::size_t virtualBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t size = 0;
+  statm >> size;
+  return size * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
+/// The outcome of a computation run in a child process bounded in time and memory.
+struct BoundedRun {
+  std::string status;  // finished, timeout, out_of_memory, failed
+  double seconds = 0.0;
+  double peak_mib = 0.0;  // peak resident memory of the child above the parent's at fork
+  std::string detail;     // what the child reported
+};
+
+/// Runs `work` in a forked child with its address space limited to `memory_bytes` more than the
+/// parent's and killed after `timeout_s`. `work` returns a one-line detail for the parent. Call
+/// before any worker threads exist (fork copies only the calling thread).
+BoundedRun runBounded(const std::function<std::string()>& work, double timeout_s, std::size_t memory_bytes) {
+  int pipe_fd[2];
+  if (pipe(pipe_fd) != 0) throw std::runtime_error("pipe() failed");
+  const long parent_kib = residentKiB();
+  const std::size_t parent_vm = virtualBytes();
+  const auto start = Clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork() failed");
+  if (pid == 0) {
+    close(pipe_fd[0]);
+    const rlim_t limit = parent_vm + memory_bytes;
+    const rlimit rl{limit, limit};
+    setrlimit(RLIMIT_AS, &rl);
+    int code = 0;
+    std::string detail;
+    try {
+      detail = work();
+    } catch (const std::bad_alloc&) {
+      detail = "out of memory";
+      code = 3;
+    } catch (const std::exception& e) {
+      detail = e.what();
+      code = 4;
+    }
+    detail += "\n";
+    [[maybe_unused]] const ssize_t written = write(pipe_fd[1], detail.data(), detail.size());
+    close(pipe_fd[1]);
+    _exit(code);
+  }
+  close(pipe_fd[1]);
+  BoundedRun run;
+  int wstatus = 0;
+  rusage usage{};
+  for (;;) {
+    const pid_t done = wait4(pid, &wstatus, WNOHANG, &usage);
+    if (done == pid) break;
+    if (secondsSince(start) > timeout_s) {
+      kill(pid, SIGKILL);
+      wait4(pid, &wstatus, 0, &usage);
+      run.status = "timeout";
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  run.seconds = secondsSince(start);
+  char buffer[512];
+  const ssize_t n = read(pipe_fd[0], buffer, sizeof buffer - 1);
+  close(pipe_fd[0]);
+  if (n > 0) {
+    run.detail.assign(buffer, static_cast<std::size_t>(n));
+    while (!run.detail.empty() && run.detail.back() == '\n') run.detail.pop_back();
+  }
+  run.peak_mib = std::max(0.0, static_cast<double>(usage.ru_maxrss - parent_kib) / 1024.0);
+  if (run.status.empty()) {
+    if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) {
+      run.status = "finished";
+    } else if ((WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 3) || (WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGKILL)) {
+      run.status = "out_of_memory";  // std::bad_alloc, or the kernel's OOM killer
+    } else {
+      run.status = "failed";
+      if (run.detail.empty()) run.detail = WIFSIGNALED(wstatus) ? "killed by signal " + std::to_string(WTERMSIG(wstatus)) : "exit code " + std::to_string(WEXITSTATUS(wstatus));
+    }
+  }
+  return run;
+}
+
+struct Cell {
+  double time_us = 0.0;
+  GraspQuality quality;
+};
+
+std::string fixed(double value, int digits) {
+  if (!std::isfinite(value)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+}  // namespace
+
+int runBench(const BenchArguments& a) {
+  if (a.grasps < 1) throw InputError("--grasps must be >= 1, got " + std::to_string(a.grasps));
+  if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
+  if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
+  const FrictionModel model{a.friction, a.cone_edges};
+  validateFrictionModel(model);
+  const std::vector<BenchMethod> methods = parseMethods(a.methods);
+  const auto owned = loadObject(a.mesh);
+  const GraspedObject& object = *owned;
+  const MeshProperties& properties = object.properties();
+  const double rho = properties.rho;
+  nlohmann::ordered_json report;
+  report["mesh"] = a.mesh.mesh;
+  report["vertices"] = object.mesh().vertices.rows();
+  report["triangles"] = object.mesh().triangles.rows();
+  report["ows_points"] = properties.normal_vertices.size() * static_cast<std::size_t>(a.cone_edges);
+  report["contacts"] = a.contacts;
+  report["friction"] = a.friction;
+  report["cone_edges"] = a.cone_edges;
+  report["seed"] = a.seed;
+  report["threads"] = a.threads;
+
+  // 1. Object set-up, measured apart (before any worker thread exists: the qhull run is forked).
+  const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) { return m.metric != "q1"; });
+  if (a.setup && any_ows) {
+    auto start = Clock::now();
+    const WrenchPoints points = objectWrenchPoints(object.mesh(), properties, model, rho);
+    const Points3 arms = objectWrenchArms(object.mesh(), properties, rho);
+    const double ows_s = secondsSince(start);
+    start = Clock::now();
+    const SurfaceSupportIndex index(points, a.cone_edges, arms);
+    const double index_s = secondsSince(start);
+    const double graspq_mib = static_cast<double>(points.size() * sizeof(double) + index.memoryBytes()) / (1 << 20);
+    std::cerr << "bench: object set-up: OWS " << points.rows() << " points in " << formatValue(ows_s * 1e3)
+              << " ms, support index in " << formatValue(index_s * 1e3) << " ms; CH(OWS) by qhull (bounded to "
+              << a.setup_timeout_s << " s, " << a.setup_memory_mib << " MiB) ...\n";
+    const BoundedRun qhull = runBounded(
+        [&] {
+          ConvexHullOptions options;
+          options.want_vertices = true;
+          const ConvexHull hull = convexHull6(points, options);
+          if (hull.status != ConvexHullStatus::kOk) throw std::runtime_error("qhull: " + hull.message);
+          return std::to_string(hull.facetCount()) + " facets, " + std::to_string(hull.vertices.size()) + " vertices";
+        },
+        a.setup_timeout_s, a.setup_memory_mib << 20);
+    const double graspq_s = ows_s + index_s;
+    nlohmann::ordered_json setup;
+    setup["ows_seconds"] = ows_s;
+    setup["index_seconds"] = index_s;
+    setup["graspq_seconds"] = graspq_s;
+    setup["graspq_mib"] = graspq_mib;
+    setup["qhull_status"] = qhull.status;
+    setup["qhull_seconds"] = qhull.seconds;
+    setup["qhull_peak_mib"] = qhull.peak_mib;
+    setup["qhull_detail"] = qhull.detail;
+    setup["qhull_timeout_s"] = a.setup_timeout_s;
+    setup["qhull_memory_mib"] = a.setup_memory_mib;
+    // Finished: the ratio; not finished: a lower bound of it.
+    setup["speedup"] = qhull.seconds / graspq_s;
+    setup["speedup_is_lower_bound"] = qhull.status != "finished";
+    report["setup"] = setup;
+  }
+
+  // 2. Force-closure grasps, sampled deterministically (candidate c uses generator (seed, c)).
+  const SurfaceSampler sampler(object.mesh(), properties);
+  std::vector<std::vector<Contact>> grasps;
+  const int max_candidates = a.max_candidates > 0 ? a.max_candidates : 1000 * a.grasps;
+  int candidates = 0;
+  EvaluationOptions closure;
+  closure.method = "pqh";
+  closure.metrics = selectionOf("q1");
+  for (; candidates < max_candidates && static_cast<int>(grasps.size()) < a.grasps; ++candidates) {
+    std::mt19937_64 random(mix(a.seed ^ mix(static_cast<std::uint64_t>(candidates))));
+    std::vector<Contact> contacts;
+    for (int i = 0; i < a.contacts; ++i) {
+      const SurfacePoint p = sampler.sample(random);
+      contacts.push_back({p.position, p.normal});
+    }
+    if (object.evaluate(contacts, model, closure).force_closure) grasps.push_back(std::move(contacts));
+  }
+  if (grasps.empty()) {
+    throw InputError("no force-closure grasp among " + std::to_string(candidates) + " sampled candidates of " +
+                     std::to_string(a.contacts) + " contacts");
+  }
+  if (static_cast<int>(grasps.size()) < a.grasps) {
+    warn("only " + std::to_string(grasps.size()) + " force-closure grasps among " + std::to_string(candidates) + " candidates");
+  }
+  report["grasps"] = grasps.size();
+  report["candidates"] = candidates;
+
+  // 3. Object structures every method needs, built before timing.
+  for (const BenchMethod& m : methods) {
+    EvaluationOptions options;
+    options.method = m.method;
+    options.metrics = selectionOf(m.metric);
+    prepareObject(object, model, rho, options);
+  }
+
+  // 4. Every method on every grasp, interleaved (grasp by grasp, the method order rotating) so that
+  // machine drift hits all methods alike.
+  const std::size_t count = grasps.size(), width = methods.size();
+  std::vector<Cell> cells(count * width);
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  const auto start = Clock::now();
+  auto last_report = start;
+  tbb::task_arena arena(a.threads);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t g) {
+      for (std::size_t k = 0; k < width; ++k) {
+        const std::size_t j = (g + k) % width;
+        EvaluationOptions options;
+        options.method = methods[j].method;
+        options.metrics = selectionOf(methods[j].metric);
+        const auto t0 = Clock::now();
+        GraspQuality q = object.evaluate(grasps[g], model, options);
+        cells[g * width + j] = {std::chrono::duration<double, std::micro>(Clock::now() - t0).count(), std::move(q)};
+      }
+      const std::size_t finished = ++done;
+      std::lock_guard lock(progress_mutex);
+      if (secondsSince(last_report) > 5.0 || finished == count) {
+        last_report = Clock::now();
+        const double elapsed = secondsSince(start);
+        std::cerr << "bench: " << finished << "/" << count << " grasps, " << formatValue(elapsed) << " s, about "
+                  << formatValue(elapsed / static_cast<double>(finished) * static_cast<double>(count - finished))
+                  << " s left\n";
+      }
+    });
+  });
+  const double wall_s = secondsSince(start);
+  report["wall_seconds"] = wall_s;
+  report["throughput_grasps_per_second"] = static_cast<double>(count) / wall_s;
+
+  // 5. Agreement of the exact methods, metric by metric, against the first reference present.
+  auto column = [&](const std::string& label) -> std::ptrdiff_t {
+    for (std::size_t j = 0; j < width; ++j) {
+      if (methods[j].label == label) return static_cast<std::ptrdiff_t>(j);
+    }
+    return -1;
+  };
+  bool disagree = false;
+  std::map<std::string, double> worst;
+  for (std::size_t j = 0; j < width; ++j) {
+    const std::string& metric = methods[j].metric;
+    std::ptrdiff_t reference = -1;
+    for (const char* candidate : {"brute", "qhull-q1", "ellipsoid-qhull", "paper", "support", "pqh"}) {
+      const std::ptrdiff_t c = column(candidate);
+      if (c >= 0 && methods[static_cast<std::size_t>(c)].metric == metric) {
+        reference = c;
+        break;
+      }
+    }
+    double w = 0.0;
+    for (std::size_t g = 0; g < count && reference >= 0; ++g) {
+      const GraspQuality& q = cells[g * width + j].quality;
+      const GraspQuality& r = cells[g * width + static_cast<std::size_t>(reference)].quality;
+      if (q.force_closure != r.force_closure || q.status != QualityStatus::kOk) {
+        w = std::max(w, 1.0);
+      } else {
+        w = std::max(w, relativeDifference(valueOf(q, metric), valueOf(r, metric)));
+      }
+    }
+    worst[methods[j].label] = w;
+    if (w > 1e-9) disagree = true;
+  }
+
+  // 6. Statistics: medians and 90th percentiles, and the median of grasp-by-grasp time ratios.
+  const std::ptrdiff_t brute = column("brute"), paper = column("paper"), qhull_q1 = column("qhull-q1");
+  std::vector<std::vector<std::string>> rows = {
+      {"method", "metric", "median_us", "p90_us", "facets", "x_brute", "x_paper", "x_qhull_q1", "max_rel_diff"}};
+  nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
+  for (std::size_t j = 0; j < width; ++j) {
+    std::vector<double> times, facets, over_brute, over_paper, over_qhull;
+    for (std::size_t g = 0; g < count; ++g) {
+      const Cell& c = cells[g * width + j];
+      times.push_back(c.time_us);
+      facets.push_back(static_cast<double>(c.quality.facets_built));
+      if (brute >= 0) over_brute.push_back(cells[g * width + static_cast<std::size_t>(brute)].time_us / c.time_us);
+      if (paper >= 0) over_paper.push_back(cells[g * width + static_cast<std::size_t>(paper)].time_us / c.time_us);
+      if (qhull_q1 >= 0) over_qhull.push_back(cells[g * width + static_cast<std::size_t>(qhull_q1)].time_us / c.time_us);
+    }
+    nlohmann::ordered_json m;
+    m["method"] = methods[j].method;
+    m["metric"] = methods[j].metric;
+    m["median_us"] = quantile(times, 0.5);
+    m["p90_us"] = quantile(times, 0.9);
+    m["median_facets"] = quantile(facets, 0.5);
+    if (!over_brute.empty()) m["median_speedup_vs_brute"] = quantile(over_brute, 0.5);
+    if (!over_paper.empty()) m["median_speedup_vs_paper"] = quantile(over_paper, 0.5);
+    if (!over_qhull.empty()) m["median_speedup_vs_qhull_q1"] = quantile(over_qhull, 0.5);
+    m["max_rel_diff"] = worst[methods[j].label];
+    per_method[methods[j].label] = m;
+    rows.push_back({methods[j].label, methods[j].metric, fixed(quantile(times, 0.5), 1), fixed(quantile(times, 0.9), 1),
+                    fixed(quantile(facets, 0.5), 0), fixed(over_brute.empty() ? NAN : quantile(over_brute, 0.5), 2),
+                    fixed(over_paper.empty() ? NAN : quantile(over_paper, 0.5), 2),
+                    fixed(over_qhull.empty() ? NAN : quantile(over_qhull, 0.5), 2), formatValue(worst[methods[j].label])});
+  }
+  report["methods"] = per_method;
+  report["exact_methods_agree"] = !disagree;
+
+  std::cout << a.mesh.mesh << ": " << object.mesh().vertices.rows() << " vertices, " << report["ows_points"].get<std::size_t>()
+            << " OWS points; " << count << " force-closure grasps of " << a.contacts << " contacts (" << candidates
+            << " candidates), mu = " << a.friction << ", d = " << a.cone_edges << ", " << a.threads << " thread(s)\n";
+  if (report.contains("setup")) {
+    const auto& s = report["setup"];
+    std::cout << "object set-up: graspq (OWS + support index) " << fixed(s["graspq_seconds"].get<double>() * 1e3, 2)
+              << " ms, " << fixed(s["graspq_mib"].get<double>(), 1) << " MiB; CH(OWS) by qhull: "
+              << s["qhull_status"].get<std::string>() << " after " << fixed(s["qhull_seconds"].get<double>(), 2) << " s, peak "
+              << fixed(s["qhull_peak_mib"].get<double>(), 0) << " MiB"
+              << (s["qhull_detail"].get<std::string>().empty() ? "" : " (" + s["qhull_detail"].get<std::string>() + ")")
+              << "; ratio " << (s["speedup_is_lower_bound"].get<bool>() ? "> " : "")
+              << fixed(s["speedup"].get<double>(), 0) << "x\n";
+  }
+  std::cout << "time per grasp (us), facets built, and the median of grasp-by-grasp speed-ups:\n";
+  printTable(rows);
+  std::cout << "throughput: " << fixed(static_cast<double>(count) * static_cast<double>(width) / wall_s, 1)
+            << " evaluations/s (" << fixed(static_cast<double>(count) / wall_s, 2) << " grasps/s with every method)\n";
+  if (disagree) std::cout << "WARNING: exact methods disagree beyond 1e-9 (max_rel_diff)\n";
+
+  if (!a.json.empty()) {
+    std::ofstream out(a.json);
+    if (!out) throw InputError("cannot write " + a.json);
+    out << report.dump(2) << "\n";
+  }
+  std::string csv = a.csv;
+  if (csv.empty() && !a.plot.empty()) csv = a.plot + ".csv";
+  if (!csv.empty()) {
+    std::ofstream out(csv);
+    if (!out) throw InputError("cannot write " + csv);
+    out << "grasp,method,time_us,facets_built,force_closure,q1,qows,qellipsoid,status\n";
+    out.precision(17);
+    for (std::size_t g = 0; g < count; ++g) {
+      for (std::size_t j = 0; j < width; ++j) {
+        const Cell& c = cells[g * width + j];
+        out << g << "," << methods[j].label << "," << c.time_us << "," << c.quality.facets_built << ","
+            << (c.quality.force_closure ? 1 : 0) << "," << c.quality.q1 << "," << c.quality.qows << ","
+            << c.quality.qellipsoid << "," << toString(c.quality.status) << "\n";
+      }
+    }
+  }
+  if (!a.plot.empty()) {
+    // The plot is matplotlib's (python/graspq/plots.py), with Debian's python3.
+    const std::string command = "PYTHONPATH=\"" GRASPQ_PYTHON_DIR "${PYTHONPATH:+:$PYTHONPATH}\" /usr/bin/python3 -m graspq.plots fig5 --csv '" +
+                                csv + "' --png '" + a.plot + "'";
+    if (std::system(command.c_str()) != 0) throw InputError("plotting failed: " + command);
+    std::cerr << "bench: wrote " << a.plot << "\n";
+  }
+  return disagree ? 4 : 0;
+}
+
+}  // namespace graspq::cli

@@ -1,0 +1,32 @@
+// graspq bench: the seed paper's timing experiment (Fig. 5), every method side by side on the
+// same sampled force-closure grasps, and the object set-up against the paper's CH(OWS).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "commands.h"
+
+namespace graspq::cli {
+
+struct BenchArguments {
+  MeshArguments mesh;
+  int grasps = 100;
+  int contacts = 4;
+  double friction = 0.5;
+  int cone_edges = 8;
+  std::string methods = "brute,ellipsoid-qhull,ellipsoid-partial,paper,support,qhull-q1,pqh";
+  std::uint64_t seed = 1;
+  int threads = 1;
+  std::string csv;
+  std::string plot;
+  std::string json;
+  bool setup = true;
+  double setup_timeout_s = 60.0;
+  std::size_t setup_memory_mib = 8192;
+  int max_candidates = 0;  // 0: 1000 per wanted grasp
+};
+
+int runBench(const BenchArguments& arguments);
+
+}  // namespace graspq::cli

@@ -1,0 +1,121 @@
+// graspq bench, run as a user runs it: every method on the same sampled grasps, checked to agree.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/cli.h"
+#include "support/paths.h"
+
+namespace graspq {
+namespace {
+
+using testing::example;
+using testing::runCli;
+
+class BenchCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (testing::cliPath().empty()) GTEST_SKIP() << "graspq executable not built (GRASPQ_BUILD_APPS=OFF)";
+    directory_ = std::filesystem::temp_directory_path() / ("graspq-bench-" + std::to_string(getpid()));
+    std::filesystem::create_directories(directory_);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory_); }
+  std::string path(const std::string& name) const { return (directory_ / name).string(); }
+  std::filesystem::path directory_;
+};
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST_F(BenchCli, EveryMethodOnTheSameGraspsAgreesAndIsReported) {
+  const std::string json = path("summary.json"), csv = path("rows.csv");
+  const auto run = runCli("bench --mesh " + example("ellipsoid.off") +
+                          " --grasps 4 --methods brute,paper,support,qhull-q1,pqh,support-q1,ellipsoid-qhull,ellipsoid-partial"
+                          " --no-setup --seed 3 --json " + json + " --csv " + csv);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("x_brute"), std::string::npos) << run.out;
+  const nlohmann::json summary = readJson(json);
+  EXPECT_EQ(summary["grasps"], 4);
+  EXPECT_TRUE(summary["exact_methods_agree"].get<bool>());
+  EXPECT_FALSE(summary.contains("setup"));
+  for (const char* label : {"brute", "paper", "support", "qhull-q1", "pqh", "support-q1", "ellipsoid-qhull", "ellipsoid-partial"}) {
+    SCOPED_TRACE(label);
+    ASSERT_TRUE(summary["methods"].contains(label));
+    const auto& m = summary["methods"][label];
+    EXPECT_GT(m["median_us"].get<double>(), 0.0);
+    EXPECT_GE(m["p90_us"].get<double>(), m["median_us"].get<double>());
+    EXPECT_LE(m["max_rel_diff"].get<double>(), 1e-9);
+    EXPECT_GT(m["median_facets"].get<double>(), 0.0);
+  }
+  EXPECT_DOUBLE_EQ(summary["methods"]["brute"]["median_speedup_vs_brute"].get<double>(), 1.0);
+  // One CSV row per grasp and method, with the values the methods agreed on.
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "grasp,method,time_us,facets_built,force_closure,q1,qows,qellipsoid,status");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",1,"), std::string::npos) << "every sampled grasp is force closure: " << line;
+  }
+  EXPECT_EQ(rows, 4 * 8);
+}
+
+TEST_F(BenchCli, SameSeedSameGraspsWhateverTheThreads) {
+  auto values = [&](int threads) {
+    const std::string csv = path("t" + std::to_string(threads) + ".csv");
+    const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --grasps 6 --methods support --no-setup --seed 9"
+                            " --threads " + std::to_string(threads) + " --csv " + csv);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    std::ifstream in(csv);
+    std::vector<std::string> qows;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) qows.push_back(line.substr(line.find(",1,")));  // from force_closure on
+    return qows;
+  };
+  const auto one = values(1), two = values(2);
+  EXPECT_EQ(one.size(), 6u);
+  EXPECT_EQ(one, two);
+}
+
+TEST_F(BenchCli, ObjectSetUpIsComparedWithABoundedQhullRun) {
+  const std::string json = path("setup.json");
+  // 0.3 s is far too little for CH(OWS) of 5,136 points in 6-D: the run must be cut, and said so.
+  const auto run = runCli("bench --mesh " + example("ellipsoid.off") +
+                          " --grasps 1 --methods support --setup-timeout 0.3 --json " + json);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json setup = readJson(json)["setup"];
+  EXPECT_EQ(setup["qhull_status"], "timeout");
+  EXPECT_TRUE(setup["speedup_is_lower_bound"].get<bool>());
+  EXPECT_GT(setup["graspq_seconds"].get<double>(), 0.0);
+  EXPECT_GT(setup["graspq_mib"].get<double>(), 0.0);
+  EXPECT_NE(run.out.find("CH(OWS) by qhull: timeout"), std::string::npos) << run.out;
+  // A memory bound qhull cannot live within is reported as such.
+  const auto starved = runCli("bench --mesh " + example("ellipsoid.off") +
+                              " --grasps 1 --methods support --setup-memory 1 --setup-timeout 30 --json " + json);
+  ASSERT_EQ(starved.exit_code, 0) << starved.err;
+  EXPECT_EQ(readJson(json)["setup"]["qhull_status"], "out_of_memory") << readJson(json)["setup"].dump();
+}
+
+TEST_F(BenchCli, BadArgumentsAreOneLineErrors) {
+  for (const std::string& arguments : {std::string("--methods fastest"), std::string("--grasps 0"), std::string("--contacts 0"),
+                                       std::string("--threads 0"), std::string("--cone-edges 2")}) {
+    SCOPED_TRACE(arguments);
+    const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --no-setup " + arguments);
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_EQ(run.err.rfind("graspq: error: ", 0), 0u) << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  }
+  // Two point contacts are never force closure: no grasp to time, and the message says so.
+  const auto none = runCli("bench --mesh " + example("ellipsoid.off") + " --no-setup --contacts 2 --grasps 2 --max-candidates 50");
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("no force-closure grasp among 50"), std::string::npos) << none.err;
+}
+
+}  // namespace
+}  // namespace graspq
