@@ -41,3 +41,22 @@ if(GRASPQ_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
 endif()
+# Python bindings (python/, docs/python.md): ON by default when Python >= 3.11 with its development
+# files and pybind11 are found (Debian: python3-dev, pybind11-dev), OFF with the sanitizers (an
+# ASan module cannot be imported into a plain interpreter). Debian's /usr/bin/python3 (which has
+# python3-numpy and python3-matplotlib) is preferred over any other python3 on PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3.11 COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.10 CONFIG QUIET)
+endif()
+if(Python_FOUND AND pybind11_FOUND AND NOT GRASPQ_SANITIZE)
+  option(GRASPQ_BUILD_PYTHON "Build the Python bindings (python/)" ON)
+else()
+  option(GRASPQ_BUILD_PYTHON "Build the Python bindings (python/)" OFF)
+endif()
+if(GRASPQ_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -44,3 +44,15 @@ build_type=Release
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
   -DGRASPQ_BUILD_BENCHMARKS="$benchmarks" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
+# Python: let Debian's python3 import the package built in $build_dir/python (docs/python.md) through
+# a graspq.pth in its site-packages (or the user's, when that is not writable).
+if [ -d "$build_dir/python/graspq" ] && [ "$sanitize" = OFF ]; then
+  package_dir="$(cd "$build_dir/python" && pwd)"
+  for site in "$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')" \
+              "$(/usr/bin/python3 -c 'import site; print(site.getusersitepackages())')"; do
+    if mkdir -p "$site" 2>/dev/null && echo "$package_dir" > "$site/graspq.pth" 2>/dev/null; then
+      break
+    fi
+    echo "setup: cannot write $site/graspq.pth (use PYTHONPATH=$package_dir)" >&2
+  done
+fi

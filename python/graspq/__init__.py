@@ -1,0 +1,104 @@
+"""graspq: exact grasp quality for multi-finger grasps.
+
+Ferrari-Canny Q1 and the object-wrench-space metric Q_OWS (Strandberg & Wahlberg 2006), computed
+exactly by a partial convex hull of the grasp wrench space (Liu & Carpin). The C++ library is
+bound in ``graspq._graspq``; everything is re-exported here. Conventions (cone edges, tangent
+basis, centre of mass, torque scale, what a non-force-closure grasp returns) are those of the
+``graspq`` command line; see docs/python.md and docs/conventions.md.
+
+    >>> import numpy as np, graspq
+    >>> obj = graspq.GraspedObject("examples/ellipsoid.off")
+    >>> p = np.array([[0.06, 0, 0], [-0.03, 0.0346, 0], [-0.03, -0.0346, 0]])
+    >>> n = p / np.linalg.norm(p, axis=1, keepdims=True)       # outward unit normals
+    >>> q = obj.evaluate(p, n)                                   # method 'support': q1 and qows
+    >>> q.force_closure, q.q1, q.qows, q.to_dict()["status"]
+
+Functions and classes: GraspedObject (evaluate, evaluate_batch, object_wrench_space, ows_points,
+sample_surface, sample_grasps), Grasp, Quality, q1, q_ows, load_mesh, Mesh, mesh_properties,
+read_grasps, read_grasp_file, read_task_wrenches, friction_cone_edges, grasp_wrench_points,
+convex_hull, support_function, brute_force_quality, partial_hull_q1, support_quality, paper_qows,
+minimum_volume_enclosing_ellipsoid, methods, method_metrics; InputError (a ValueError) and
+MeshWarning. Plots: graspq.plots (matplotlib).
+"""
+from __future__ import annotations
+
+import os
+from functools import lru_cache
+from typing import Optional, Union
+
+from ._graspq import *  # noqa: F401,F403  (the bound library)
+from ._graspq import GraspedObject, InputError, __version__  # noqa: F401  (for readers and linters)
+from . import _graspq
+
+__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "__version__"]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+@lru_cache(maxsize=8)
+def _cached_object(path: str, mtime_ns: int, size: int, lenient_stl: bool) -> GraspedObject:
+    del mtime_ns, size  # part of the cache key only: a changed file is read again
+    return GraspedObject(path, lenient_stl=lenient_stl)
+
+
+def load_object(source: Union[PathLike, GraspedObject], lenient_stl: bool = False) -> GraspedObject:
+    """The GraspedObject of a mesh file, read once and cached (up to 8 files, keyed by path and
+    modification time), so that repeated q1()/q_ows() calls on a path reuse its object wrench
+    space. A GraspedObject is returned as is."""
+    if isinstance(source, GraspedObject):
+        return source
+    path = os.path.abspath(os.fspath(source))
+    try:
+        stat = os.stat(path)
+    except OSError:
+        return GraspedObject(path, lenient_stl=lenient_stl)  # raises InputError with the library's message
+    return _cached_object(path, stat.st_mtime_ns, stat.st_size, lenient_stl)
+
+
+def q1(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: float = 0.5, cone_edges: int = 8,
+       torque_scale: Optional[float] = None, cone_convention: str = "unit-edges", method: str = "pqh") -> float:
+    """Ferrari-Canny Q1 of one grasp: the radius of the largest origin-centred ball inside the grasp
+    wrench space, torques divided by ``torque_scale`` (default: the object's rho, GraspIt!'s
+    convention). 0.0 when the grasp is not force closure.
+
+    Arguments:
+      obj: a GraspedObject, or a mesh file (read once and cached, see load_object).
+      positions, normals: contact positions and outward unit surface normals, N x 3 each.
+      friction: Coulomb coefficient mu > 0 (0.5); cone_edges: friction cone edges d >= 3 (8).
+      cone_convention: 'unit-edges' (unit forces, the paper) or 'unit-normal' (GraspIt!/Dex-Net).
+      method: 'pqh' (partial QuickHull, fastest for Q1), 'support', 'brute' or 'ellipsoid-qhull';
+          every one is exact.
+
+    Raises InputError (a ValueError) for invalid input, with the library's message. For the
+    status, facet counts and time, call GraspedObject.evaluate(..., metrics='q1').
+    """
+    quality = load_object(obj).evaluate(positions, normals, method=method, metrics="q1", friction=friction,
+                                        cone_edges=cone_edges, torque_scale=torque_scale,
+                                        cone_convention=cone_convention)
+    return quality.q1
+
+
+def q_ows(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: float = 0.5, cone_edges: int = 8,
+          cone_convention: str = "unit-edges", method: str = "support") -> float:
+    """Q_OWS of one grasp (Strandberg & Wahlberg 2006; Eq. 3 of Liu & Carpin): how far the object
+    wrench space can be inflated inside the grasp wrench space, i.e. the largest disturbance force
+    that, pushing anywhere on the object's surface (within the friction cone there), the grasp
+    resists with unit contact forces. 0.0 when the grasp is not force closure. Invariant under the
+    torque scale and under uniform scaling of the object.
+
+    Arguments:
+      obj: a GraspedObject, or a mesh file (read once and cached, see load_object). The object's
+          OWS (m vertices x d cone edges) and its support index are built on the first call for a
+          (friction, cone_edges, cone_convention) and reused afterwards.
+      positions, normals: contact positions and outward unit surface normals, N x 3 each.
+      friction: Coulomb coefficient mu > 0 (0.5); cone_edges: friction cone edges d >= 3 (8).
+      cone_convention: 'unit-edges' (unit forces, the paper) or 'unit-normal' (GraspIt!/Dex-Net).
+      method: 'support' (exact, fastest), 'paper' (Algorithm 1 of the seed paper) or 'brute'
+          (the full hull by qhull); all exact.
+
+    Raises InputError (a ValueError) for invalid input, with the library's message. For the
+    status, facet counts and time, call GraspedObject.evaluate(..., metrics='qows').
+    """
+    quality = load_object(obj).evaluate(positions, normals, method=method, metrics="qows", friction=friction,
+                                        cone_edges=cone_edges, cone_convention=cone_convention)
+    return quality.qows

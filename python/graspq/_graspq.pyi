@@ -1,0 +1,222 @@
+"""Type stub of graspq._graspq, the compiled module (python/src/*.cpp). The docstrings of the
+module itself (help(graspq.GraspedObject.evaluate), ...) say the same in more words."""
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+PathLike = Union[str, os.PathLike[str]]
+ArrayN3 = npt.ArrayLike  # N x 3 float
+ArrayN6 = npt.ArrayLike  # N x 6 float
+Metrics = Union[None, str, Sequence[str]]  # "q1,qows" or ["q1", "qows"]
+
+
+class InputError(ValueError):
+    """Invalid input (file, parameter, grasp), with the command line's message."""
+
+
+class MeshWarning(UserWarning):
+    """A mesh was accepted with a caveat (open, no volume, skipped vertices, lenient STL)."""
+
+
+# ---- meshes ---------------------------------------------------------------------------------
+class Mesh:
+    def __init__(self, vertices: ArrayN3, triangles: npt.ArrayLike) -> None: ...
+    @property
+    def vertices(self) -> np.ndarray: ...  # V x 3, read-only view
+    @property
+    def triangles(self) -> np.ndarray: ...  # T x 3 int32, read-only view
+
+
+class LoadedMesh:
+    mesh: Mesh
+    format: str  # 'off', 'stl-ascii', 'stl-binary', 'assimp:<ext>'
+    warnings: List[str]
+
+
+def load_mesh(path: PathLike, lenient_stl: bool = False) -> LoadedMesh: ...
+
+
+class MeshProperties:
+    oriented_triangles: np.ndarray
+    orientation_flipped: bool
+    closed: bool
+    boundary_edges: int
+    nonmanifold_edges: int
+    degenerate_triangles: int
+    area: float
+    area_centroid: np.ndarray
+    volume: float
+    center_of_mass: np.ndarray
+    center_is_area_centroid: bool
+    rho: float
+    vertex_normals: np.ndarray
+    normal_vertices: List[int]
+
+
+def mesh_properties(mesh: Mesh) -> MeshProperties: ...
+
+
+# ---- wrenches, hulls, ellipsoids ----------------------------------------------------------------
+def friction_cone_edges(normal: npt.ArrayLike, friction: float = 0.5, cone_edges: int = 8,
+                        cone_convention: str = "unit-edges") -> np.ndarray: ...
+def tangent_basis(axis: npt.ArrayLike) -> Tuple[np.ndarray, np.ndarray]: ...
+def grasp_wrench_points(positions: ArrayN3, normals: ArrayN3, center: npt.ArrayLike, friction: float = 0.5,
+                        cone_edges: int = 8, cone_convention: str = "unit-edges",
+                        torque_scale: float = 1.0) -> np.ndarray: ...
+
+
+class ConvexHull:
+    status: str  # 'ok', 'rank_deficient', 'qhull_error'
+    message: str
+    options: str
+    rank: int
+    normals: np.ndarray  # F x 6
+    offsets: np.ndarray  # F
+    vertices: List[int]
+    def __len__(self) -> int: ...
+
+
+def convex_hull(points: ArrayN6, qhull_options: str = "Qt", rank_tolerance: float = 1e-10,
+                want_vertices: bool = False) -> ConvexHull: ...
+def support_function(points: ArrayN6, directions: ArrayN6) -> np.ndarray: ...
+
+
+class Ellipsoid:
+    status: str  # 'converged', 'iteration limit', 'rank deficient', 'numerical failure'
+    message: str
+    rank: int
+    shape: np.ndarray
+    shape_inverse: np.ndarray
+    log_det_shape: float
+    log_volume: float
+    volume_ratio_bound: float
+    max_mahalanobis: float
+    iterations: int
+    newton_steps: int
+    support: List[int]
+    weights: np.ndarray
+    valid: bool
+    def support_function(self, directions: ArrayN6) -> np.ndarray: ...
+
+
+def minimum_volume_enclosing_ellipsoid(points: ArrayN6, epsilon: float = 1e-7,
+                                       max_iterations: int = 1000000) -> Ellipsoid: ...
+
+
+class ObjectWrenchSpace:
+    def __init__(self, points: ArrayN6) -> None: ...
+    @property
+    def points(self) -> np.ndarray: ...  # m*d x 6, read-only view
+    @property
+    def empty(self) -> bool: ...
+    def __len__(self) -> int: ...
+    def build_support_index(self) -> int: ...
+    def support(self, directions: ArrayN6) -> np.ndarray: ...
+    def enclosing_ellipsoid(self) -> Ellipsoid: ...
+    def hull_vertices(self, memory_budget_mib: int = 8192) -> List[int]: ...
+    @staticmethod
+    def estimate_hull(points: int) -> Dict[str, int]: ...
+
+
+# ---- grasps and their quality ------------------------------------------------------------------
+def methods() -> List[str]: ...
+def method_metrics(method: str) -> str: ...
+
+
+class Quality:
+    id: str
+    force_closure: bool
+    q1: Optional[float]
+    qows: Optional[float]
+    qellipsoid: Optional[float]
+    qtws: Optional[float]
+    method: str
+    status: str  # 'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure'
+    time_us: float
+    facets_built: int
+    full_hull_facets: int
+    friction: Optional[float]
+    cone_edges: Optional[int]
+    message: Optional[str]
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_json(self) -> str: ...
+
+
+class Grasp:
+    id: str
+    friction: Optional[float]
+    cone_edges: Optional[int]
+    def __init__(self, positions: ArrayN3, normals: ArrayN3, id: str = "", friction: Optional[float] = None,
+                 cone_edges: Optional[int] = None) -> None: ...
+    @property
+    def positions(self) -> np.ndarray: ...
+    @property
+    def normals(self) -> np.ndarray: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_json(self) -> str: ...
+    @staticmethod
+    def from_dict(grasp: Dict[str, Any]) -> Grasp: ...
+    @staticmethod
+    def from_json(line: str) -> Grasp: ...
+
+
+class GraspLine:
+    line: int
+    id: str
+    grasp: Optional[Grasp]
+    error: Optional[str]
+
+
+def read_grasp_file(path: PathLike) -> List[GraspLine]: ...
+def read_grasps(path: PathLike) -> List[Grasp]: ...
+def read_task_wrenches(path: PathLike) -> np.ndarray: ...
+
+
+GraspLike = Union[Grasp, Tuple[ArrayN3, ArrayN3], Dict[str, Any]]
+
+
+class GraspedObject:
+    def __init__(self, mesh: Union[PathLike, Mesh], lenient_stl: bool = False) -> None: ...
+    @property
+    def mesh(self) -> Mesh: ...
+    @property
+    def properties(self) -> MeshProperties: ...
+    @property
+    def rho(self) -> float: ...
+    @property
+    def center_of_mass(self) -> np.ndarray: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def format(self) -> str: ...
+    @property
+    def warnings(self) -> List[str]: ...
+    def object_wrench_space(self, friction: float = 0.5, cone_edges: int = 8, cone_convention: str = "unit-edges",
+                            torque_scale: Optional[float] = None) -> ObjectWrenchSpace: ...
+    def ows_points(self, friction: float = 0.5, cone_edges: int = 8, cone_convention: str = "unit-edges",
+                   torque_scale: Optional[float] = None) -> np.ndarray: ...
+    def evaluate(self, positions: Union[ArrayN3, Grasp], normals: Optional[ArrayN3] = None, *,
+                 method: str = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
+                 torque_scale: Optional[float] = None, cone_convention: str = "unit-edges",
+                 task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: str = "all",
+                 memory_budget_mib: int = 8192, id: str = "") -> Quality: ...
+    def evaluate_batch(self, grasps: Sequence[GraspLike], *, method: str = "support", metrics: Metrics = None,
+                       friction: float = 0.5, cone_edges: int = 8, torque_scale: Optional[float] = None,
+                       cone_convention: str = "unit-edges", task_wrenches: Union[None, ArrayN6, PathLike] = None,
+                       ows_vertices: str = "all", memory_budget_mib: int = 8192,
+                       threads: Optional[int] = None) -> List[Quality]: ...
+    def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+    def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...
+
+
+# ---- metrics on raw wrench point sets ----------------------------------------------------------
+def brute_force_quality(gws: ArrayN6, ows: Optional[ArrayN6] = None, metrics: Metrics = None) -> Quality: ...
+def partial_hull_q1(gws: ArrayN6) -> Quality: ...
+def support_quality(gws: ArrayN6, disturbance: Union[ArrayN6, Ellipsoid]) -> Quality: ...
+def paper_qows(gws: ArrayN6, ows_vertices: ArrayN6) -> Quality: ...

@@ -1,0 +1,632 @@
+// Grasp evaluation: graspq.Grasp, graspq.Quality (the CLI's record), graspq.GraspedObject with
+// evaluate / evaluate_batch (GIL released, TBB in parallel), grasp and task wrench files, surface
+// sampling, and the metrics on raw wrench point sets.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "bindings.h"
+#include "evaluation.h"
+#include "graspq/grasp/grasp_file.h"
+#include "graspq/grasp/quality_record.h"
+#include "graspq/grasp/task_wrench_file.h"
+#include "graspq/mesh/load_mesh.h"
+#include "graspq/mesh/surface_sampling.h"
+#include "graspq/metrics/brute_force.h"
+#include "graspq/metrics/paper_method.h"
+#include "graspq/metrics/support_method.h"
+
+namespace graspq::python {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microsecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+MetricSelection parseMetricNames(const py::handle& metrics) {
+  std::vector<std::string> names;
+  if (py::isinstance<py::str>(metrics)) {
+    std::stringstream stream(metrics.cast<std::string>());
+    std::string name;
+    while (std::getline(stream, name, ',')) names.push_back(name);
+  } else {
+    for (const py::handle item : metrics) names.push_back(py::str(item).cast<std::string>());
+  }
+  MetricSelection selection{false, false, false, false};
+  for (const std::string& name : names) {
+    if (name == "q1") {
+      selection.q1 = true;
+    } else if (name == "qows") {
+      selection.qows = true;
+    } else if (name == "qellipsoid") {
+      selection.qellipsoid = true;
+    } else if (name == "qtws") {
+      selection.qtws = true;
+    } else {
+      throw InputError("unknown metric '" + name + "' in metrics (available: q1, qows, qellipsoid, qtws)");
+    }
+  }
+  return selection;
+}
+
+std::string metricNames(const MetricSelection& m) {
+  std::string names;
+  for (const auto& [on, name] : {std::pair{m.q1, "q1"}, {m.qows, "qows"}, {m.qellipsoid, "qellipsoid"}, {m.qtws, "qtws"}}) {
+    if (on) names += (names.empty() ? "" : ",") + std::string(name);
+  }
+  return names;
+}
+
+std::shared_ptr<const WrenchPoints> taskWrenches(const py::handle& value) {
+  if (value.is_none()) return nullptr;
+  if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
+    return std::make_shared<const WrenchPoints>(readTaskWrenchFile(value.cast<std::filesystem::path>()));
+  }
+  WrenchPoints points = toWrenchPoints(value, "task_wrenches");
+  if (!points.allFinite()) throw InputError("task_wrenches must be finite");
+  return std::make_shared<const WrenchPoints>(std::move(points));
+}
+
+/// One grasp as the batch evaluation sees it: a Grasp, a (positions, normals) pair or a dict in
+/// the grasp-file format.
+GraspSpec toGraspSpec(const py::handle& item, std::size_t index) {
+  if (py::isinstance<GraspSpec>(item)) return item.cast<GraspSpec>();
+  const std::string where = "grasps[" + std::to_string(index) + "]";
+  if (py::isinstance<py::dict>(item)) return parseGrasp(toJson(item), where, std::to_string(index));
+  if (py::isinstance<py::tuple>(item) || py::isinstance<py::list>(item)) {
+    const py::sequence pair = py::reinterpret_borrow<py::sequence>(item);
+    if (pair.size() == 2) {
+      GraspSpec grasp;
+      grasp.id = std::to_string(index);
+      grasp.contacts = toContacts(pair[0], pair[1]);
+      return grasp;
+    }
+  }
+  throw InputError(where + ": a grasp must be a graspq.Grasp, a (positions, normals) pair or a dict "
+                   "in the grasp-file format");
+}
+
+/// A Grasp from arrays, checked with the library's messages (validateContact).
+GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, const std::string& id,
+                    std::optional<double> friction, std::optional<int> cone_edges) {
+  GraspSpec grasp;
+  grasp.id = id;
+  grasp.contacts = toContacts(positions, normals);
+  const std::string at = "grasp " + id;
+  if (grasp.contacts.empty()) throw InputError(at + ": a grasp needs at least 1 contact");
+  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) validateContact(grasp.contacts[i], at + ": contact " + std::to_string(i));
+  if (friction && !(std::isfinite(*friction) && *friction > 0.0)) {
+    throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
+  }
+  if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
+    throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
+  }
+  grasp.friction = friction;
+  grasp.cone_edges = cone_edges;
+  return grasp;
+}
+
+Points3 contactColumn(const GraspSpec& grasp, bool normals) {
+  Points3 rows(static_cast<Eigen::Index>(grasp.contacts.size()), 3);
+  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+    rows.row(static_cast<Eigen::Index>(i)) = normals ? grasp.contacts[i].normal : grasp.contacts[i].position;
+  }
+  return rows;
+}
+
+/// The keyword arguments every evaluation takes: `graspq eval`'s options, same names and defaults.
+#define GRASPQ_EVAL_ARGS                                                                                    \
+  py::arg("method") = "support", py::arg("metrics") = py::none(), py::arg("friction") = 0.5,                 \
+      py::arg("cone_edges") = 8, py::arg("torque_scale") = py::none(), py::arg("cone_convention") = "unit-edges", \
+      py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192
+
+constexpr const char* kEvalArgsDoc =
+    "Keyword arguments (the names and defaults of `graspq eval`):\n"
+    "  method: 'support' (exact, fastest; q1, qows, qtws), 'pqh' (q1), 'paper' (qows, Algorithm 1 of\n"
+    "      the seed paper), 'brute' (full qhull; q1, qows, qtws), 'ellipsoid-qhull' (q1, qellipsoid),\n"
+    "      'ellipsoid-partial' (qellipsoid). Default 'support'.\n"
+    "  metrics: 'q1,qows' or ['q1', 'qows'], a subset of q1, qows, qellipsoid, qtws. Default: every\n"
+    "      metric the method computes (qtws only when task_wrenches is given).\n"
+    "  friction: Coulomb coefficient mu > 0 (0.5); a Grasp's own friction overrides it.\n"
+    "  cone_edges: friction cone edges d >= 3 (8); a Grasp's own cone_edges overrides it.\n"
+    "  torque_scale: torques are divided by this length for Q1 (default: the object's rho).\n"
+    "  cone_convention: 'unit-edges' (unit forces, the paper) or 'unit-normal' (GraspIt!/Dex-Net).\n"
+    "  task_wrenches: K x 6 array [fx fy fz tx ty tz] (torques about the centre of mass, unscaled)\n"
+    "      or a task wrench file (the CLI's --tws), for metric qtws.\n"
+    "  ows_vertices: method 'paper': 'all' (exact) or 'hull' (V(CH(OWS)) by qhull, as in the paper).\n"
+    "  memory_budget_mib: MiB allowed for CH(OWS) with ows_vertices='hull' (8192).\n";
+
+}  // namespace
+
+EvaluationOptions makeEvaluationOptions(const std::string& method, const py::handle& metrics, double friction,
+                                        int cone_edges, std::optional<double> torque_scale,
+                                        const std::string& cone_convention, const py::handle& task_wrenches,
+                                        const std::string& ows_vertices, std::size_t memory_budget_mib) {
+  EvaluationOptions options;
+  options.method = method;
+  options.task_wrenches = taskWrenches(task_wrenches);
+  if (metrics.is_none()) {
+    options.metrics = methodMetrics(method);
+    options.metrics.qtws = options.metrics.qtws && options.task_wrenches;
+  } else {
+    options.metrics = parseMetricNames(metrics);
+  }
+  if (ows_vertices != "all" && ows_vertices != "hull") {
+    throw InputError("unknown ows_vertices '" + ows_vertices + "' (available: all, hull)");
+  }
+  options.ows_vertices = ows_vertices == "hull" ? OwsVertices::kHull : OwsVertices::kAll;
+  options.memory_budget_bytes = memory_budget_mib << 20;
+  options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention)};
+  options.torque_scale = torque_scale;
+  validateEvaluationOptions(options);
+  return options;
+}
+
+PyGraspedObject::PyGraspedObject(TriangleMesh mesh, std::string source, std::string format,
+                                 std::vector<std::string> warnings)
+    : object_(std::make_unique<GraspedObject>(std::move(mesh))),
+      source_(std::move(source)),
+      format_(std::move(format)),
+      warnings_(std::move(warnings)) {
+  // The CLI's warnings about the object (apps/graspq), in the same words.
+  const MeshProperties& p = object_->properties();
+  if (!p.closed) {
+    warnings_.push_back(source_ + ": mesh is open (" + std::to_string(p.boundary_edges) + " boundary and " +
+                        std::to_string(p.nonmanifold_edges) +
+                        " non-manifold edges): centre of mass taken as the area centroid, volume not meaningful");
+  } else if (p.center_is_area_centroid) {
+    warnings_.push_back(source_ + ": closed mesh encloses no volume: centre of mass taken as the area centroid");
+  }
+  const Eigen::Index skipped = object_->mesh().vertices.rows() - static_cast<Eigen::Index>(p.normal_vertices.size());
+  if (skipped > 0) {
+    warnings_.push_back(source_ + ": " + std::to_string(skipped) +
+                        " vertices have a zero normal and are skipped in the object wrench space");
+  }
+}
+
+double PyGraspedObject::torqueScale(const EvaluationOptions& options) const {
+  return options.torque_scale.value_or(object_->properties().rho);
+}
+
+void PyGraspedObject::prepare(const FrictionModel& model, const EvaluationOptions& options) const {
+  // As `graspq eval` does before timing a grasp: the OWS, its index, its ellipsoid, CH(OWS).
+  const MetricSelection& m = options.metrics;
+  if (!m.qows && !m.qellipsoid) return;
+  const ObjectWrenchSpace& ows = object_->objectWrenchSpace(model, torqueScale(options));
+  if (ows.empty()) return;
+  if (options.method == "support" && m.qows) ows.supportIndex();
+  if (m.qellipsoid) ows.enclosingEllipsoid();
+  if (options.method == "paper" && options.ows_vertices == OwsVertices::kHull) ows.hullVertices(options.memory_budget_bytes);
+}
+
+FrictionModel PyGraspedObject::modelFor(const GraspSpec& grasp, const EvaluationOptions& options) {
+  FrictionModel model = options.friction;
+  if (grasp.friction) model.friction = *grasp.friction;
+  if (grasp.cone_edges) model.cone_edges = *grasp.cone_edges;
+  return model;
+}
+
+QualityResult PyGraspedObject::evaluate(const GraspSpec& grasp, const EvaluationOptions& options) const {
+  const FrictionModel model = modelFor(grasp, options);
+  prepare(model, options);  // object set-up, not timed
+  const Clock::time_point start = Clock::now();
+  QualityResult result;
+  result.quality = object_->evaluate(grasp.contacts, model, options);
+  result.time_us = microsecondsSince(start);
+  result.id = grasp.id;
+  result.metrics = options.metrics;
+  result.model = model;
+  return result;
+}
+
+std::vector<QualityResult> PyGraspedObject::evaluateBatch(const std::vector<GraspSpec>& grasps,
+                                                          const EvaluationOptions& options, int threads) const {
+  // Object set-up for every friction model of the batch, once, before the parallel loop: the
+  // loop then only reads the shared OWS structures.
+  std::set<std::tuple<double, int>> models;
+  for (const GraspSpec& grasp : grasps) {
+    const FrictionModel model = modelFor(grasp, options);
+    if (models.emplace(model.friction, model.cone_edges).second) prepare(model, options);
+  }
+  std::vector<QualityResult> results(grasps.size());
+  std::vector<std::exception_ptr> errors(grasps.size());
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grasps.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        try {
+          results[i] = evaluate(grasps[i], options);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+      }
+    });
+  });
+  for (const std::exception_ptr& error : errors) {  // the first failing grasp in input order
+    if (error) std::rethrow_exception(error);
+  }
+  return results;
+}
+
+nlohmann::ordered_json QualityResult::record() const {
+  nlohmann::ordered_json out = qualityRecord(id, quality, metrics, model.value_or(FrictionModel{}), time_us);
+  if (!model) {  // a metric of raw wrench points: no friction model to report
+    out.erase("friction");
+    out.erase("cone_edges");
+  }
+  return out;
+}
+
+namespace {
+
+/// A result of the point-set functions (no object, no friction model).
+QualityResult pointSetResult(GraspQuality quality, const MetricSelection& metrics, Clock::time_point start) {
+  QualityResult result;
+  result.time_us = microsecondsSince(start);
+  result.quality = std::move(quality);
+  result.metrics = metrics;
+  return result;
+}
+
+std::optional<double> metricValue(bool selected, double value) {
+  return selected ? std::optional<double>(value) : std::nullopt;
+}
+
+std::string formatValue(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+}  // namespace
+
+void bindEvaluation(py::module_& m) {
+  static py::exception<void> mesh_warning(m, "MeshWarning", PyExc_UserWarning);
+  mesh_warning.attr("__doc__") = "A mesh was accepted with a caveat (open, no volume, skipped vertices, lenient STL).";
+
+  m.def(
+      "methods", [] { return std::vector<std::string>(availableMethods().begin(), availableMethods().end()); },
+      "The method names evaluate() accepts, fastest exact method first.");
+  m.def(
+      "method_metrics", [](const std::string& method) { return metricNames(methodMetrics(method)); },
+      py::arg("method"), "The metrics a method can compute, comma-separated ('' for an unknown method).");
+
+  py::class_<QualityResult>(m, "Quality",
+                            "One evaluated grasp: the fields of a `graspq eval` JSON record. A metric that was "
+                            "not selected is None (and absent from to_dict()).")
+      .def_readonly("id", &QualityResult::id)
+      .def_property_readonly("force_closure", [](const QualityResult& r) { return r.quality.force_closure; })
+      .def_property_readonly("q1", [](const QualityResult& r) { return metricValue(r.metrics.q1, r.quality.q1); },
+                             "Ferrari-Canny Q1 (torques / torque_scale), 0 unless force closure")
+      .def_property_readonly("qows", [](const QualityResult& r) { return metricValue(r.metrics.qows, r.quality.qows); },
+                             "Q_OWS (Eq. 3 of the seed paper), 0 unless force closure")
+      .def_property_readonly("qellipsoid",
+                             [](const QualityResult& r) { return metricValue(r.metrics.qellipsoid, r.quality.qellipsoid); },
+                             "the ellipsoid approximation of Q_OWS (approximate; <= qows)")
+      .def_property_readonly("qtws", [](const QualityResult& r) { return metricValue(r.metrics.qtws, r.quality.qtws); },
+                             "Q_TWS for the task wrenches given")
+      .def_property_readonly("method", [](const QualityResult& r) { return r.quality.method; })
+      .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality.status)); },
+                             "'ok', 'not_force_closure', 'degenerate_input' or 'numerical_failure'")
+      .def_readonly("time_us", &QualityResult::time_us, "this grasp's compute time (object set-up excluded)")
+      .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality.facets_built; })
+      .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality.full_hull_facets; })
+      .def_property_readonly("friction", [](const QualityResult& r) {
+        return r.model ? std::optional<double>(r.model->friction) : std::nullopt;
+      })
+      .def_property_readonly("cone_edges", [](const QualityResult& r) {
+        return r.model ? std::optional<int>(r.model->cone_edges) : std::nullopt;
+      })
+      .def_property_readonly("message", [](const QualityResult& r) {
+        return r.quality.message.empty() ? std::nullopt : std::optional<std::string>(r.quality.message);
+      }, "detail for a status other than 'ok' (None when there is none)")
+      .def("to_dict", [](const QualityResult& r) { return toPython(r.record()); },
+           "The record as a dict, key for key what `graspq eval` writes for this grasp.")
+      .def("to_json", [](const QualityResult& r) { return r.record().dump(); },
+           "The record as one line of JSON, as `graspq eval` writes it.")
+      .def("__repr__", [](const QualityResult& r) {
+        std::string text = "Quality(id='" + r.id + "', force_closure=" + (r.quality.force_closure ? "True" : "False");
+        if (r.metrics.q1) text += ", q1=" + formatValue(r.quality.q1);
+        if (r.metrics.qows) text += ", qows=" + formatValue(r.quality.qows);
+        if (r.metrics.qellipsoid) text += ", qellipsoid=" + formatValue(r.quality.qellipsoid);
+        if (r.metrics.qtws) text += ", qtws=" + formatValue(r.quality.qtws);
+        return text + ", method='" + r.quality.method + "', status='" + std::string(toString(r.quality.status)) +
+               "', facets_built=" + std::to_string(r.quality.facets_built) + ")";
+      });
+
+  py::class_<GraspSpec>(m, "Grasp",
+                        "A grasp: contact positions and outward unit normals (N x 3 each), an id, and optionally "
+                        "its own friction coefficient and cone edges (which override the evaluation's).")
+      .def(py::init(&makeGrasp), py::arg("positions"), py::arg("normals"), py::arg("id") = "",
+           py::arg("friction") = py::none(), py::arg("cone_edges") = py::none(),
+           "Grasp(positions, normals, id='', friction=None, cone_edges=None). Raises InputError for a "
+           "non-finite coordinate or a zero normal (the library's messages).")
+      .def_readwrite("id", &GraspSpec::id)
+      .def_property_readonly("positions", [](const GraspSpec& g) { return contactColumn(g, false); }, "N x 3 (a copy)")
+      .def_property_readonly("normals", [](const GraspSpec& g) { return contactColumn(g, true); }, "N x 3 (a copy)")
+      .def_readonly("friction", &GraspSpec::friction)
+      .def_readonly("cone_edges", &GraspSpec::cone_edges)
+      .def("__len__", [](const GraspSpec& g) { return g.contacts.size(); })
+      .def("to_dict", [](const GraspSpec& g) { return toPython(graspToJson(g)); },
+           "The grasp-file form: {'id', 'contacts': [{'position', 'normal'}, ...], ['friction'], ['cone_edges']}.")
+      .def("to_json", [](const GraspSpec& g) { return graspToJson(g).dump(); }, "One line of a grasp file.")
+      .def_static(
+          "from_dict", [](const py::dict& d) { return parseGrasp(toJson(d), "grasp", ""); }, py::arg("grasp"),
+          "A Grasp from the grasp-file form (validated by the CLI's parser, with its messages).")
+      .def_static(
+          "from_json",
+          [](const std::string& line) {
+            try {
+              return parseGrasp(nlohmann::json::parse(line), "grasp", "");
+            } catch (const nlohmann::json::exception& e) {
+              throw InputError(std::string("grasp: not valid JSON: ") + e.what());
+            }
+          },
+          py::arg("line"), "A Grasp from one line of a grasp file.")
+      .def("__repr__", [](const GraspSpec& g) {
+        return "Grasp(id='" + g.id + "', " + std::to_string(g.contacts.size()) + " contacts)";
+      });
+
+  py::class_<GraspLine>(m, "GraspLine", "One line of a grasp file: a grasp, or the error that line produced.")
+      .def_readonly("line", &GraspLine::line, "1-based line number")
+      .def_readonly("id", &GraspLine::id)
+      .def_readonly("grasp", &GraspLine::grasp, "the Grasp, or None when the line is malformed")
+      .def_property_readonly("error", [](const GraspLine& l) {
+        return l.error.empty() ? std::nullopt : std::optional<std::string>(l.error);
+      }, "'file:line: what is wrong', or None");
+
+  m.def("read_grasp_file", &readGraspFile, py::arg("path"),
+        "read_grasp_file(path) -> list[GraspLine]: every non-blank line; a malformed line has .error set and "
+        "the rest are still read (as `graspq eval` does). Raises InputError if the file cannot be opened.");
+  m.def(
+      "read_grasps",
+      [](const std::filesystem::path& path) {
+        std::vector<GraspSpec> grasps;
+        for (const GraspLine& line : readGraspFile(path)) {
+          if (!line.grasp) throw InputError(line.error);
+          grasps.push_back(*line.grasp);
+        }
+        return grasps;
+      },
+      py::arg("path"), "read_grasps(path) -> list[Grasp]; raises InputError with the first malformed line's message.");
+  m.def("read_task_wrenches", &readTaskWrenchFile, py::arg("path"),
+        "read_task_wrenches(path) -> K x 6 array: a task wrench file (one 'fx fy fz tx ty tz' a line).");
+
+  py::class_<PyGraspedObject, std::shared_ptr<PyGraspedObject>>(
+      m, "GraspedObject",
+      "An object to grasp: its mesh, its DESIGN.md properties and its object wrench spaces, each built once "
+      "per friction model and reused by every grasp and every thread.")
+      .def(py::init([](const py::object& source, bool lenient_stl) {
+             std::shared_ptr<PyGraspedObject> object;
+             if (py::isinstance<TriangleMesh>(source)) {
+               object = std::make_shared<PyGraspedObject>(source.cast<TriangleMesh>(), "mesh", "arrays",
+                                                          std::vector<std::string>{});
+             } else {
+               const auto path = source.cast<std::filesystem::path>();
+               LoadedMesh loaded = loadMesh(path, MeshLoadOptions{.strict_stl = !lenient_stl});
+               object = std::make_shared<PyGraspedObject>(std::move(loaded.mesh), path.string(), loaded.format,
+                                                          std::move(loaded.warnings));
+             }
+             for (const std::string& warning : object->warnings()) {
+               if (PyErr_WarnEx(mesh_warning.ptr(), warning.c_str(), 2) != 0) throw py::error_already_set();
+             }
+             return object;
+           }),
+           py::arg("mesh"), py::arg("lenient_stl") = false,
+           "GraspedObject(mesh, lenient_stl=False): from a mesh file (path) or a graspq.Mesh. The CLI's "
+           "warnings (open mesh, skipped vertices, lenient STL) are issued as graspq.MeshWarning and kept in "
+           ".warnings. Raises InputError for a bad file.")
+      .def_property_readonly(
+          "mesh", [](const PyGraspedObject& o) -> const TriangleMesh& { return o.object().mesh(); },
+          py::return_value_policy::reference_internal)
+      .def_property_readonly(
+          "properties", [](const PyGraspedObject& o) -> const MeshProperties& { return o.object().properties(); },
+          py::return_value_policy::reference_internal, "MeshProperties (centre of mass, rho, normals, ...)")
+      .def_property_readonly("rho", [](const PyGraspedObject& o) { return o.object().properties().rho; })
+      .def_property_readonly("center_of_mass",
+                             [](const PyGraspedObject& o) { return Eigen::Vector3d(o.object().properties().center_of_mass); })
+      .def_property_readonly("source", &PyGraspedObject::source, "the file it was read from, or 'mesh'")
+      .def_property_readonly("format", &PyGraspedObject::format)
+      .def_property_readonly("warnings", &PyGraspedObject::warnings)
+      .def(
+          "object_wrench_space",
+          [](const PyGraspedObject& o, double friction, int cone_edges, const std::string& cone_convention,
+             std::optional<double> torque_scale) -> const ObjectWrenchSpace& {
+            const FrictionModel model = makeFrictionModel(friction, cone_edges, cone_convention);
+            if (torque_scale && !(std::isfinite(*torque_scale) && *torque_scale > 0.0)) {
+              throw InputError("torque scale must be finite and > 0");
+            }
+            py::gil_scoped_release release;
+            return o.object().objectWrenchSpace(model, torque_scale.value_or(o.object().properties().rho));
+          },
+          py::return_value_policy::reference_internal, py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
+          py::arg("cone_convention") = "unit-edges", py::arg("torque_scale") = py::none(),
+          "object_wrench_space(friction=0.5, cone_edges=8, cone_convention='unit-edges', torque_scale=None) "
+          "-> ObjectWrenchSpace\n\nThe OWS of this object (torques divided by torque_scale, default rho): built "
+          "on the first call for these parameters, then the same object every time (shared with evaluate()).")
+      .def(
+          "ows_points",
+          [](const PyGraspedObject& o, double friction, int cone_edges, const std::string& cone_convention,
+             std::optional<double> torque_scale) -> const WrenchPoints& {
+            const FrictionModel model = makeFrictionModel(friction, cone_edges, cone_convention);
+            py::gil_scoped_release release;
+            return o.object().objectWrenchPoints(model, torque_scale.value_or(o.object().properties().rho));
+          },
+          py::return_value_policy::reference_internal, py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
+          py::arg("cone_convention") = "unit-edges", py::arg("torque_scale") = py::none(),
+          "ows_points(...) -> (m*d, 6) array: object_wrench_space(...).points, a read-only view of the cached OWS.")
+      .def(
+          "evaluate",
+          [](const PyGraspedObject& o, const py::handle& positions, const py::handle& normals, const std::string& method,
+             const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
+             const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
+             std::size_t memory_budget_mib, const std::string& id) {
+            const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
+                                                                    cone_convention, task_wrenches, ows_vertices,
+                                                                    memory_budget_mib);
+            GraspSpec grasp = py::isinstance<GraspSpec>(positions) ? positions.cast<GraspSpec>() : GraspSpec{};
+            if (py::isinstance<GraspSpec>(positions)) {
+              if (!normals.is_none()) throw InputError("evaluate(grasp): pass a Grasp or positions and normals, not both");
+              if (!id.empty()) grasp.id = id;
+            } else {
+              if (normals.is_none()) throw InputError("evaluate: normals are missing (positions and normals, N x 3 each)");
+              grasp.id = id;
+              grasp.contacts = toContacts(positions, normals);
+            }
+            py::gil_scoped_release release;
+            return o.evaluate(grasp, options);
+          },
+          py::arg("positions"), py::arg("normals") = py::none(), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("id") = "",
+          (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
+                       "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
+                       "memory_budget_mib=8192, id='') -> Quality\n\n"
+                       "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
+                       "Grasp as the only positional argument). The object's set-up (OWS, its index) is done first "
+                       "and not timed. Raises InputError for invalid input.\n\n") +
+           kEvalArgsDoc)
+              .c_str())
+      .def(
+          "evaluate_batch",
+          [](const PyGraspedObject& o, const py::sequence& grasps, const std::string& method, const py::handle& metrics,
+             double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
+             const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
+             std::optional<int> threads) {
+            const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
+                                                                    cone_convention, task_wrenches, ows_vertices,
+                                                                    memory_budget_mib);
+            if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
+            std::vector<GraspSpec> specs;
+            specs.reserve(grasps.size());
+            for (std::size_t i = 0; i < grasps.size(); ++i) {
+              GraspSpec spec = toGraspSpec(grasps[i], i);
+              const std::string at = "grasps[" + std::to_string(i) + "] (grasp " + spec.id + ")";
+              if (spec.contacts.empty()) throw InputError(at + ": a grasp needs at least 1 contact");
+              for (std::size_t c = 0; c < spec.contacts.size(); ++c) validateContact(spec.contacts[c], at + ": contact " + std::to_string(c));
+              specs.push_back(std::move(spec));
+            }
+            py::gil_scoped_release release;
+            return o.evaluateBatch(specs, options, threads.value_or(0));
+          },
+          py::arg("grasps"), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("threads") = py::none(),
+          (std::string("evaluate_batch(grasps, *, method='support', ..., threads=None) -> list[Quality]\n\n"
+                       "Quality of many grasps, in input order, in parallel (TBB) with the GIL released. `grasps`: "
+                       "Grasp objects, (positions, normals) pairs or dicts in the grasp-file format; a grasp's own "
+                       "friction / cone_edges override the arguments. threads: worker threads (None or 0: every "
+                       "core). Results do not depend on threads (except time_us). Every grasp is validated before "
+                       "any is evaluated.\n\n") +
+           kEvalArgsDoc)
+              .c_str())
+      .def(
+          "sample_surface",
+          [](const PyGraspedObject& o, std::size_t count, std::uint64_t seed) {
+            const SurfaceSampler sampler(o.object().mesh(), o.object().properties());
+            std::mt19937_64 random(seed);
+            Points3 positions(static_cast<Eigen::Index>(count), 3), normals(static_cast<Eigen::Index>(count), 3);
+            Eigen::VectorXi triangles(static_cast<Eigen::Index>(count));
+            for (std::size_t i = 0; i < count; ++i) {
+              const SurfacePoint p = sampler.sample(random);
+              positions.row(static_cast<Eigen::Index>(i)) = p.position;
+              normals.row(static_cast<Eigen::Index>(i)) = p.normal;
+              triangles[static_cast<Eigen::Index>(i)] = p.triangle;
+            }
+            return py::make_tuple(positions, normals, triangles);
+          },
+          py::arg("count"), py::arg("seed") = 0,
+          "sample_surface(count, seed=0) -> (positions, normals, triangles)\n\nPoints uniform by area on the "
+          "surface with their triangle's outward unit normal (graspq's SurfaceSampler, std::mt19937_64(seed)).")
+      .def(
+          "sample_grasps",
+          [](const PyGraspedObject& o, std::size_t count, int contacts, std::uint64_t seed) {
+            if (contacts < 1) throw InputError("contacts must be >= 1, got " + std::to_string(contacts));
+            const SurfaceSampler sampler(o.object().mesh(), o.object().properties());
+            std::mt19937_64 random(seed);
+            std::vector<GraspSpec> grasps(count);
+            for (std::size_t i = 0; i < count; ++i) {
+              grasps[i].id = std::to_string(i).insert(0, 1, 's');  // "s" + ...: GCC 12 -Wrestrict false positive
+              for (int c = 0; c < contacts; ++c) {
+                const SurfacePoint p = sampler.sample(random);
+                grasps[i].contacts.push_back(Contact{p.position, p.normal});
+              }
+            }
+            return grasps;
+          },
+          py::arg("count"), py::arg("contacts") = 4, py::arg("seed") = 0,
+          "sample_grasps(count, contacts=4, seed=0) -> list[Grasp]\n\n`count` grasps of `contacts` contacts "
+          "each, uniform by area with face normals (ids 's0', 's1', ...); most are not force closure.")
+      .def("__repr__", [](const PyGraspedObject& o) {
+        return "GraspedObject('" + o.source() + "', " + std::to_string(o.object().mesh().vertices.rows()) +
+               " vertices, rho=" + formatValue(o.object().properties().rho) + ")";
+      });
+
+  // The metrics on raw wrench point sets (torques already scaled as the caller wants).
+  m.def(
+      "brute_force_quality",
+      [](const py::handle& gws, const py::handle& ows, const py::handle& metrics) {
+        const WrenchPoints g = toWrenchPoints(gws, "gws");
+        const WrenchPoints o = ows.is_none() ? WrenchPoints(0, 6) : toWrenchPoints(ows, "ows");
+        MetricSelection selection = metrics.is_none() ? MetricSelection{true, !ows.is_none(), false, false}
+                                                      : parseMetricNames(metrics);
+        if (selection.qellipsoid || selection.qtws) throw InputError("brute_force_quality computes q1 and qows only");
+        if (selection.qows && o.rows() == 0) throw InputError("metric qows needs the OWS points (ows)");
+        py::gil_scoped_release release;
+        const Clock::time_point start = Clock::now();
+        return pointSetResult(bruteForceQuality(g, o, selection), selection, start);
+      },
+      py::arg("gws"), py::arg("ows") = py::none(), py::arg("metrics") = py::none(),
+      "brute_force_quality(gws, ows=None, metrics=None) -> Quality\n\nMethod 'brute' on raw point sets: the full "
+      "hull of the GWS points (N x 6) by qhull, Q1 = min offset, Q_OWS = min_j o_j / h_OWS(n_j) over the OWS "
+      "points (M x 6, same torque scaling).");
+  m.def(
+      "partial_hull_q1",
+      [](const py::handle& gws) {
+        const WrenchPoints g = toWrenchPoints(gws, "gws");
+        py::gil_scoped_release release;
+        const Clock::time_point start = Clock::now();
+        return pointSetResult(partialHullQ1(g), {true, false, false, false}, start);
+      },
+      py::arg("gws"), "partial_hull_q1(gws) -> Quality: method 'pqh' (Liu and Carpin's partial QuickHull) on GWS points.");
+  m.def(
+      "support_quality",
+      [](const py::handle& gws, const py::handle& disturbance) {
+        const WrenchPoints g = toWrenchPoints(gws, "gws");
+        if (py::isinstance<OriginEllipsoid>(disturbance)) {
+          const OriginEllipsoid& e = disturbance.cast<const OriginEllipsoid&>();
+          if (!e.valid()) throw InputError("the ellipsoid is not valid: " + e.message);
+          const EllipsoidSupport support(e.shape);
+          py::gil_scoped_release release;
+          const Clock::time_point start = Clock::now();
+          return pointSetResult(supportQuality(g, support), {false, true, false, false}, start);
+        }
+        const PointSetSupport support(toWrenchPoints(disturbance, "disturbance"));
+        py::gil_scoped_release release;
+        const Clock::time_point start = Clock::now();
+        return pointSetResult(supportQuality(g, support), {false, true, false, false}, start);
+      },
+      py::arg("gws"), py::arg("disturbance"),
+      "support_quality(gws, disturbance) -> Quality\n\nMethod 'support' for any disturbance set K: the largest t "
+      "with t K inside the GWS, in .qows. K is the convex hull of a point set (M x 6: OWS points, task "
+      "wrenches) or an Ellipsoid from minimum_volume_enclosing_ellipsoid().");
+  m.def(
+      "paper_qows",
+      [](const py::handle& gws, const py::handle& ows_vertices) {
+        const WrenchPoints g = toWrenchPoints(gws, "gws");
+        const WrenchPoints v = toWrenchPoints(ows_vertices, "ows_vertices");
+        py::gil_scoped_release release;
+        const Clock::time_point start = Clock::now();
+        return pointSetResult(paperQows(g, v), {false, true, false, false}, start);
+      },
+      py::arg("gws"), py::arg("ows_vertices"),
+      "paper_qows(gws, ows_vertices) -> Quality: method 'paper' (Algorithm 1 of the seed paper) on raw points.");
+}
+
+}  // namespace graspq::python
