@@ -4,9 +4,11 @@ add_library(graspq::graspq ALIAS graspq)
 target_include_directories(graspq PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# CGAL (AABB tree for closest points and ray casts) is included by mesh/closest_point.cpp only.
+find_package(CGAL REQUIRED)
 target_link_libraries(graspq
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads)
+  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads CGAL::CGAL)
 set_target_properties(graspq PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Debian's libqhullcpp 2020.2 headers use template-ids on constructors, which C++20 rejects; the
 # one file that includes them is compiled as C++17 (its own header is C++17-clean).

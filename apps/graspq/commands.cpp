@@ -92,12 +92,26 @@ int runEval(const EvalArguments& arguments) {
       if (line.grasp->friction) model.friction = *line.grasp->friction;
       if (line.grasp->cone_edges) model.cone_edges = *line.grasp->cone_edges;
       prepareObject(object, model, torque_scale, options);  // object set-up, not timed
+      // A contact without a normal moves to the closest surface point and takes that triangle's
+      // normal (not timed; the surface index is built on the first such contact).
+      GraspSpec grasp = *line.grasp;
+      std::vector<SnappedContact> snapped;
+      if (!grasp.contacts_without_normal.empty()) snapped = snapContactsWithoutNormal(grasp, object.surfaceLocator());
       const auto start = std::chrono::steady_clock::now();
-      const GraspQuality quality = object.evaluate(line.grasp->contacts, model, options);
+      const GraspQuality quality = object.evaluate(grasp.contacts, model, options);
       const double time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
       total_us += time_us;
       status = std::string(toString(quality.status));
       record = qualityRecord(line.id, quality, options.metrics, model, time_us);
+      if (!snapped.empty()) {
+        nlohmann::ordered_json moved = nlohmann::ordered_json::array();
+        for (const SnappedContact& s : snapped) {
+          const Contact& c = grasp.contacts[s.contact];
+          moved.push_back({{"contact", s.contact}, {"distance", s.distance}, {"position", toJson(c.position)},
+                           {"normal", toJson(c.normal)}});
+        }
+        record["snapped"] = std::move(moved);
+      }
       switch (quality.status) {
         case QualityStatus::kOk: ++ok; break;
         case QualityStatus::kNotForceClosure: ++not_closure; break;

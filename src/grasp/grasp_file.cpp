@@ -1,8 +1,11 @@
 #include "graspq/grasp/grasp_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "graspq/mesh/closest_point.h"
 
 namespace graspq {
 namespace {
@@ -44,6 +47,11 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
     const nlohmann::json& c = (*contacts)[i];
     const std::string contact_where = at + ": contact " + std::to_string(i);
     if (!c.is_object()) throw InputError(contact_where + ": must be an object with \"position\" and \"normal\"");
+    if (!c.contains("normal")) {  // to be snapped to the surface: the position must still be valid
+      grasp.contacts.push_back({readVector3(c, "position", contact_where), Eigen::Vector3d::Zero()});
+      grasp.contacts_without_normal.push_back(i);
+      continue;
+    }
     Contact contact{readVector3(c, "position", contact_where), readVector3(c, "normal", contact_where)};
     validateContact(contact, contact_where);
     grasp.contacts.push_back(contact);
@@ -97,14 +105,31 @@ std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
 
 nlohmann::json graspToJson(const GraspSpec& grasp) {
   nlohmann::json contacts = nlohmann::json::array();
-  for (const Contact& c : grasp.contacts) {
-    contacts.push_back({{"position", {c.position.x(), c.position.y(), c.position.z()}},
-                        {"normal", {c.normal.x(), c.normal.y(), c.normal.z()}}});
+  const auto& missing = grasp.contacts_without_normal;
+  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+    const Contact& c = grasp.contacts[i];
+    nlohmann::json contact = {{"position", {c.position.x(), c.position.y(), c.position.z()}}};
+    if (!std::binary_search(missing.begin(), missing.end(), i)) contact["normal"] = {c.normal.x(), c.normal.y(), c.normal.z()};
+    contacts.push_back(std::move(contact));
   }
   nlohmann::json out = {{"id", grasp.id}, {"contacts", contacts}};
   if (grasp.friction) out["friction"] = *grasp.friction;
   if (grasp.cone_edges) out["cone_edges"] = *grasp.cone_edges;
   return out;
+}
+
+std::vector<SnappedContact> snapContactsWithoutNormal(GraspSpec& grasp, const SurfaceLocator& locator) {
+  std::vector<SnappedContact> snapped;
+  snapped.reserve(grasp.contacts_without_normal.size());
+  for (std::size_t i : grasp.contacts_without_normal) {
+    Contact& contact = grasp.contacts.at(i);
+    const ClosestPoint closest = locator.closest(contact.position);
+    contact.position = closest.point.position;
+    contact.normal = closest.point.normal;
+    snapped.push_back({i, closest.distance});
+  }
+  grasp.contacts_without_normal.clear();
+  return snapped;
 }
 
 }  // namespace graspq

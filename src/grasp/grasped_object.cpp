@@ -68,6 +68,11 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
   return *slot;
 }
 
+const SurfaceLocator& GraspedObject::surfaceLocator() const {
+  std::call_once(locator_once_, [this] { locator_ = std::make_unique<const SurfaceLocator>(mesh_, properties_); });
+  return *locator_;
+}
+
 GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const FrictionModel& model,
                                      const EvaluationOptions& options) const {
   validateEvaluationOptions(options);  // a metric the method cannot compute, qtws without a TWS, ...

@@ -44,7 +44,9 @@ TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
       {R"({"id": "a"})", "missing \"contacts\" array"},
       {R"({"id": "a", "contacts": []})", "at least 1 contact"},
       {R"({"id": "a", "contacts": [{"position": [0, 0], "normal": [1, 0, 0]}]})", "\"position\" must be an array of 3 numbers"},
-      {R"({"id": "a", "contacts": [{"position": [0, 0, 0]}]})", "missing \"normal\""},
+      {R"({"id": "a", "contacts": [{"normal": [1, 0, 0]}]})", "missing \"position\""},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": null}]})", "\"normal\" must be an array of 3 numbers"},
+      {R"({"id": "a", "contacts": [{"position": [0, "y", 0]}]})", "\"position\" must be an array of 3 numbers"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [0, 0, 0]}]})", "contact normal has zero length"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, "x"], "normal": [1, 0, 0]}]})", "must be an array of 3 numbers"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, 1e999], "normal": [1, 0, 0]}]})", "not valid JSON"},
@@ -68,6 +70,24 @@ TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
   }
   EXPECT_TRUE(lines.back().grasp);
   EXPECT_THROW(readGraspFile("/nonexistent/graspq.jsonl"), InputError);
+}
+
+TEST(GraspFile, ContactWithoutNormalIsReadForSnapping) {
+  const GraspSpec grasp = parseGrasp(nlohmann::json::parse(R"({"id": "g", "contacts": [
+      {"position": [1, 0, 0], "normal": [1, 0, 0]}, {"position": [0, 0.5, 0]}, {"position": [0, 0, 2]}]})"),
+                                     "x", "y");
+  ASSERT_EQ(grasp.contacts.size(), 3u);
+  EXPECT_EQ(grasp.contacts_without_normal, (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(grasp.contacts[1].position, Eigen::Vector3d(0, 0.5, 0));
+  // Not snapped yet: a zero normal, which evaluation refuses.
+  EXPECT_EQ(grasp.contacts[1].normal, Eigen::Vector3d::Zero());
+  EXPECT_THROW(validateContact(grasp.contacts[1], "contact 1"), InputError);
+  // Written back without the normals it did not have.
+  const nlohmann::json back = graspToJson(grasp);
+  EXPECT_TRUE(back["contacts"][0].contains("normal"));
+  EXPECT_FALSE(back["contacts"][1].contains("normal"));
+  EXPECT_FALSE(back["contacts"][2].contains("normal"));
+  EXPECT_EQ(parseGrasp(back, "x", "y").contacts_without_normal, grasp.contacts_without_normal);
 }
 
 }  // namespace

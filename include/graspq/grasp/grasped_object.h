@@ -10,6 +10,7 @@
 #include <span>
 #include <tuple>
 
+#include "graspq/mesh/closest_point.h"
 #include "graspq/mesh/mass_properties.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/grasp_quality.h"
@@ -67,6 +68,9 @@ class GraspedObject {
     return objectWrenchSpace(model, torque_scale).points();
   }
 
+  /// Closest points and ray casts on the surface (an AABB tree), built on first use, once.
+  const SurfaceLocator& surfaceLocator() const;
+
   /// Quality of a grasp with `contacts` under `model` (the grasp's own mu and d), by the method of
   /// `options`. Numerical outcomes are statuses; invalid contacts throw InputError.
   GraspQuality evaluate(std::span<const Contact> contacts, const FrictionModel& model,
@@ -78,6 +82,8 @@ class GraspedObject {
   using OwsKey = std::tuple<double, int, int, double>;
   mutable std::mutex ows_mutex_;
   mutable std::map<OwsKey, std::unique_ptr<ObjectWrenchSpace>> ows_;
+  mutable std::once_flag locator_once_;
+  mutable std::unique_ptr<const SurfaceLocator> locator_;
 };
 
 }  // namespace graspq
