@@ -17,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <new>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -148,6 +149,15 @@ BoundedRun runBounded(const std::function<std::string()>& work, double timeout_s
     const rlim_t limit = parent_vm + memory_bytes;
     const rlimit rl{limit, limit};
     setrlimit(RLIMIT_AS, &rl);
+    // Out of memory anywhere (qhull's C++ layer, a noexcept path) ends the child with code 3
+    // before an exception can turn into std::terminate.
+    static int report_fd = -1;
+    report_fd = pipe_fd[1];
+    std::set_new_handler([] {
+      static const char message[] = "out of memory\n";
+      [[maybe_unused]] const ssize_t w = write(report_fd, message, sizeof message - 1);
+      _exit(3);
+    });
     int code = 0;
     std::string detail;
     try {
@@ -189,10 +199,16 @@ BoundedRun runBounded(const std::function<std::string()>& work, double timeout_s
   }
   run.peak_mib = std::max(0.0, static_cast<double>(usage.ru_maxrss - parent_kib) / 1024.0);
   if (run.status.empty()) {
+    const bool says_memory = run.detail.find("insufficient memory") != std::string::npos ||
+                             run.detail.find("out of memory") != std::string::npos;
     if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) {
       run.status = "finished";
-    } else if ((WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 3) || (WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGKILL)) {
-      run.status = "out_of_memory";  // std::bad_alloc, or the kernel's OOM killer
+    } else if ((WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 3) || says_memory ||
+               (WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGKILL)) {
+      run.status = "out_of_memory";  // operator new or qhull's allocator failed, or the OOM killer
+    } else if (WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGABRT) {
+      run.status = "failed";
+      run.detail = "aborted (under the address-space bound this is usually a failed allocation)";
     } else {
       run.status = "failed";
       if (run.detail.empty()) run.detail = WIFSIGNALED(wstatus) ? "killed by signal " + std::to_string(WTERMSIG(wstatus)) : "exit code " + std::to_string(WEXITSTATUS(wstatus));

@@ -99,7 +99,13 @@ TEST_F(BenchCli, ObjectSetUpIsComparedWithABoundedQhullRun) {
   const auto starved = runCli("bench --mesh " + example("ellipsoid.off") +
                               " --grasps 1 --methods support --setup-memory 1 --setup-timeout 30 --json " + json);
   ASSERT_EQ(starved.exit_code, 0) << starved.err;
-  EXPECT_EQ(readJson(json)["setup"]["qhull_status"], "out_of_memory") << readJson(json)["setup"].dump();
+  const nlohmann::json starved_setup = readJson(json)["setup"];
+  // qhull's own allocator reports "insufficient memory" (out_of_memory); an abort inside the C
+  // library under the bound is reported as a failure with that explanation. Never "finished".
+  const std::string status = starved_setup["qhull_status"];
+  EXPECT_TRUE(status == "out_of_memory" || status == "failed") << starved_setup.dump();
+  EXPECT_FALSE(starved_setup["qhull_detail"].get<std::string>().empty());
+  EXPECT_TRUE(starved_setup["speedup_is_lower_bound"].get<bool>());
 }
 
 TEST_F(BenchCli, BadArgumentsAreOneLineErrors) {
