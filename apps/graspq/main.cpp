@@ -4,6 +4,7 @@
 
 #include "bench_command.h"
 #include "commands.h"
+#include "plan_command.h"
 #include "graspq/types.h"
 
 int main(int argc, char** argv) {
@@ -79,10 +80,14 @@ int main(int argc, char** argv) {
   bench_command->add_option("--max-candidates", bench.max_candidates,
                             "stop sampling after this many candidates (default 1000 per grasp)");
 
+  PlanArguments plan;
+  CLI::App* plan_command = addPlanCommand(app, plan, add_mesh);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (info_command->parsed()) return runInfo(info);
     if (eval_command->parsed()) return runEval(eval);
+    if (plan_command->parsed()) return runPlan(plan);
     if (bench_command->parsed()) return runBench(bench);
   } catch (const graspq::InputError& error) {
     std::cerr << "graspq: error: " << error.what() << "\n";

@@ -1,0 +1,252 @@
+#include "plan_command.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "cli_common.h"
+#include "graspq/grasp/grasp_file.h"
+#include "graspq/grasp/quality_record.h"
+#include "graspq/planning/plan.h"
+
+namespace graspq::cli {
+namespace {
+
+// Set by the SIGINT handler, read by the planner between candidates. A lock-free atomic is safe
+// to store to from a signal handler.
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+void onInterrupt(int /*signal*/) { g_interrupted.store(true, std::memory_order_relaxed); }
+
+/// Routes SIGINT to g_interrupted while it lives. SA_RESETHAND: a second Ctrl-C quits at once.
+class InterruptStopsPlanning {
+ public:
+  InterruptStopsPlanning() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = onInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    installed_ = sigaction(SIGINT, &action, &previous_) == 0;
+  }
+  ~InterruptStopsPlanning() {
+    if (installed_) sigaction(SIGINT, &previous_, nullptr);
+  }
+  InterruptStopsPlanning(const InterruptStopsPlanning&) = delete;
+  InterruptStopsPlanning& operator=(const InterruptStopsPlanning&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+  bool installed_ = false;
+};
+
+std::string formatDuration(double seconds) {
+  char buffer[32];
+  if (seconds < 10.0) {
+    std::snprintf(buffer, sizeof buffer, "%.2f s", seconds);
+  } else if (seconds < 60.0) {
+    std::snprintf(buffer, sizeof buffer, "%.1f s", seconds);
+  } else if (seconds < 3600.0) {
+    std::snprintf(buffer, sizeof buffer, "%dm %02ds", static_cast<int>(seconds / 60), static_cast<int>(seconds) % 60);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%dh %02dm", static_cast<int>(seconds / 3600),
+                  static_cast<int>(seconds / 60) % 60);
+  }
+  return buffer;
+}
+
+/// Shows a planning run's progress on stderr from a thread of its own: a bar redrawn in place
+/// when stderr is a terminal, a plain line every `interval_s` seconds otherwise (for logs).
+class ProgressReporter {
+ public:
+  ProgressReporter(const PlanProgress& progress, std::size_t total, double interval_s)
+      : progress_(progress), total_(total), interval_s_(interval_s), terminal_(isatty(STDERR_FILENO) == 1) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~ProgressReporter() { finish(); }
+  ProgressReporter(const ProgressReporter&) = delete;
+  ProgressReporter& operator=(const ProgressReporter&) = delete;
+
+  /// Stops the display (and erases the bar, so that the summary line takes its place).
+  void finish() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+    if (terminal_ && drawn_) std::cerr << "\r\033[K" << std::flush;
+  }
+
+ private:
+  void run() {
+    const auto period = terminal_ ? std::chrono::duration<double>(0.25) : std::chrono::duration<double>(interval_s_);
+    std::unique_lock lock(mutex_);
+    while (!wake_.wait_for(lock, period, [this] { return done_; })) show();
+  }
+
+  void show() {
+    const std::size_t done = progress_.candidates.load(std::memory_order_relaxed);
+    const std::size_t closure = progress_.force_closure.load(std::memory_order_relaxed);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
+    const std::string left =
+        rate > 0.0 ? formatDuration(static_cast<double>(total_ - done) / rate) + " left" : "time left unknown";
+    const double fraction = static_cast<double>(done) / static_cast<double>(total_);
+    char numbers[160];
+    std::snprintf(numbers, sizeof numbers, "%zu/%zu candidates (%.0f%%), %zu force closure, %.0f/s, %s", done, total_,
+                  100.0 * fraction, closure, rate, left.c_str());
+    if (terminal_) {
+      constexpr int kWidth = 30;
+      const int filled = static_cast<int>(fraction * kWidth);
+      std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+                << std::string(static_cast<std::size_t>(kWidth - filled), '-') << "] " << numbers << "\033[K"
+                << std::flush;
+      drawn_ = true;
+    } else {
+      std::cerr << "graspq: plan: " << numbers << std::endl;
+    }
+  }
+
+  const PlanProgress& progress_;
+  const std::size_t total_;
+  const double interval_s_;
+  const bool terminal_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  bool drawn_ = false;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::thread thread_;  // started by the constructor's body, once every member is initialized
+};
+
+PlanOptions planOptions(const PlanArguments& arguments) {
+  if (arguments.samples < 1) throw InputError("--samples must be at least 1, got " + std::to_string(arguments.samples));
+  if (arguments.top < 1) throw InputError("--top must be at least 1, got " + std::to_string(arguments.top));
+  if (arguments.threads < 0) throw InputError("--threads must be at least 1, got " + std::to_string(arguments.threads));
+  if (!(arguments.progress_interval_s > 0.0)) throw InputError("--progress-interval must be > 0 seconds");
+  PlanOptions options;
+  options.contacts = arguments.contacts;
+  options.samples = static_cast<std::size_t>(arguments.samples);
+  options.top = static_cast<std::size_t>(arguments.top);
+  options.metric = parseRankingMetric(arguments.metric);
+  options.seed = arguments.seed;
+  options.threads = arguments.threads;
+  options.min_separation = arguments.min_separation;
+  options.sampler = parseContactSampler(arguments.sampler);
+  options.friction.friction = arguments.friction;
+  options.friction.cone_edges = arguments.cone_edges;
+  validatePlanOptions(options);
+  return options;
+}
+
+/// The `eval` record of a planned grasp, plus its rank, candidate index and the grasp itself in
+/// the grasp file format (so that the line can be fed back to `graspq eval --grasps`).
+nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, const PlanOptions& options) {
+  GraspSpec spec;
+  spec.id = "candidate-" + std::to_string(grasp.candidate);
+  spec.contacts = grasp.contacts;
+  spec.friction = options.friction.friction;
+  spec.cone_edges = options.friction.cone_edges;
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  nlohmann::ordered_json record =
+      qualityRecord(spec.id, grasp.quality, evaluation.metrics, options.friction, grasp.time_us);
+  record["rank"] = rank;
+  record["candidate"] = grasp.candidate;
+  record["contacts"] = nlohmann::ordered_json(graspToJson(spec)["contacts"]);
+  return record;
+}
+
+}  // namespace
+
+CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments,
+                         const std::function<void(CLI::App*, MeshArguments&)>& add_mesh) {
+  CLI::App* command = app.add_subcommand(
+      "plan", "sample candidate grasps, evaluate them in parallel, write the best K as JSON Lines (eval records)");
+  add_mesh(command, arguments.mesh);
+  command->add_option("--contacts,-n", arguments.contacts, "contacts per grasp (antipodal: 2 or 3)")->required();
+  command->add_option("--samples,-s", arguments.samples, "candidate grasps to draw")->default_val(1000);
+  command->add_option("--top,-k", arguments.top, "best grasps to keep and write")->default_val(10);
+  command->add_option("--metric", arguments.metric, "rank by qows or q1 (both are computed and written)")
+      ->default_val("qows");
+  command->add_option("--seed", arguments.seed, "random seed: candidate i is drawn from (seed, i) alone")
+      ->default_val(1);
+  command->add_option("--threads,-j", arguments.threads, "threads (default: the hardware concurrency)");
+  command
+      ->add_option("--min-separation", arguments.min_separation,
+                   "reject candidates with two contacts closer than this (mesh units; 0: no check)")
+      ->default_val(0.0);
+  command
+      ->add_option("--sampler", arguments.sampler,
+                   "uniform (by area) or antipodal (2 or 3 contacts: rays through the object inside the friction "
+                   "cone of the first)")
+      ->default_val("uniform");
+  command->add_option("--friction,--mu", arguments.friction, "friction coefficient mu > 0")->default_val(0.5);
+  command->add_option("--cone-edges,-d", arguments.cone_edges, "friction cone edges d >= 3")->default_val(8);
+  command
+      ->add_option("--progress-interval", arguments.progress_interval_s,
+                   "seconds between progress lines when stderr is not a terminal")
+      ->default_val(5.0);
+  return command;
+}
+
+int runPlan(const PlanArguments& arguments) {
+  const PlanOptions options = planOptions(arguments);  // before the mesh: fail fast
+  const InterruptStopsPlanning interrupt_stops;
+  const auto owned = loadObject(arguments.mesh);
+  const GraspedObject& object = *owned;
+  if (options.contacts <= 2) {
+    warn(std::to_string(options.contacts) + " point contact" + (options.contacts == 1 ? "" : "s") +
+         " never give force closure (the grasp wrench space has rank < 6): the ranking will be empty");
+  }
+  // Object set-up before the clock starts (planGrasps would build the same on its first line).
+  const auto setup_start = std::chrono::steady_clock::now();
+  const ObjectWrenchSpace& ows = object.objectWrenchSpace(options.friction, object.properties().rho);
+  if (!ows.empty()) ows.supportIndex();
+  if (options.sampler == ContactSampler::kAntipodal) object.surfaceLocator();
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
+  std::cerr << "graspq: plan: " << options.samples << " candidates of " << options.contacts << " contacts ("
+            << toString(options.sampler) << "), " << planThreadCount(options)
+            << " threads, object set-up " << formatDuration(setup_s) << "; Ctrl-C stops and writes the ranking so far"
+            << std::endl;
+
+  PlanProgress progress;
+  PlanResult result;
+  {
+    ProgressReporter reporter(progress, options.samples, arguments.progress_interval_s);
+    result = planGrasps(object, options, &g_interrupted, &progress);
+  }
+  for (std::size_t r = 0; r < result.ranking.size(); ++r) {
+    std::cout << planRecord(result.ranking[r], r + 1, options).dump() << "\n";
+  }
+  std::cout.flush();
+
+  const double rate = result.seconds > 0.0 ? static_cast<double>(result.evaluated) / result.seconds : 0.0;
+  std::cerr << "graspq: plan: " << result.candidates << " candidates";
+  if (result.rejected_too_close + result.rejected_ray_missed > 0) {
+    std::cerr << " (" << result.rejected_too_close << " rejected by --min-separation, " << result.rejected_ray_missed
+              << " antipodal rays without a far side)";
+  }
+  std::cerr << ", " << result.evaluated << " evaluated: " << result.force_closure << " force closure, "
+            << result.not_force_closure << " not force closure, " << result.failed << " failed; " << formatValue(rate)
+            << " grasps/s on " << result.threads << " threads, " << formatDuration(result.seconds) << "; wrote "
+            << result.ranking.size() << " ranked by " << toString(options.metric) << "\n";
+  if (result.stopped || g_interrupted.load()) {
+    std::cerr << "graspq: interrupted: stopped after " << result.candidates << " of " << options.samples
+              << " candidates; the ranking of those was written\n";
+    return 130;  // 128 + SIGINT, as a shell reports a command that Ctrl-C ended
+  }
+  return 0;
+}
+
+}  // namespace graspq::cli

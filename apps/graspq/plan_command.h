@@ -1,0 +1,39 @@
+// graspq plan: sample candidate grasps on a mesh, evaluate them in parallel, write the best K
+// (docs/planning.md).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "commands.h"
+
+namespace CLI {
+class App;
+}
+
+namespace graspq::cli {
+
+struct PlanArguments {
+  MeshArguments mesh;
+  int contacts = 4;
+  long long samples = 1000;  // signed, so that a negative value gets a clear message
+  long long top = 10;
+  std::string metric = "qows";
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: the hardware concurrency
+  double min_separation = 0.0;
+  std::string sampler = "uniform";
+  double friction = 0.5;
+  int cone_edges = 8;
+  double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
+};
+
+/// Registers `plan` and its options on `app`; `add_mesh` adds the shared --mesh/--lenient-stl.
+CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments,
+                         const std::function<void(CLI::App*, MeshArguments&)>& add_mesh);
+
+/// Exit code 0, or 130 when SIGINT stopped the run (the ranking so far is still written).
+int runPlan(const PlanArguments& arguments);
+
+}  // namespace graspq::cli

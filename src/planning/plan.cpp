@@ -1,0 +1,271 @@
+#include "graspq/planning/plan.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_group.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace graspq {
+namespace {
+
+/// The value a grasp is ranked by.
+double rankValue(const GraspQuality& quality, RankingMetric metric) {
+  return metric == RankingMetric::kQ1 ? quality.q1 : quality.qows;
+}
+
+/// The ranking's strict total order: larger value first, then smaller candidate index.
+bool ranksBefore(double value_a, std::size_t index_a, double value_b, std::size_t index_b) {
+  return value_a != value_b ? value_a > value_b : index_a < index_b;
+}
+
+/// The best K grasps seen so far, in a heap whose front is the worst of them: a grasp enters only
+/// if it ranks before that one, which it then replaces. O(K) memory, O(log K) per entry.
+class TopGrasps {
+ public:
+  TopGrasps(std::size_t capacity, RankingMetric metric) : capacity_(capacity), metric_(metric) {
+    heap_.reserve(capacity);
+  }
+
+  /// Whether a grasp of this value and index would enter (so that a caller builds it only then).
+  bool admits(double value, std::size_t index) const {
+    return heap_.size() < capacity_ || ranksBefore(value, index, valueOf(heap_.front()), heap_.front().candidate);
+  }
+  void offer(PlannedGrasp grasp) {
+    if (!admits(valueOf(grasp), grasp.candidate)) return;
+    const auto worse_first = [this](const PlannedGrasp& a, const PlannedGrasp& b) {
+      return ranksBefore(valueOf(a), a.candidate, valueOf(b), b.candidate);
+    };
+    if (heap_.size() == capacity_) {
+      std::pop_heap(heap_.begin(), heap_.end(), worse_first);
+      heap_.pop_back();
+    }
+    heap_.push_back(std::move(grasp));
+    std::push_heap(heap_.begin(), heap_.end(), worse_first);
+  }
+  /// The kept grasps, best first (empties this).
+  std::vector<PlannedGrasp> takeSorted() {
+    std::sort(heap_.begin(), heap_.end(), [this](const PlannedGrasp& a, const PlannedGrasp& b) {
+      return ranksBefore(valueOf(a), a.candidate, valueOf(b), b.candidate);
+    });
+    return std::move(heap_);
+  }
+  /// The kept grasps in heap order (empties this).
+  std::vector<PlannedGrasp> takeUnsorted() { return std::move(heap_); }
+
+ private:
+  double valueOf(const PlannedGrasp& grasp) const { return rankValue(grasp.quality, metric_); }
+  std::size_t capacity_;
+  RankingMetric metric_;
+  std::vector<PlannedGrasp> heap_;
+};
+
+/// What one thread has seen: its own top K and counters (merged after the loop).
+struct WorkerState {
+  explicit WorkerState(std::size_t top, RankingMetric metric) : best(top, metric) {}
+  TopGrasps best;
+  std::size_t candidates = 0, evaluated = 0, force_closure = 0, not_force_closure = 0, failed = 0;
+  std::size_t too_close = 0, ray_missed = 0;
+};
+
+const PlanOptions& validated(const PlanOptions& options) {
+  validatePlanOptions(options);
+  return options;
+}
+
+bool tooClose(const std::vector<Contact>& contacts, double min_separation) {
+  if (min_separation <= 0.0) return false;
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    for (std::size_t j = i + 1; j < contacts.size(); ++j) {
+      if ((contacts[i].position - contacts[j].position).norm() < min_separation) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+ContactSampler parseContactSampler(std::string_view name) {
+  if (name == "uniform") return ContactSampler::kUniform;
+  if (name == "antipodal") return ContactSampler::kAntipodal;
+  throw InputError("unknown sampler '" + std::string(name) + "' (available: uniform, antipodal)");
+}
+
+RankingMetric parseRankingMetric(std::string_view name) {
+  if (name == "qows") return RankingMetric::kQows;
+  if (name == "q1") return RankingMetric::kQ1;
+  throw InputError("unknown ranking metric '" + std::string(name) + "' (available: qows, q1)");
+}
+
+std::string_view toString(ContactSampler sampler) {
+  return sampler == ContactSampler::kAntipodal ? "antipodal" : "uniform";
+}
+
+std::string_view toString(RankingMetric metric) { return metric == RankingMetric::kQ1 ? "q1" : "qows"; }
+
+void validatePlanOptions(const PlanOptions& options) {
+  if (options.contacts < 1)
+    throw InputError("a grasp needs at least 1 contact, got --contacts " + std::to_string(options.contacts));
+  if (options.samples < 1) throw InputError("--samples must be at least 1");
+  if (options.top < 1) throw InputError("--top must be at least 1");
+  if (options.threads < 0)
+    throw InputError("--threads must be >= 1 (or 0 for the hardware concurrency), got " +
+                     std::to_string(options.threads));
+  if (!std::isfinite(options.min_separation) || options.min_separation < 0.0) {
+    throw InputError("--min-separation must be finite and >= 0");
+  }
+  if (options.chunk < 1) throw InputError("the planning chunk must be at least 1 candidate");
+  if (options.sampler == ContactSampler::kAntipodal && (options.contacts < 2 || options.contacts > 3)) {
+    throw InputError("the antipodal sampler draws 2 or 3 contacts, got --contacts " + std::to_string(options.contacts) +
+                     " (use --sampler uniform)");
+  }
+  validateFrictionModel(options.friction);
+}
+
+std::mt19937_64 candidateGenerator(std::uint64_t seed, std::size_t index) {
+  const std::uint64_t i = index;
+  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                         static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i >> 32)};
+  return std::mt19937_64(sequence);
+}
+
+CandidateDrawer::CandidateDrawer(const GraspedObject& object, const PlanOptions& options)
+    : object_(object),
+      options_(validated(options)),
+      sampler_(object.mesh(), object.properties()),
+      // Far below any mesh feature, far above the rounding of a ray's own starting triangle.
+      self_hit_distance_(1e-9 * object.properties().rho) {
+  if (options_.sampler == ContactSampler::kAntipodal) locator_ = &object_.surfaceLocator();
+}
+
+Candidate CandidateDrawer::draw(std::size_t index) const {
+  std::mt19937_64 random = candidateGenerator(options_.seed, index);
+  Candidate candidate;
+  candidate.contacts.reserve(static_cast<std::size_t>(options_.contacts));
+  const SurfacePoint first = sampler_.sample(random);
+  candidate.contacts.push_back({first.position, first.normal});
+  if (options_.sampler == ContactSampler::kUniform) {
+    for (int k = 1; k < options_.contacts; ++k) {
+      const SurfacePoint p = sampler_.sample(random);
+      candidate.contacts.push_back({p.position, p.normal});
+    }
+  } else {
+    // Inward axis u = -n and a direction uniform over the cone's cross-section at unit distance
+    // (a disc of radius mu): u + mu sqrt(r) (cos phi t1 + sin phi t2).
+    const Eigen::Vector3d axis = -first.normal;
+    Eigen::Vector3d t1, t2;
+    tangentBasis(axis, t1, t2);
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    for (int k = 1; k < options_.contacts; ++k) {
+      const double radius = options_.friction.friction * std::sqrt(uniform(random));
+      const double angle = 2.0 * std::numbers::pi * uniform(random);
+      const Eigen::Vector3d direction = axis + radius * (std::cos(angle) * t1 + std::sin(angle) * t2);
+      const std::vector<RayHit> hits = locator_->rayHits(first.position, direction, self_hit_distance_);
+      if (hits.empty()) {
+        candidate.rejection = CandidateRejection::kRayMissed;
+        return candidate;
+      }
+      // The farthest crossing: where the ray finally leaves the object, the point a finger
+      // closing along this line from outside would touch.
+      candidate.contacts.push_back({hits.back().point.position, hits.back().point.normal});
+    }
+  }
+  if (tooClose(candidate.contacts, options_.min_separation)) candidate.rejection = CandidateRejection::kTooClose;
+  return candidate;
+}
+
+int planThreadCount(const PlanOptions& options) {
+  return options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
+}
+
+EvaluationOptions planEvaluationOptions(const FrictionModel& friction) {
+  EvaluationOptions options;
+  options.method = "support";
+  options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
+  options.friction = friction;
+  return options;
+}
+
+PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, const std::atomic<bool>* stop,
+                      PlanProgress* progress) {
+  validatePlanOptions(options);
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  validateEvaluationOptions(evaluation);
+  // Object set-up, built once here and then only read by every thread: the OWS and its support
+  // index, and (antipodal) the surface locator inside the drawer.
+  const ObjectWrenchSpace& ows = object.objectWrenchSpace(options.friction, object.properties().rho);
+  if (!ows.empty()) ows.supportIndex();
+  const CandidateDrawer drawer(object, options);
+
+  PlanResult result;
+  result.threads = planThreadCount(options);
+  tbb::task_arena arena(result.threads);
+  tbb::enumerable_thread_specific<WorkerState> states([&] { return WorkerState(options.top, options.metric); });
+  // Cancelled on a stop request, so that the chunks not yet started are never scheduled (with
+  // S = 10^9 there are 10^8 of them).
+  tbb::task_group_context context;
+  const auto evaluate_range = [&](const tbb::blocked_range<std::size_t>& range) {
+    WorkerState& state = states.local();
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+        context.cancel_group_execution();
+        return;
+      }
+      Candidate candidate = drawer.draw(i);
+      ++state.candidates;
+      if (candidate.rejection == CandidateRejection::kNone) {
+        const auto start = std::chrono::steady_clock::now();
+        GraspQuality quality = object.evaluate(candidate.contacts, options.friction, evaluation);
+        const double time_us =
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+        ++state.evaluated;
+        if (quality.status == QualityStatus::kOk) {
+          ++state.force_closure;
+          if (progress != nullptr) progress->force_closure.fetch_add(1, std::memory_order_relaxed);
+          if (state.best.admits(rankValue(quality, options.metric), i)) {
+            state.best.offer({i, std::move(candidate.contacts), std::move(quality), time_us});
+          }
+        } else if (quality.status == QualityStatus::kNotForceClosure) {
+          ++state.not_force_closure;
+        } else {
+          ++state.failed;
+        }
+      } else if (candidate.rejection == CandidateRejection::kTooClose) {
+        ++state.too_close;
+      } else {
+        ++state.ray_missed;
+      }
+      if (progress != nullptr) progress->candidates.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, options.samples, options.chunk), evaluate_range,
+                      tbb::simple_partitioner(), context);
+  });
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  TopGrasps best(options.top, options.metric);
+  for (WorkerState& state : states) {
+    result.candidates += state.candidates;
+    result.evaluated += state.evaluated;
+    result.force_closure += state.force_closure;
+    result.not_force_closure += state.not_force_closure;
+    result.failed += state.failed;
+    result.rejected_too_close += state.too_close;
+    result.rejected_ray_missed += state.ray_missed;
+    for (PlannedGrasp& grasp : state.best.takeUnsorted()) best.offer(std::move(grasp));
+  }
+  result.ranking = best.takeSorted();
+  result.stopped = result.candidates < options.samples;
+  return result;
+}
+
+}  // namespace graspq
