@@ -1,29 +1,20 @@
-# graspq's Python package (docs/python.md): the extension module graspq._graspq (pybind11) and
-# the pure-Python files of python/graspq, assembled in <build>/python/graspq: the module is built
-# there and the .py/.pyi files are symlinked there (edits need no rebuild). Import it with
-# PYTHONPATH=<build>/python, or through the graspq.pth that scripts/setup.sh writes.
+# graspq's Python package (docs/python.md): python/graspq, with the extension module
+# graspq._graspq (pybind11) built into it, next to the .py files, as an editable install would
+# place it (git ignores it). Import it with PYTHONPATH=python, or through the graspq.pth that
+# scripts/setup.sh writes; the graspq CLI's --plot options run python/graspq/plots.py this way.
 if(NOT Python_FOUND OR NOT pybind11_FOUND)
   message(FATAL_ERROR "GRASPQ_BUILD_PYTHON needs Python >= 3.11 with its development files and pybind11 "
                       "(Debian: python3-dev pybind11-dev)")
 endif()
 
-set(GRASPQ_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR})
-set(GRASPQ_PYTHON_PACKAGE_DIR ${GRASPQ_PYTHON_DIR}/graspq)
+set(GRASPQ_PYTHON_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 file(GLOB GRASPQ_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # NO_EXTRAS: no LTO and no stripping (the cores are shared; the module links the static library).
 pybind11_add_module(graspq_python MODULE NO_EXTRAS ${GRASPQ_PYTHON_SOURCES})
-set_target_properties(graspq_python PROPERTIES OUTPUT_NAME _graspq LIBRARY_OUTPUT_DIRECTORY ${GRASPQ_PYTHON_PACKAGE_DIR})
+set_target_properties(graspq_python PROPERTIES OUTPUT_NAME _graspq LIBRARY_OUTPUT_DIRECTORY ${GRASPQ_PYTHON_DIR}/graspq)
 target_link_libraries(graspq_python PRIVATE graspq::graspq TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(graspq_python PRIVATE GRASPQ_VERSION="${PROJECT_VERSION}")
-
-file(GLOB GRASPQ_PYTHON_FILES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/graspq/*.py ${CMAKE_CURRENT_SOURCE_DIR}/graspq/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/graspq/py.typed)
-file(MAKE_DIRECTORY ${GRASPQ_PYTHON_PACKAGE_DIR})
-foreach(file ${GRASPQ_PYTHON_FILES})
-  get_filename_component(name ${file} NAME)
-  file(CREATE_LINK ${file} ${GRASPQ_PYTHON_PACKAGE_DIR}/${name} SYMBOLIC)
-endforeach()
 
 if(GRASPQ_BUILD_TESTS)
   # pytest: the bindings against the graspq executable on the same grasps, errors, threads, plots.

@@ -44,10 +44,10 @@ build_type=Release
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
   -DGRASPQ_BUILD_BENCHMARKS="$benchmarks" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
-# Python: let Debian's python3 import the package built in $build_dir/python (docs/python.md) through
-# a graspq.pth in its site-packages (or the user's, when that is not writable).
-if [ -d "$build_dir/python/graspq" ] && [ "$sanitize" = OFF ]; then
-  package_dir="$(cd "$build_dir/python" && pwd)"
+# Python: let Debian's python3 import the package python/graspq (its compiled module was just built
+# into it; docs/python.md) through a graspq.pth in its site-packages (or the user's).
+if ls python/graspq/_graspq*.so >/dev/null 2>&1 && [ "$sanitize" = OFF ]; then
+  package_dir="$PWD/python"
   for site in "$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')" \
               "$(/usr/bin/python3 -c 'import site; print(site.getusersitepackages())')"; do
     if mkdir -p "$site" 2>/dev/null && echo "$package_dir" > "$site/graspq.pth" 2>/dev/null; then

@@ -26,9 +26,15 @@ import os
 from functools import lru_cache
 from typing import Optional, Union
 
+try:
+    from . import _graspq
+except ImportError as error:
+    raise ImportError(
+        f"graspq: the compiled module graspq._graspq could not be imported from {os.path.dirname(__file__)} "
+        f"({error}); build it with scripts/setup.sh (CMake option GRASPQ_BUILD_PYTHON, Debian's "
+        "python3-dev and pybind11-dev) and import it with Debian's /usr/bin/python3") from error
 from ._graspq import *  # noqa: F401,F403  (the bound library)
 from ._graspq import GraspedObject, InputError, __version__  # noqa: F401  (for readers and linters)
-from . import _graspq
 
 __all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "__version__"]
 
