@@ -4,7 +4,9 @@
 
 #include "bench_command.h"
 #include "commands.h"
+#include "compare_command.h"
 #include "plan_command.h"
+#include "surface_command.h"
 #include "graspq/types.h"
 
 int main(int argc, char** argv) {
@@ -82,6 +84,10 @@ int main(int argc, char** argv) {
 
   PlanArguments plan;
   CLI::App* plan_command = addPlanCommand(app, plan, add_mesh);
+  SurfaceArguments surface;
+  CLI::App* surface_command = addSurfaceCommand(app, surface);
+  CompareArguments compare;
+  CLI::App* compare_command = addCompareCommand(app, compare);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -89,6 +95,8 @@ int main(int argc, char** argv) {
     if (eval_command->parsed()) return runEval(eval);
     if (plan_command->parsed()) return runPlan(plan);
     if (bench_command->parsed()) return runBench(bench);
+    if (surface_command->parsed()) return runSurface(surface);
+    if (compare_command->parsed()) return runCompare(compare);
   } catch (const graspq::InputError& error) {
     std::cerr << "graspq: error: " << error.what() << "\n";
     return 1;

@@ -1,0 +1,284 @@
+#include "compare_command.h"
+
+#include <tbb/parallel_for.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "cli_common.h"
+#include "graspq/grasp/grasp_file.h"
+#include "graspq/mesh/surface_sampling.h"
+#include "graspq/metrics/disturbance_surface.h"
+#include "graspq/metrics/ranking.h"
+
+namespace graspq::cli {
+namespace {
+
+/// One grasp to compare, with its evaluation.
+struct Candidate {
+  GraspSpec grasp;
+  FrictionModel model;
+  GraspQuality quality;
+  std::string error;  // set when evaluation threw (invalid contact)
+};
+
+std::string directionText(const Eigen::Vector3d& v) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return buffer;
+}
+
+/// The Fig. 6 summary of a grasp: values, ranks, and the disturbance that limits it, computed
+/// from its full GWS (qhull) by DisturbanceResistance.
+struct Limit {
+  bool valid = false;
+  std::string message;
+  LimitingDisturbance disturbance;
+};
+
+}  // namespace
+
+CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
+  CLI::App* command = app.add_subcommand(
+      "compare", "Q1 against Q_OWS over a set of grasps: Kendall tau-b and the most discordant pairs with the "
+                 "disturbance that limits each grasp (the seed paper's Fig. 6)");
+  command->add_option("--mesh,-m", a.mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
+  command->add_flag("--lenient-stl", a.mesh.lenient_stl, "read STL files that break the format's soft rules, with warnings");
+  CLI::Option* grasps = command->add_option("--grasps,-g", a.grasps, "grasp file, JSON Lines (one grasp a line)");
+  CLI::Option* sample =
+      command->add_option("--sample", a.sample, "compare this many sampled grasps instead (uniform by area, face normals)");
+  grasps->excludes(sample);
+  command->add_option("--contacts", a.contacts, "contacts per sampled grasp")->default_val(4);
+  command->add_option("--seed", a.seed, "random seed of the sampler")->default_val(1);
+  command->add_option("--friction,--mu", a.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
+      ->default_val(0.5);
+  command->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
+      ->default_val(8);
+  command->add_option("--top-pairs", a.top_pairs, "how many of the most discordant pairs to report")->default_val(5);
+  command->add_option("--format", a.format, "json (machine-readable) or table (for people)")
+      ->check(CLI::IsMember({"json", "table"}))
+      ->default_val("json");
+  return command;
+}
+
+int runCompare(const CompareArguments& arguments) {
+  if (arguments.grasps.empty() == (arguments.sample <= 0)) {
+    throw InputError("compare needs either --grasps FILE or --sample N (N > 0)");
+  }
+  if (arguments.sample > 0 && arguments.contacts < 1) {
+    throw InputError("--contacts must be at least 1, got " + std::to_string(arguments.contacts));
+  }
+  FrictionModel defaults;
+  defaults.friction = arguments.friction;
+  defaults.cone_edges = arguments.cone_edges;
+  validateFrictionModel(defaults);
+  std::vector<GraspLine> lines;
+  if (!arguments.grasps.empty()) lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
+  const auto owned = loadObject(arguments.mesh);
+  const GraspedObject& object = *owned;
+
+  std::vector<Candidate> candidates;
+  std::size_t malformed = 0;
+  if (!arguments.grasps.empty()) {
+    for (const GraspLine& line : lines) {
+      if (!line.grasp) {
+        warn(line.error);
+        ++malformed;
+        continue;
+      }
+      Candidate c;
+      c.grasp = *line.grasp;
+      c.model = defaults;
+      if (c.grasp.friction) c.model.friction = *c.grasp.friction;
+      if (c.grasp.cone_edges) c.model.cone_edges = *c.grasp.cone_edges;
+      candidates.push_back(std::move(c));
+    }
+  } else {
+    const SurfaceSampler sampler(object.mesh(), object.properties());
+    std::mt19937_64 random(arguments.seed);
+    for (int i = 0; i < arguments.sample; ++i) {
+      Candidate c;
+      c.grasp.id = "s" + std::to_string(i);
+      for (int k = 0; k < arguments.contacts; ++k) {
+        const SurfacePoint p = sampler.sample(random);
+        c.grasp.contacts.push_back({p.position, p.normal});
+      }
+      c.model = defaults;
+      candidates.push_back(std::move(c));
+    }
+  }
+
+  // Q1 and Q_OWS of every grasp by the support method, in parallel; each object's OWS index is
+  // built once, before, and shared.
+  EvaluationOptions options;
+  options.method = "support";
+  options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
+  const double torque_scale = object.properties().rho;
+  for (Candidate& c : candidates) {
+    prepareObject(object, c.model, torque_scale, options);
+    // A contact without a normal moves to the closest surface point and takes that triangle's
+    // normal; the grasps reported carry the snapped contacts.
+    if (!c.grasp.contacts_without_normal.empty()) snapContactsWithoutNormal(c.grasp, object.surfaceLocator());
+  }
+  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
+    Candidate& c = candidates[i];
+    try {
+      c.quality = object.evaluate(c.grasp.contacts, c.model, options);
+    } catch (const InputError& e) {
+      c.error = "grasp " + c.grasp.id + ": " + e.what();
+    }
+  });
+
+  const std::size_t total = arguments.grasps.empty() ? candidates.size() : lines.size();
+  std::vector<std::size_t> closure;  // indices of the force-closure grasps
+  std::size_t not_closure = 0, failed = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    if (!c.error.empty()) {
+      warn(c.error);
+      ++malformed;
+    } else if (c.quality.status == QualityStatus::kOk) {
+      closure.push_back(i);
+    } else if (c.quality.status == QualityStatus::kNotForceClosure) {
+      ++not_closure;
+    } else {
+      ++failed;
+    }
+  }
+  std::vector<double> q1, qows;
+  for (std::size_t i : closure) {
+    q1.push_back(candidates[i].quality.q1);
+    qows.push_back(candidates[i].quality.qows);
+  }
+  const KendallTau tau = kendallTau(q1, qows);
+  const std::vector<std::size_t> rank_q1 = descendingRanks(q1), rank_qows = descendingRanks(qows);
+  const std::vector<DiscordantPair> pairs = mostDiscordantPairs(q1, qows, arguments.top_pairs);
+  if (closure.size() < 2) warn("fewer than 2 force-closure grasps: Kendall tau is undefined");
+
+  // The limiting disturbance of every grasp in a reported pair, from its full GWS.
+  std::map<std::pair<double, int>, std::unique_ptr<DisturbanceCones>> cones;
+  std::map<std::size_t, Limit> limits;  // by position in `closure`
+  for (const DiscordantPair& pair : pairs) {
+    for (std::size_t k : {pair.preferred_by_x, pair.preferred_by_y}) {
+      if (limits.count(k)) continue;
+      const Candidate& c = candidates[closure[k]];
+      auto& slot = cones[{c.model.friction, c.model.cone_edges}];
+      if (!slot) slot = std::make_unique<DisturbanceCones>(object.mesh(), object.properties(), c.model);
+      const DisturbanceResistance resistance(*slot, c.grasp.contacts);
+      Limit limit;
+      if (resistance.forceClosure()) {
+        limit.valid = true;
+        limit.disturbance = resistance.limiting();
+        const double difference = std::abs(limit.disturbance.qows - c.quality.qows) / c.quality.qows;
+        if (difference > 1e-9) {
+          warn("grasp " + c.grasp.id + ": Q_OWS from the full hull (" + formatValue(limit.disturbance.qows) +
+               ") and from the support method (" + formatValue(c.quality.qows) + ") differ by " +
+               formatValue(difference) + " relative");
+        }
+      } else {
+        limit.message = std::string(toString(resistance.status())) + ": " + resistance.message();
+      }
+      limits[k] = limit;
+    }
+  }
+
+  auto graspJson = [&](std::size_t k) {
+    const Candidate& c = candidates[closure[k]];
+    nlohmann::ordered_json g;
+    g["id"] = c.grasp.id;
+    g["q1"] = c.quality.q1;
+    g["qows"] = c.quality.qows;
+    g["rank_q1"] = rank_q1[k];
+    g["rank_qows"] = rank_qows[k];
+    const Limit& limit = limits.at(k);
+    if (limit.valid) {
+      const LimitingDisturbance& d = limit.disturbance;
+      // Fig. 6: every unit disturbance force (any vertex, any cone edge) is resisted up to
+      // intensity Q_OWS; this one reaches the GWS boundary at exactly that intensity.
+      g["largest_disturbance"] = d.qows;
+      g["limiting_disturbance"] = {{"vertex", d.mesh_vertex},
+                                   {"position", toJson(d.position)},
+                                   {"direction", toJson(d.direction)},
+                                   {"force", toJson(d.wrench.head<3>())},
+                                   {"torque", toJson(d.wrench.tail<3>())},
+                                   {"facet_offset", d.facet_offset}};
+    } else {
+      g["largest_disturbance"] = nullptr;
+      g["limiting_disturbance"] = nullptr;
+      g["message"] = limit.message;
+    }
+    g["grasp"] = graspToJson(c.grasp);
+    return g;
+  };
+
+  if (arguments.format == "table") {
+    std::cout << "graspq compare: " << arguments.mesh.mesh << ": " << total << " grasps, " << closure.size() << " force closure, " << not_closure << " not force closure"
+              << (failed ? ", " + std::to_string(failed) + " numerical failures" : "")
+              << (malformed ? ", " + std::to_string(malformed) + " malformed" : "") << "\n";
+    std::cout << "Kendall tau-b (Q1 vs Q_OWS): " << (std::isnan(tau.tau_b) ? std::string("undefined") : formatValue(tau.tau_b))
+              << " over " << tau.pairs << " pairs (" << tau.concordant << " concordant, " << tau.discordant
+              << " discordant, " << tau.pairs - tau.concordant - tau.discordant << " tied)\n";
+    if (pairs.empty()) {
+      std::cout << "no discordant pair: the two metrics rank these grasps alike\n";
+    } else {
+      std::cout << "\nmost discordant pairs (discordance = sqrt(ln(q1 ratio) * ln(qows ratio))):\n";
+      std::vector<std::vector<std::string>> rows = {
+          {"pair", "discordance", "prefers", "grasp", "q1", "rank", "qows", "rank", "limiting vertex", "limiting force"}};
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        for (int side = 0; side < 2; ++side) {
+          const std::size_t k = side == 0 ? pairs[p].preferred_by_x : pairs[p].preferred_by_y;
+          const Candidate& c = candidates[closure[k]];
+          const Limit& limit = limits.at(k);
+          rows.push_back({side == 0 ? std::to_string(p + 1) : "", side == 0 ? formatValue(pairs[p].discordance) : "",
+                          side == 0 ? "q1" : "qows", c.grasp.id, formatValue(c.quality.q1), std::to_string(rank_q1[k]),
+                          formatValue(c.quality.qows), std::to_string(rank_qows[k]),
+                          limit.valid ? std::to_string(limit.disturbance.mesh_vertex) : "-",
+                          limit.valid ? formatValue(limit.disturbance.qows) + " x " + directionText(limit.disturbance.direction)
+                                      : "-"});
+        }
+      }
+      printTable(rows);
+    }
+  } else {
+    nlohmann::ordered_json out;
+    out["mesh"] = arguments.mesh.mesh;
+    if (arguments.grasps.empty()) {
+      out["sample"] = {{"grasps", arguments.sample}, {"contacts", arguments.contacts}, {"seed", arguments.seed}};
+    } else {
+      out["grasps_file"] = arguments.grasps;
+    }
+    out["method"] = "support";
+    out["grasps"] = total;
+    out["force_closure"] = closure.size();
+    out["not_force_closure"] = not_closure;
+    out["numerical_failures"] = failed;
+    out["malformed"] = malformed;
+    out["kendall_tau_b"] = std::isnan(tau.tau_b) ? nlohmann::json(nullptr) : nlohmann::json(tau.tau_b);
+    out["pairs"] = tau.pairs;
+    out["concordant"] = tau.concordant;
+    out["discordant"] = tau.discordant;
+    out["ties_q1"] = tau.ties_x;
+    out["ties_qows"] = tau.ties_y;
+    out["ties_both"] = tau.ties_both;
+    out["discordance"] = "sqrt(ln(q1_a / q1_b) * ln(qows_b / qows_a)) for grasp a preferred by Q1, b by Q_OWS";
+    nlohmann::ordered_json top = nlohmann::ordered_json::array();
+    for (const DiscordantPair& pair : pairs) {
+      top.push_back({{"discordance", pair.discordance},
+                     {"log_ratio_q1", pair.log_ratio_x},
+                     {"log_ratio_qows", pair.log_ratio_y},
+                     {"preferred_by_q1", graspJson(pair.preferred_by_x)},
+                     {"preferred_by_qows", graspJson(pair.preferred_by_y)}});
+    }
+    out["top_pairs"] = top;
+    std::cout << out.dump(2) << "\n";
+  }
+  return malformed > 0 ? 2 : 0;
+}
+
+}  // namespace graspq::cli
