@@ -67,7 +67,7 @@ TEST_F(BenchCli, EveryMethodOnTheSameGraspsAgreesAndIsReported) {
 
 TEST_F(BenchCli, SameSeedSameGraspsWhateverTheThreads) {
   auto values = [&](int threads) {
-    const std::string csv = path("t" + std::to_string(threads) + ".csv");
+    const std::string csv = path("threads-" + std::to_string(threads) + ".csv");  // (not "t" + ...: GCC 12 -Wrestrict)
     const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --grasps 6 --methods support --no-setup --seed 9"
                             " --threads " + std::to_string(threads) + " --csv " + csv);
     EXPECT_EQ(run.exit_code, 0) << run.err;
