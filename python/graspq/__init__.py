@@ -14,11 +14,13 @@ basis, centre of mass, torque scale, what a non-force-closure grasp returns) are
     >>> q.force_closure, q.q1, q.qows, q.to_dict()["status"]
 
 Functions and classes: GraspedObject (evaluate, evaluate_batch, object_wrench_space, ows_points,
-sample_surface, sample_grasps), Grasp, Quality, q1, q_ows, load_mesh, Mesh, mesh_properties,
-read_grasps, read_grasp_file, read_task_wrenches, friction_cone_edges, grasp_wrench_points,
-convex_hull, support_function, brute_force_quality, partial_hull_q1, support_quality, paper_qows,
-minimum_volume_enclosing_ellipsoid, methods, method_metrics; InputError (a ValueError) and
-MeshWarning. Plots: graspq.plots (matplotlib).
+sample_surface, sample_grasps, closest_points, ray_hits, plan, disturbance_surface,
+limiting_disturbance), Grasp, Quality, PlanResult, DisturbanceSurface, q1, q_ows, load_mesh, Mesh,
+mesh_properties, read_grasps, read_grasp_file, read_task_wrenches, friction_cone_edges,
+grasp_wrench_points, convex_hull, support_function, brute_force_quality, partial_hull_q1,
+support_quality, paper_qows, minimum_volume_enclosing_ellipsoid, kendall_tau, descending_ranks,
+most_discordant_pairs, icosphere_directions, methods, method_metrics; InputError (a ValueError)
+and MeshWarning. Plots: graspq.plots (matplotlib).
 """
 from __future__ import annotations
 

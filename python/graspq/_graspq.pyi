@@ -143,6 +143,7 @@ class Quality:
     friction: Optional[float]
     cone_edges: Optional[int]
     message: Optional[str]
+    snapped: List[Dict[str, Any]]  # contacts given without a normal: contact, distance, position, normal
     def to_dict(self) -> Dict[str, Any]: ...
     def to_json(self) -> str: ...
 
@@ -151,7 +152,9 @@ class Grasp:
     id: str
     friction: Optional[float]
     cone_edges: Optional[int]
-    def __init__(self, positions: ArrayN3, normals: ArrayN3, id: str = "", friction: Optional[float] = None,
+    contacts_without_normal: List[int]
+    def __init__(self, positions: ArrayN3, normals: Optional[ArrayN3] = None, id: str = "",
+                 friction: Optional[float] = None,
                  cone_edges: Optional[int] = None) -> None: ...
     @property
     def positions(self) -> np.ndarray: ...
@@ -213,6 +216,18 @@ class GraspedObject:
                        threads: Optional[int] = None) -> List[Quality]: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...
+    # (positions, normals, distances, triangles)
+    def closest_points(self, points: ArrayN3) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+    def ray_hits(self, origin: npt.ArrayLike, direction: npt.ArrayLike,
+                 min_distance: float = 0.0) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
+    def plan(self, contacts: int, *, samples: int = 1000, top: int = 10, metric: str = "qows", seed: int = 1,
+             threads: Optional[int] = None, min_separation: float = 0.0, sampler: str = "uniform",
+             friction: float = 0.5, cone_edges: int = 8) -> PlanResult: ...
+    def disturbance_surface(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
+                            directions: int = 2562, friction: float = 0.5, cone_edges: int = 8,
+                            cone: str = "polyhedral", angular_tolerance: float = 1e-9) -> DisturbanceSurface: ...
+    def limiting_disturbance(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
+                             friction: float = 0.5, cone_edges: int = 8) -> Optional[Dict[str, Any]]: ...
 
 
 # ---- metrics on raw wrench point sets ----------------------------------------------------------
@@ -220,3 +235,50 @@ def brute_force_quality(gws: ArrayN6, ows: Optional[ArrayN6] = None, metrics: Me
 def partial_hull_q1(gws: ArrayN6) -> Quality: ...
 def support_quality(gws: ArrayN6, disturbance: Union[ArrayN6, Ellipsoid]) -> Quality: ...
 def paper_qows(gws: ArrayN6, ows_vertices: ArrayN6) -> Quality: ...
+
+
+# ---- planning, disturbance surfaces, rankings ------------------------------------------------
+class PlannedGrasp:
+    rank: int
+    candidate: int
+    grasp: Grasp
+    quality: Quality
+    def to_dict(self) -> Dict[str, Any]: ...
+
+
+class PlanResult:
+    ranking: List[PlannedGrasp]
+    candidates: int
+    evaluated: int
+    force_closure: int
+    not_force_closure: int
+    failed: int
+    rejected_too_close: int
+    rejected_ray_missed: int
+    stopped: bool
+    seconds: float
+    threads: int
+    def records(self) -> List[Dict[str, Any]]: ...
+    def __len__(self) -> int: ...
+
+
+class DisturbanceSurface:
+    force_closure: bool
+    status: str
+    message: Optional[str]
+    volume: Optional[float]
+    q_ows: Optional[float]
+    directions: np.ndarray  # N x 3 unit force directions
+    intensity: np.ndarray  # N, NaN where no vertex admits the direction
+    points: np.ndarray  # N x 3, I(u) u
+    triangles: np.ndarray  # complete triangles, into points
+    sphere_triangles: np.ndarray
+    vertex: np.ndarray
+    admitting: np.ndarray
+    def to_dict(self) -> Dict[str, Any]: ...
+
+
+def kendall_tau(x: Sequence[float], y: Sequence[float]) -> Dict[str, Any]: ...
+def descending_ranks(values: Sequence[float]) -> List[int]: ...
+def most_discordant_pairs(x: Sequence[float], y: Sequence[float], count: int = 5) -> List[Dict[str, Any]]: ...
+def icosphere_directions(count: int = 2562) -> Tuple[np.ndarray, np.ndarray]: ...

@@ -132,16 +132,16 @@ fig5 = timing_figure
 
 
 def shaded_mesh(vertices: np.ndarray, triangles: np.ndarray, color=(0.72, 0.74, 0.78), alpha: float = 1.0,
-                face_colors: Optional[np.ndarray] = None) -> Poly3DCollection:
+                face_colors: Optional[np.ndarray] = None, ambient: float = 0.35) -> Poly3DCollection:
     """A Poly3DCollection of the triangles, each lit by a fixed light: its colour times
-    0.35 + 0.65 max(0, n . light) (n its outward unit normal)."""
+    ambient + (1 - ambient) max(0, n . light) (n its outward unit normal)."""
     v = np.asarray(vertices, dtype=float)
     t = np.asarray(triangles, dtype=int)
     corners = v[t]
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     lengths = np.linalg.norm(normals, axis=1)
     normals = normals / np.where(lengths > 0, lengths, 1.0)[:, None]
-    shade = 0.35 + 0.65 * np.clip(normals @ LIGHT, 0.0, 1.0)
+    shade = ambient + (1.0 - ambient) * np.clip(normals @ LIGHT, 0.0, 1.0)
     base = np.asarray(face_colors, dtype=float) if face_colors is not None else np.tile(colors.to_rgb(color), (len(t), 1))
     rgb = np.clip(base[:, :3] * shade[:, None], 0.0, 1.0)
     rgba = np.concatenate([rgb, np.full((len(t), 1), alpha)], axis=1)
@@ -221,10 +221,12 @@ def plot_grasp(obj, grasp, png: Optional[Union[str, os.PathLike]] = None, title:
 
 class PlySurface:
     """A triangle surface read from an ASCII PLY: vertices (V x 3), faces (F x 3) and, when the
-    file has red/green/blue vertex properties, colors (V x 3 in [0, 1])."""
+    file has them as vertex properties, colors (red, green, blue; V x 3 in [0, 1]) and intensity
+    (V; ``graspq surface --ply`` writes I(u) there)."""
 
-    def __init__(self, vertices: np.ndarray, faces: np.ndarray, colors: Optional[np.ndarray]):
-        self.vertices, self.faces, self.colors = vertices, faces, colors
+    def __init__(self, vertices: np.ndarray, faces: np.ndarray, colors: Optional[np.ndarray],
+                 intensity: Optional[np.ndarray] = None):
+        self.vertices, self.faces, self.colors, self.intensity = vertices, faces, colors, intensity
 
 
 def read_ply(path: Union[str, os.PathLike]) -> PlySurface:
@@ -249,7 +251,7 @@ def read_ply(path: Union[str, os.PathLike]) -> PlySurface:
                 break
         if fmt != "ascii":
             raise ValueError(f"{path}: only ASCII PLY is read here (format {fmt})")
-        vertices = faces = vertex_colors = None
+        vertices = faces = vertex_colors = intensity = None
         for name, count, properties in elements:
             rows = [handle.readline().split() for _ in range(count)]
             if name == "vertex":
@@ -258,6 +260,8 @@ def read_ply(path: Union[str, os.PathLike]) -> PlySurface:
                 vertices = data[:, [column["x"], column["y"], column["z"]]]
                 if all(c in column for c in ("red", "green", "blue")):
                     vertex_colors = data[:, [column["red"], column["green"], column["blue"]]] / 255.0
+                if "intensity" in column:
+                    intensity = data[:, column["intensity"]]
             elif name == "face":
                 triangles = []
                 for row in rows:
@@ -267,7 +271,7 @@ def read_ply(path: Union[str, os.PathLike]) -> PlySurface:
                 faces = np.array(triangles, dtype=int).reshape(-1, 3)
     if vertices is None or faces is None:
         raise ValueError(f"{path}: the PLY needs a vertex and a face element")
-    return PlySurface(vertices, faces, vertex_colors)
+    return PlySurface(vertices, faces, vertex_colors, intensity)
 
 
 def _surface_arrays(surface) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarray], Optional[np.ndarray]]:
@@ -277,7 +281,7 @@ def _surface_arrays(surface) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarra
     if isinstance(surface, (str, os.PathLike)):
         surface = read_ply(surface)
     if isinstance(surface, PlySurface):
-        return surface.vertices, surface.faces, surface.colors, None
+        return surface.vertices, surface.faces, surface.colors, surface.intensity
     if hasattr(surface, "points") and hasattr(surface, "triangles"):
         return (np.asarray(surface.points), np.asarray(surface.triangles), None,
                 np.asarray(getattr(surface, "intensity")))
@@ -289,17 +293,18 @@ def draw_surface(ax, surface, title: Optional[str] = None, colorbar_figure: Opti
     """Draws a disturbance-force surface on a 3-D axes, coloured by intensity (the PLY's own
     colours, or `viridis` over the intensity |p| of each vertex), with the force axes through the
     origin."""
-    vertices, faces, vertex_colors, intensity = _surface_arrays(surface)
-    if intensity is None:
-        intensity = np.linalg.norm(vertices, axis=1)
+    vertices, faces, vertex_colors, known_intensity = _surface_arrays(surface)
+    # I(u) = |I(u) u| for a unit u: the distance from the origin when the file does not store it
+    intensity = known_intensity if known_intensity is not None else np.linalg.norm(vertices, axis=1)
     finite = np.all(np.isfinite(vertices[faces]), axis=(1, 2))
     faces = faces[finite]
     norm = colors.Normalize(vmin=float(np.nanmin(intensity)), vmax=float(np.nanmax(intensity)))
-    if vertex_colors is not None:
-        face_colors = vertex_colors[faces].mean(axis=1)
+    if vertex_colors is not None and known_intensity is None:
+        face_colors = vertex_colors[faces].mean(axis=1)  # the file's colours, the intensity being unknown
     else:
         face_colors = cm.viridis(norm(intensity[faces].mean(axis=1)))[:, :3]
-    ax.add_collection3d(shaded_mesh(vertices, faces, face_colors=face_colors, alpha=0.95))
+    # light shading only, so that the colours still read against the colour bar
+    ax.add_collection3d(shaded_mesh(vertices, faces, face_colors=face_colors, alpha=0.95, ambient=0.7))
     reach = np.nanmax(np.abs(vertices[np.all(np.isfinite(vertices), axis=1)])) * 1.15
     for axis in np.eye(3):
         ax.plot(*np.stack([-reach * axis, reach * axis]).T, color="0.35", linewidth=0.6)

@@ -77,6 +77,23 @@ std::shared_ptr<const WrenchPoints> taskWrenches(const py::handle& value) {
   return std::make_shared<const WrenchPoints>(std::move(points));
 }
 
+/// The contacts of evaluate(positions, normals): normals None means every contact is to be snapped.
+/// Validation is GraspedObject::evaluate's (the library's messages, "contact i: ...").
+GraspSpec toContactsOnly(const py::handle& positions, const py::handle& normals, const std::string& id) {
+  GraspSpec grasp;
+  grasp.id = id;
+  if (!normals.is_none()) {
+    grasp.contacts = toContacts(positions, normals);
+    return grasp;
+  }
+  const Points3 p = toPoints3(positions, "positions");
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    grasp.contacts.push_back(Contact{p.row(i).transpose(), Eigen::Vector3d::Zero()});
+    grasp.contacts_without_normal.push_back(static_cast<std::size_t>(i));
+  }
+  return grasp;
+}
+
 /// One grasp as the batch evaluation sees it: a Grasp, a (positions, normals) pair or a dict in
 /// the grasp-file format.
 GraspSpec toGraspSpec(const py::handle& item, std::size_t index) {
@@ -85,35 +102,10 @@ GraspSpec toGraspSpec(const py::handle& item, std::size_t index) {
   if (py::isinstance<py::dict>(item)) return parseGrasp(toJson(item), where, std::to_string(index));
   if (py::isinstance<py::tuple>(item) || py::isinstance<py::list>(item)) {
     const py::sequence pair = py::reinterpret_borrow<py::sequence>(item);
-    if (pair.size() == 2) {
-      GraspSpec grasp;
-      grasp.id = std::to_string(index);
-      grasp.contacts = toContacts(pair[0], pair[1]);
-      return grasp;
-    }
+    if (pair.size() == 2) return toContactsOnly(pair[0], pair[1], std::to_string(index));
   }
   throw InputError(where + ": a grasp must be a graspq.Grasp, a (positions, normals) pair or a dict "
                    "in the grasp-file format");
-}
-
-/// A Grasp from arrays, checked with the library's messages (validateContact).
-GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, const std::string& id,
-                    std::optional<double> friction, std::optional<int> cone_edges) {
-  GraspSpec grasp;
-  grasp.id = id;
-  grasp.contacts = toContacts(positions, normals);
-  const std::string at = "grasp " + id;
-  if (grasp.contacts.empty()) throw InputError(at + ": a grasp needs at least 1 contact");
-  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) validateContact(grasp.contacts[i], at + ": contact " + std::to_string(i));
-  if (friction && !(std::isfinite(*friction) && *friction > 0.0)) {
-    throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
-  }
-  if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
-    throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
-  }
-  grasp.friction = friction;
-  grasp.cone_edges = cone_edges;
-  return grasp;
 }
 
 Points3 contactColumn(const GraspSpec& grasp, bool normals) {
@@ -147,6 +139,75 @@ constexpr const char* kEvalArgsDoc =
     "  memory_budget_mib: MiB allowed for CH(OWS) with ows_vertices='hull' (8192).\n";
 
 }  // namespace
+
+GraspSpec graspArgument(const py::handle& grasp_or_positions, const py::handle& normals, const std::string& id) {
+  if (!py::isinstance<GraspSpec>(grasp_or_positions)) return toContactsOnly(grasp_or_positions, normals, id);
+  if (!normals.is_none()) throw InputError("pass a Grasp or positions and normals, not both");
+  GraspSpec grasp = grasp_or_positions.cast<GraspSpec>();
+  if (!id.empty()) grasp.id = id;
+  return grasp;
+}
+
+void validateGrasp(const GraspSpec& grasp, const std::string& at) {
+  if (grasp.contacts.empty()) throw InputError(at + ": a grasp needs at least 1 contact");
+  std::size_t next_without = 0;
+  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+    const std::string where = at + ": contact " + std::to_string(i);
+    if (next_without < grasp.contacts_without_normal.size() && grasp.contacts_without_normal[next_without] == i) {
+      ++next_without;  // to be snapped: only its position must be valid
+      if (!grasp.contacts[i].position.allFinite()) throw InputError(where + ": contact position is not finite");
+      continue;
+    }
+    validateContact(grasp.contacts[i], where);
+  }
+}
+
+GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, const std::string& id,
+                    std::optional<double> friction, std::optional<int> cone_edges) {
+  GraspSpec grasp;
+  grasp.id = id;
+  if (normals.is_none()) {
+    const Points3 p = toPoints3(positions, "positions");
+    for (Eigen::Index i = 0; i < p.rows(); ++i) {
+      grasp.contacts.push_back(Contact{p.row(i).transpose(), Eigen::Vector3d::Zero()});
+      grasp.contacts_without_normal.push_back(static_cast<std::size_t>(i));
+    }
+  } else {
+    grasp.contacts = toContacts(positions, normals);
+  }
+  const std::string at = "grasp " + id;
+  validateGrasp(grasp, at);
+  if (friction && !(std::isfinite(*friction) && *friction > 0.0)) {
+    throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
+  }
+  if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
+    throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
+  }
+  grasp.friction = friction;
+  grasp.cone_edges = cone_edges;
+  return grasp;
+}
+
+std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object) {
+  std::vector<SnapRecord> out;
+  if (grasp.contacts_without_normal.empty()) return out;
+  for (const SnappedContact& s : snapContactsWithoutNormal(grasp, object.surfaceLocator())) {
+    const Contact& c = grasp.contacts[s.contact];
+    out.push_back({s.contact, s.distance, c.position, c.normal});
+  }
+  return out;
+}
+
+nlohmann::ordered_json snappedJson(const std::vector<SnapRecord>& snapped) {
+  nlohmann::ordered_json moved = nlohmann::ordered_json::array();
+  for (const SnapRecord& s : snapped) {
+    moved.push_back({{"contact", s.contact},
+                     {"distance", s.distance},
+                     {"position", {s.position.x(), s.position.y(), s.position.z()}},
+                     {"normal", {s.normal.x(), s.normal.y(), s.normal.z()}}});
+  }
+  return moved;
+}
 
 EvaluationOptions makeEvaluationOptions(const std::string& method, const py::handle& metrics, double friction,
                                         int cone_edges, std::optional<double> torque_scale,
@@ -216,11 +277,13 @@ FrictionModel PyGraspedObject::modelFor(const GraspSpec& grasp, const Evaluation
   return model;
 }
 
-QualityResult PyGraspedObject::evaluate(const GraspSpec& grasp, const EvaluationOptions& options) const {
-  const FrictionModel model = modelFor(grasp, options);
+QualityResult PyGraspedObject::evaluate(const GraspSpec& given, const EvaluationOptions& options) const {
+  const FrictionModel model = modelFor(given, options);
   prepare(model, options);  // object set-up, not timed
-  const Clock::time_point start = Clock::now();
+  GraspSpec grasp = given;
   QualityResult result;
+  result.snapped = snapGrasp(grasp, *object_);  // not timed either, as in `graspq eval`
+  const Clock::time_point start = Clock::now();
   result.quality = object_->evaluate(grasp.contacts, model, options);
   result.time_us = microsecondsSince(start);
   result.id = grasp.id;
@@ -258,12 +321,22 @@ std::vector<QualityResult> PyGraspedObject::evaluateBatch(const std::vector<Gras
   return results;
 }
 
+const DisturbanceCones& PyGraspedObject::disturbanceCones(const FrictionModel& model,
+                                                          const DisturbanceOptions& options) const {
+  const ConesKey key{model.friction, model.cone_edges, static_cast<int>(options.cone), options.angular_tolerance};
+  std::lock_guard lock(cones_mutex_);
+  auto& slot = cones_[key];
+  if (!slot) slot = std::make_unique<const DisturbanceCones>(object_->mesh(), object_->properties(), model, options);
+  return *slot;
+}
+
 nlohmann::ordered_json QualityResult::record() const {
   nlohmann::ordered_json out = qualityRecord(id, quality, metrics, model.value_or(FrictionModel{}), time_us);
   if (!model) {  // a metric of raw wrench points: no friction model to report
     out.erase("friction");
     out.erase("cone_edges");
   }
+  if (!snapped.empty()) out["snapped"] = snappedJson(snapped);
   return out;
 }
 
@@ -330,6 +403,9 @@ void bindEvaluation(py::module_& m) {
       .def_property_readonly("message", [](const QualityResult& r) {
         return r.quality.message.empty() ? std::nullopt : std::optional<std::string>(r.quality.message);
       }, "detail for a status other than 'ok' (None when there is none)")
+      .def_property_readonly("snapped", [](const QualityResult& r) { return toPython(snappedJson(r.snapped)); },
+                             "contacts given without a normal and moved onto the surface: [{'contact', 'distance', "
+                             "'position', 'normal'}, ...] (the record's 'snapped'; empty when none)")
       .def("to_dict", [](const QualityResult& r) { return toPython(r.record()); },
            "The record as a dict, key for key what `graspq eval` writes for this grasp.")
       .def("to_json", [](const QualityResult& r) { return r.record().dump(); },
@@ -347,15 +423,19 @@ void bindEvaluation(py::module_& m) {
   py::class_<GraspSpec>(m, "Grasp",
                         "A grasp: contact positions and outward unit normals (N x 3 each), an id, and optionally "
                         "its own friction coefficient and cone edges (which override the evaluation's).")
-      .def(py::init(&makeGrasp), py::arg("positions"), py::arg("normals"), py::arg("id") = "",
+      .def(py::init(&makeGrasp), py::arg("positions"), py::arg("normals") = py::none(), py::arg("id") = "",
            py::arg("friction") = py::none(), py::arg("cone_edges") = py::none(),
-           "Grasp(positions, normals, id='', friction=None, cone_edges=None). Raises InputError for a "
-           "non-finite coordinate or a zero normal (the library's messages).")
+           "Grasp(positions, normals, id='', friction=None, cone_edges=None). normals=None: every contact is "
+           "moved to the closest surface point and takes that triangle's normal when evaluated (as a grasp "
+           "file's contact without \"normal\"). Raises InputError for a non-finite coordinate or a zero "
+           "normal (the library's messages).")
       .def_readwrite("id", &GraspSpec::id)
       .def_property_readonly("positions", [](const GraspSpec& g) { return contactColumn(g, false); }, "N x 3 (a copy)")
       .def_property_readonly("normals", [](const GraspSpec& g) { return contactColumn(g, true); }, "N x 3 (a copy)")
       .def_readonly("friction", &GraspSpec::friction)
       .def_readonly("cone_edges", &GraspSpec::cone_edges)
+      .def_readonly("contacts_without_normal", &GraspSpec::contacts_without_normal,
+                    "indices of the contacts given without a normal (snapped to the surface when evaluated)")
       .def("__len__", [](const GraspSpec& g) { return g.contacts.size(); })
       .def("to_dict", [](const GraspSpec& g) { return toPython(graspToJson(g)); },
            "The grasp-file form: {'id', 'contacts': [{'position', 'normal'}, ...], ['friction'], ['cone_edges']}.")
@@ -474,15 +554,7 @@ void bindEvaluation(py::module_& m) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
                                                                     memory_budget_mib);
-            GraspSpec grasp = py::isinstance<GraspSpec>(positions) ? positions.cast<GraspSpec>() : GraspSpec{};
-            if (py::isinstance<GraspSpec>(positions)) {
-              if (!normals.is_none()) throw InputError("evaluate(grasp): pass a Grasp or positions and normals, not both");
-              if (!id.empty()) grasp.id = id;
-            } else {
-              if (normals.is_none()) throw InputError("evaluate: normals are missing (positions and normals, N x 3 each)");
-              grasp.id = id;
-              grasp.contacts = toContacts(positions, normals);
-            }
+            const GraspSpec grasp = graspArgument(positions, normals, id);
             py::gil_scoped_release release;
             return o.evaluate(grasp, options);
           },
@@ -491,8 +563,9 @@ void bindEvaluation(py::module_& m) {
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
                        "memory_budget_mib=8192, id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
-                       "Grasp as the only positional argument). The object's set-up (OWS, its index) is done first "
-                       "and not timed. Raises InputError for invalid input.\n\n") +
+                       "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
+                       "surface point and takes that triangle's normal (reported in .snapped). The object's set-up "
+                       "(OWS, its index) is done first and not timed. Raises InputError for invalid input.\n\n") +
            kEvalArgsDoc)
               .c_str())
       .def(
@@ -509,9 +582,7 @@ void bindEvaluation(py::module_& m) {
             specs.reserve(grasps.size());
             for (std::size_t i = 0; i < grasps.size(); ++i) {
               GraspSpec spec = toGraspSpec(grasps[i], i);
-              const std::string at = "grasps[" + std::to_string(i) + "] (grasp " + spec.id + ")";
-              if (spec.contacts.empty()) throw InputError(at + ": a grasp needs at least 1 contact");
-              for (std::size_t c = 0; c < spec.contacts.size(); ++c) validateContact(spec.contacts[c], at + ": contact " + std::to_string(c));
+              validateGrasp(spec, "grasps[" + std::to_string(i) + "] (grasp " + spec.id + ")");
               specs.push_back(std::move(spec));
             }
             py::gil_scoped_release release;

@@ -1,6 +1,6 @@
 // graspq._graspq: the compiled part of the graspq Python package (python/graspq/__init__.py
 // re-exports it). One file per part of the library: mesh_bindings.cpp, wrench_bindings.cpp,
-// evaluation_bindings.cpp.
+// evaluation_bindings.cpp, analysis_bindings.cpp.
 #include "bindings.h"
 
 #ifndef GRASPQ_VERSION
@@ -24,4 +24,5 @@ PYBIND11_MODULE(_graspq, module) {
   graspq::python::bindMesh(module);
   graspq::python::bindWrench(module);
   graspq::python::bindEvaluation(module);
+  graspq::python::bindAnalysis(module);  // after bindEvaluation: it adds methods to GraspedObject
 }

@@ -1,0 +1,522 @@
+// Planning, disturbance surfaces, rankings and the surface locator: what `graspq plan`,
+// `graspq surface` and `graspq compare` compute, with the same options and the same JSON.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <thread>
+
+#include "bindings.h"
+#include "evaluation.h"
+#include "graspq/grasp/quality_record.h"
+#include "graspq/mesh/closest_point.h"
+#include "graspq/metrics/disturbance_surface.h"
+#include "graspq/metrics/ranking.h"
+#include "graspq/planning/plan.h"
+
+namespace graspq::python {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using PyObjectClass = py::class_<PyGraspedObject, std::shared_ptr<PyGraspedObject>>;
+
+nlohmann::ordered_json toJson3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+double millisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// ---- planning ------------------------------------------------------------------------------
+
+/// A grasp of the ranking with its `graspq plan` record.
+struct PlannedRecord {
+  std::size_t rank = 0;
+  std::size_t candidate = 0;
+  GraspSpec grasp;        ///< id "candidate-<index>", the plan's friction and cone edges
+  QualityResult quality;  ///< the `support` evaluation (q1 and qows)
+  /// {eval record..., "rank", "candidate", "contacts"}: a line of `graspq plan`'s output.
+  nlohmann::ordered_json record() const {
+    nlohmann::ordered_json out = quality.record();
+    out["rank"] = rank;
+    out["candidate"] = candidate;
+    out["contacts"] = nlohmann::ordered_json(graspToJson(grasp)["contacts"]);
+    return out;
+  }
+};
+
+struct PyPlanResult {
+  PlanResult result;
+  std::vector<PlannedRecord> ranking;
+};
+
+PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
+  PyPlanResult out;
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  for (std::size_t r = 0; r < result.ranking.size(); ++r) {
+    const PlannedGrasp& planned = result.ranking[r];
+    PlannedRecord record;
+    record.rank = r + 1;
+    record.candidate = planned.candidate;
+    record.grasp.id = "candidate-" + std::to_string(planned.candidate);
+    record.grasp.contacts = planned.contacts;
+    record.grasp.friction = options.friction.friction;
+    record.grasp.cone_edges = options.friction.cone_edges;
+    record.quality.id = record.grasp.id;
+    record.quality.quality = planned.quality;
+    record.quality.metrics = evaluation.metrics;
+    record.quality.model = options.friction;
+    record.quality.time_us = planned.time_us;
+    out.ranking.push_back(std::move(record));
+  }
+  out.result = std::move(result);
+  return out;
+}
+
+/// planGrasps on a worker thread while this one, without the GIL, wakes every 50 ms to let Python
+/// see signals: Ctrl-C stops the planning as in `graspq plan` (the ranking so far is returned,
+/// with stopped = True).
+PlanResult planInterruptibly(const GraspedObject& object, const PlanOptions& options) {
+  std::atomic<bool> stop{false};
+  PlanResult result;
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  py::gil_scoped_release release;
+  std::thread worker([&] {
+    try {
+      result = planGrasps(object, options, &stop);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard lock(mutex);
+    done = true;
+    finished.notify_all();
+  });
+  std::unique_lock lock(mutex);
+  while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+    lock.unlock();
+    {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {  // KeyboardInterrupt: stop cleanly, keep what was ranked
+        PyErr_Clear();
+        stop.store(true);
+      }
+    }
+    lock.lock();
+  }
+  lock.unlock();
+  worker.join();
+  if (error) std::rethrow_exception(error);
+  return result;
+}
+
+// ---- disturbance surfaces --------------------------------------------------------------------
+
+/// One grasp's disturbance-force surface and the JSON `graspq surface` prints for it.
+struct PySurface {
+  nlohmann::ordered_json summary;
+  bool force_closure = false;
+  Points3 directions = Points3(0, 3);  ///< the icosphere's unit directions
+  Eigen::VectorXd intensity;           ///< I(u) per direction; NaN where no vertex admits u
+  Points3 points = Points3(0, 3);      ///< I(u) u per direction (NaN rows where I is not finite)
+  Triangles triangles = Triangles(0, 3);         ///< the complete triangles (every corner finite)
+  Triangles sphere_triangles = Triangles(0, 3);  ///< every icosphere triangle
+  Eigen::VectorXi vertex;              ///< mesh vertex whose wrench attains I(u), -1 if none
+  Eigen::VectorXi admitting;           ///< how many vertices admit u
+};
+
+nlohmann::ordered_json extreme(const DisturbanceSurface& surface, int direction, const DisturbanceCones& cones) {
+  if (direction < 0) return nullptr;
+  const DirectionResistance& r = surface.values[static_cast<std::size_t>(direction)];
+  return {{"intensity", r.intensity},
+          {"direction", toJson3(surface.sphere.directions.row(direction).transpose())},
+          {"direction_index", direction},
+          {"vertex", cones.meshVertex(r.vertex)},
+          {"position", toJson3(cones.positions().row(r.vertex).transpose())},
+          {"admitting_vertices", r.admitting}};
+}
+
+nlohmann::ordered_json limitingJson(const LimitingDisturbance& limit) {
+  return {{"intensity", limit.qows},
+          {"vertex", limit.mesh_vertex},
+          {"position", toJson3(limit.position)},
+          {"direction", toJson3(limit.direction)},
+          {"force", toJson3(limit.wrench.head<3>())},
+          {"torque", toJson3(limit.wrench.tail<3>())},
+          {"facet_offset", limit.facet_offset}};
+}
+
+DisturbanceOptions disturbanceOptions(const std::string& cone, double angular_tolerance) {
+  DisturbanceOptions options;
+  if (cone != "polyhedral" && cone != "circular") {
+    throw InputError("unknown cone '" + cone + "' (available: polyhedral, circular)");
+  }
+  options.cone = cone == "circular" ? AdmissibleCone::kCircular : AdmissibleCone::kPolyhedral;
+  options.angular_tolerance = angular_tolerance;
+  validateDisturbanceOptions(options);
+  return options;
+}
+
+FrictionModel graspModel(const GraspSpec& grasp, double friction, int cone_edges) {
+  FrictionModel model;
+  model.friction = grasp.friction.value_or(friction);
+  model.cone_edges = grasp.cone_edges.value_or(cone_edges);
+  validateFrictionModel(model);
+  return model;
+}
+
+/// What `graspq surface` does for one grasp (surface_command.cpp), without the files.
+PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
+                         int cone_edges, const std::string& cone, double angular_tolerance) {
+  const int level = icosphereLevel(direction_count);
+  const DisturbanceOptions options = disturbanceOptions(cone, angular_tolerance);
+  const FrictionModel model = graspModel(grasp, friction, cone_edges);
+  const GraspedObject& object = o.object();
+  const std::vector<SnapRecord> snapped = snapGrasp(grasp, object);
+
+  PySurface s;
+  nlohmann::ordered_json& out = s.summary;
+  out["mesh"] = o.source();
+  out["grasp"] = grasp.id;
+  out["friction"] = model.friction;
+  out["cone_edges"] = model.cone_edges;
+  out["cone"] = std::string(toString(options.cone));
+  out["angular_tolerance"] = options.angular_tolerance;
+  if (!snapped.empty()) out["snapped"] = snappedJson(snapped);
+
+  EvaluationOptions evaluation;  // Q1 and Q_OWS by the support method, independently of the full hull
+  evaluation.friction = model;
+  const GraspQuality quality = object.evaluate(grasp.contacts, model, evaluation);
+
+  auto start = Clock::now();
+  const DisturbanceCones& cones = o.disturbanceCones(model, options);
+  const DisturbanceResistance resistance(cones, grasp.contacts);
+  const double setup_ms = millisecondsSince(start);
+  if (!resistance.forceClosure()) {
+    out["status"] = std::string(toString(resistance.status()));
+    out["force_closure"] = false;
+    out["message"] = resistance.message();
+    out["ply"] = nullptr;
+    return s;
+  }
+  start = Clock::now();
+  const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(level));
+  const double surface_ms = millisecondsSince(start);
+  start = Clock::now();
+  const OwsEdgeCheck check = resistance.owsEdgeCheck();
+  const double check_ms = millisecondsSince(start);
+  const LimitingDisturbance limit = resistance.limiting();
+
+  const std::size_t n = surface.values.size();
+  const bool below = check.min_intensity <= check.qows * (1.0 + 1e-12);
+  const bool above = options.cone != AdmissibleCone::kPolyhedral || check.min_intensity >= check.lower_bound * (1.0 - 1e-9);
+  out["status"] = "ok";
+  out["force_closure"] = true;
+  out["directions"] = n;
+  out["icosphere_level"] = level;
+  out["admitted_directions"] = n - surface.unadmitted;
+  out["unadmitted_directions"] = surface.unadmitted;
+  out["unbounded_directions"] = surface.unbounded;
+  out["triangles"] = surface.sphere.triangles.rows();
+  out["triangles_written"] = surface.complete_triangles.size();
+  out["closed"] = surface.closed();
+  out["volume"] = surface.volume;
+  out["min"] = extreme(surface, surface.min_direction, cones);
+  out["max"] = extreme(surface, surface.max_direction, cones);
+  out["q1"] = quality.q1;
+  out["q_ows"] = quality.qows;
+  const int d = cones.coneEdges();
+  out["ows_edge_check"] = {
+      {"directions", check.directions},
+      {"q_ows_own_edges", check.qows},
+      {"min_intensity", check.min_intensity},
+      {"ratio", check.min_intensity / check.qows},
+      {"lower_bound", options.cone == AdmissibleCone::kPolyhedral ? nlohmann::json(check.lower_bound) : nlohmann::json(nullptr)},
+      {"holds", below && above},
+      {"direction", toJson3(cones.edges().row(check.direction).transpose())},
+      {"edge_of_vertex", cones.meshVertex(check.direction / d)},
+      {"limiting_vertex", cones.meshVertex(check.vertex)},
+      {"vertices_searched", check.vertices_searched},
+      {"pairs_evaluated", check.pairs_evaluated},
+  };
+  out["limiting_disturbance"] = limitingJson(limit);
+  out["gws_facets"] = resistance.facetCount();
+  out["ply"] = nullptr;
+  out["time_ms"] = {{"hull_and_bounds", setup_ms}, {"surface", surface_ms}, {"ows_edge_check", check_ms}};
+
+  s.force_closure = true;
+  s.directions = surface.sphere.directions;
+  s.sphere_triangles = surface.sphere.triangles;
+  s.intensity.resize(static_cast<Eigen::Index>(n));
+  s.vertex.resize(static_cast<Eigen::Index>(n));
+  s.admitting.resize(static_cast<Eigen::Index>(n));
+  s.points.resize(static_cast<Eigen::Index>(n), 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const DirectionResistance& r = surface.values[i];
+    s.intensity[k] = r.intensity;
+    s.vertex[k] = r.vertex >= 0 ? cones.meshVertex(r.vertex) : -1;
+    s.admitting[k] = r.admitting;
+    s.points.row(k) = std::isfinite(r.intensity) ? Eigen::RowVector3d(r.intensity * surface.sphere.directions.row(k))
+                                                 : Eigen::RowVector3d::Constant(std::nan(""));
+  }
+  s.triangles.resize(static_cast<Eigen::Index>(surface.complete_triangles.size()), 3);
+  for (std::size_t t = 0; t < surface.complete_triangles.size(); ++t) {
+    s.triangles.row(static_cast<Eigen::Index>(t)) = surface.sphere.triangles.row(surface.complete_triangles[t]);
+  }
+  return s;
+}
+
+// ---- the surface locator ---------------------------------------------------------------------
+
+py::tuple surfacePoints(const std::vector<SurfacePoint>& points, const std::vector<double>& distances) {
+  const auto n = static_cast<Eigen::Index>(points.size());
+  Points3 positions(n, 3), normals(n, 3);
+  Eigen::VectorXd distance(n);
+  Eigen::VectorXi triangle(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const SurfacePoint& p = points[static_cast<std::size_t>(i)];
+    positions.row(i) = p.position;
+    normals.row(i) = p.normal;
+    triangle[i] = p.triangle;
+    distance[i] = distances[static_cast<std::size_t>(i)];
+  }
+  return py::make_tuple(positions, normals, distance, triangle);
+}
+
+}  // namespace
+
+void bindAnalysis(py::module_& m) {
+  // ---- rankings (graspq compare)
+  m.def(
+      "kendall_tau",
+      [](const std::vector<double>& x, const std::vector<double>& y) {
+        const KendallTau tau = kendallTau(x, y);
+        py::dict out;
+        out["n"] = tau.n;
+        out["pairs"] = tau.pairs;
+        out["ties_x"] = tau.ties_x;
+        out["ties_y"] = tau.ties_y;
+        out["ties_both"] = tau.ties_both;
+        out["concordant"] = tau.concordant;
+        out["discordant"] = tau.discordant;
+        out["tau_b"] = std::isnan(tau.tau_b) ? py::object(py::none()) : py::object(py::float_(tau.tau_b));
+        return out;
+      },
+      py::arg("x"), py::arg("y"),
+      "kendall_tau(x, y) -> dict\n\nKendall's tau-b of paired values with ties (Knight's O(n log n) algorithm): "
+      "{'n', 'pairs', 'ties_x', 'ties_y', 'ties_both', 'concordant', 'discordant', 'tau_b'}; tau_b is None when "
+      "n < 2 or a variable is constant. `graspq compare` ranks Q1 (x) against Q_OWS (y) with it.");
+  m.def("descending_ranks", [](const std::vector<double>& values) { return descendingRanks(values); }, py::arg("values"),
+        "descending_ranks(values) -> list[int]: competition ranks, 1 for the largest, ties share the smallest rank.");
+  m.def(
+      "most_discordant_pairs",
+      [](const std::vector<double>& x, const std::vector<double>& y, std::size_t count) {
+        py::list out;
+        for (const DiscordantPair& p : mostDiscordantPairs(x, y, count)) {
+          py::dict d;
+          d["preferred_by_x"] = p.preferred_by_x;
+          d["preferred_by_y"] = p.preferred_by_y;
+          d["log_ratio_x"] = p.log_ratio_x;
+          d["log_ratio_y"] = p.log_ratio_y;
+          d["discordance"] = p.discordance;
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("x"), py::arg("y"), py::arg("count") = 5,
+      "most_discordant_pairs(x, y, count=5) -> list[dict]\n\nThe pairs of items two positive metrics order "
+      "oppositely, largest discordance sqrt(ln(x_a/x_b) ln(y_b/y_a)) first: {'preferred_by_x', 'preferred_by_y', "
+      "'log_ratio_x', 'log_ratio_y', 'discordance'} (indices into x and y).");
+  m.def(
+      "icosphere_directions",
+      [](std::size_t count) {
+        const IcosphereDirections sphere = icosphereDirections(icosphereLevel(count));
+        return py::make_tuple(sphere.directions, sphere.triangles);
+      },
+      py::arg("count") = 2562,
+      "icosphere_directions(count=2562) -> (directions, triangles): the force directions of the disturbance "
+      "surface (count: 12, 42, 162, 642, 2562, 10242 or 40962).");
+
+  // ---- planning (graspq plan)
+  py::class_<PlannedRecord>(m, "PlannedGrasp", "A grasp of a plan's ranking: a line of `graspq plan`'s output.")
+      .def_readonly("rank", &PlannedRecord::rank, "1 for the best")
+      .def_readonly("candidate", &PlannedRecord::candidate, "the candidate's index (drawn from (seed, index) alone)")
+      .def_readonly("grasp", &PlannedRecord::grasp, "the Grasp (id 'candidate-<index>'), to evaluate again")
+      .def_readonly("quality", &PlannedRecord::quality, "its Quality by the support method (q1 and qows)")
+      .def("to_dict", [](const PlannedRecord& r) { return toPython(r.record()); },
+           "The record `graspq plan` writes: the eval record plus 'rank', 'candidate' and 'contacts'.")
+      .def("__repr__", [](const PlannedRecord& r) {
+        return "PlannedGrasp(rank=" + std::to_string(r.rank) + ", id='" + r.grasp.id + "', q1=" +
+               std::to_string(r.quality.quality.q1) + ", qows=" + std::to_string(r.quality.quality.qows) + ")";
+      });
+
+  py::class_<PyPlanResult>(m, "PlanResult", "What a planning run found and did (the counts `graspq plan` prints).")
+      .def_readonly("ranking", &PyPlanResult::ranking, "at most `top` force-closure grasps, best first")
+      .def_property_readonly("candidates", [](const PyPlanResult& r) { return r.result.candidates; })
+      .def_property_readonly("evaluated", [](const PyPlanResult& r) { return r.result.evaluated; })
+      .def_property_readonly("force_closure", [](const PyPlanResult& r) { return r.result.force_closure; })
+      .def_property_readonly("not_force_closure", [](const PyPlanResult& r) { return r.result.not_force_closure; })
+      .def_property_readonly("failed", [](const PyPlanResult& r) { return r.result.failed; })
+      .def_property_readonly("rejected_too_close", [](const PyPlanResult& r) { return r.result.rejected_too_close; })
+      .def_property_readonly("rejected_ray_missed", [](const PyPlanResult& r) { return r.result.rejected_ray_missed; })
+      .def_property_readonly("stopped", [](const PyPlanResult& r) { return r.result.stopped; },
+                             "True when Ctrl-C ended the run early (the ranking is of what was evaluated)")
+      .def_property_readonly("seconds", [](const PyPlanResult& r) { return r.result.seconds; },
+                             "wall time of the parallel loop (object set-up excluded)")
+      .def_property_readonly("threads", [](const PyPlanResult& r) { return r.result.threads; })
+      .def("records", [](const PyPlanResult& r) {
+        py::list out;
+        for (const PlannedRecord& record : r.ranking) out.append(toPython(record.record()));
+        return out;
+      }, "The ranking as `graspq plan`'s records (dicts), best first.")
+      .def("__len__", [](const PyPlanResult& r) { return r.ranking.size(); })
+      .def("__repr__", [](const PyPlanResult& r) {
+        return "PlanResult(" + std::to_string(r.ranking.size()) + " grasps ranked of " +
+               std::to_string(r.result.candidates) + " candidates, " + std::to_string(r.result.force_closure) +
+               " force closure)";
+      });
+
+  // ---- disturbance surfaces (graspq surface)
+  py::class_<PySurface>(m, "DisturbanceSurface",
+                        "The disturbance-force surface I(u) u of a grasp over an icosphere of force directions u "
+                        "(Figs. 7 and 8 of the seed paper), with the JSON `graspq surface` prints.")
+      .def_readonly("force_closure", &PySurface::force_closure)
+      .def_property_readonly("status", [](const PySurface& s) { return s.summary["status"].get<std::string>(); })
+      .def_property_readonly("message", [](const PySurface& s) {
+        return s.summary.contains("message") ? std::optional<std::string>(s.summary["message"].get<std::string>())
+                                             : std::nullopt;
+      })
+      .def_property_readonly("volume", [](const PySurface& s) {
+        return s.summary.contains("volume") ? std::optional<double>(s.summary["volume"].get<double>()) : std::nullopt;
+      }, "the enclosed volume (the larger, the more robust the grasp); None unless force closure")
+      .def_property_readonly("q_ows", [](const PySurface& s) {
+        return s.summary.contains("q_ows") ? std::optional<double>(s.summary["q_ows"].get<double>()) : std::nullopt;
+      })
+      .def_readonly("directions", &PySurface::directions, "the unit force directions u (N x 3)")
+      .def_readonly("intensity", &PySurface::intensity, "I(u) per direction; NaN where no vertex admits u")
+      .def_readonly("points", &PySurface::points, "I(u) u per direction (N x 3; NaN rows where I is not finite)")
+      .def_readonly("triangles", &PySurface::triangles, "the triangles whose three corners are finite (into points)")
+      .def_readonly("sphere_triangles", &PySurface::sphere_triangles, "every icosphere triangle")
+      .def_readonly("vertex", &PySurface::vertex, "the mesh vertex whose wrench attains I(u) (-1 if none)")
+      .def_readonly("admitting", &PySurface::admitting, "how many vertices admit u")
+      .def("to_dict", [](const PySurface& s) { return toPython(s.summary); },
+           "The JSON `graspq surface` prints ('ply' is None: no file is written here).");
+
+  PyObjectClass cls = py::reinterpret_borrow<PyObjectClass>(m.attr("GraspedObject"));
+  cls.def(
+      "closest_points",
+      [](const PyGraspedObject& o, const py::handle& points) {
+        const Points3 queries = toPoints3(points, "points");
+        std::vector<SurfacePoint> found;
+        std::vector<double> distances;
+        {
+          py::gil_scoped_release release;
+          const SurfaceLocator& locator = o.object().surfaceLocator();
+          for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+            const ClosestPoint c = locator.closest(queries.row(i).transpose());
+            found.push_back(c.point);
+            distances.push_back(c.distance);
+          }
+        }
+        return surfacePoints(found, distances);
+      },
+      py::arg("points"),
+      "closest_points(points) -> (positions, normals, distances, triangles)\n\nThe closest surface point to each "
+      "row of `points` (N x 3), its triangle's outward unit normal, the distance and the triangle (a CGAL AABB "
+      "tree, built once). This is how a contact without a normal is snapped.");
+  cls.def(
+      "ray_hits",
+      [](const PyGraspedObject& o, const py::handle& origin, const py::handle& direction, double min_distance) {
+        const Eigen::Vector3d from = toVector3(origin, "origin"), along = toVector3(direction, "direction");
+        std::vector<SurfacePoint> found;
+        std::vector<double> distances;
+        {
+          py::gil_scoped_release release;
+          for (const RayHit& hit : o.object().surfaceLocator().rayHits(from, along, min_distance)) {
+            found.push_back(hit.point);
+            distances.push_back(hit.distance);
+          }
+        }
+        return surfacePoints(found, distances);
+      },
+      py::arg("origin"), py::arg("direction"), py::arg("min_distance") = 0.0,
+      "ray_hits(origin, direction, min_distance=0.0) -> (positions, normals, distances, triangles): every "
+      "crossing of the ray with the surface beyond min_distance, nearest first.");
+  cls.def(
+      "plan",
+      [](const PyGraspedObject& o, int contacts, std::size_t samples, std::size_t top, const std::string& metric,
+         std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
+         double friction, int cone_edges) {
+        PlanOptions options;
+        options.contacts = contacts;
+        options.samples = samples;
+        options.top = top;
+        options.metric = parseRankingMetric(metric);
+        options.seed = seed;
+        options.threads = threads.value_or(0);
+        options.min_separation = min_separation;
+        options.sampler = parseContactSampler(sampler);
+        options.friction.friction = friction;
+        options.friction.cone_edges = cone_edges;
+        validatePlanOptions(options);
+        return makePlanResult(planInterruptibly(o.object(), options), options);
+      },
+      py::arg("contacts"), py::kw_only(), py::arg("samples") = 1000, py::arg("top") = 10, py::arg("metric") = "qows",
+      py::arg("seed") = 1, py::arg("threads") = py::none(), py::arg("min_separation") = 0.0,
+      py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
+      "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
+      "sampler='uniform', friction=0.5, cone_edges=8) -> PlanResult\n\n"
+      "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
+      "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
+      "threads None: every core), and keeps the best `top` force-closure grasps by 'qows' or 'q1'. Candidate i "
+      "depends on (seed, i) only, so results do not depend on threads. Ctrl-C stops early and returns the "
+      "ranking so far (stopped=True).");
+  cls.def(
+      "disturbance_surface",
+      [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,
+         double friction, int cone_edges, const std::string& cone, double angular_tolerance) {
+        GraspSpec spec = graspArgument(grasp, normals, "");
+        if (spec.id.empty()) spec.id = "grasp";
+        validateGrasp(spec, "grasp " + spec.id);
+        py::gil_scoped_release release;
+        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance);
+      },
+      py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("directions") = 2562,
+      py::arg("friction") = 0.5, py::arg("cone_edges") = 8, py::arg("cone") = "polyhedral",
+      py::arg("angular_tolerance") = 1e-9,
+      "disturbance_surface(grasp, normals=None, *, directions=2562, friction=0.5, cone_edges=8, cone='polyhedral', "
+      "angular_tolerance=1e-9) -> DisturbanceSurface\n\n"
+      "`graspq surface`: for every force direction u of an icosphere, I(u) = the largest intensity t such that "
+      "the force t u, applied at any mesh vertex whose friction cone ('polyhedral': its d edges; 'circular': the "
+      "Coulomb cone) contains u, is resisted by the grasp; the surface I(u) u, its volume, its extremes, and the "
+      "check that at the OWS edge directions min I equals Q_OWS (ows_edge_check). `grasp` is a Grasp or contact "
+      "positions (with `normals`). A grasp that is not force closure gives status 'not_force_closure' and no "
+      "surface.");
+  cls.def(
+      "limiting_disturbance",
+      [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, double friction,
+         int cone_edges) -> py::object {
+        GraspSpec spec = graspArgument(grasp, normals, "");
+        validateGrasp(spec, "grasp " + spec.id);
+        const FrictionModel model = graspModel(spec, friction, cone_edges);
+        nlohmann::ordered_json out;
+        {
+          py::gil_scoped_release release;
+          snapGrasp(spec, o.object());
+          const DisturbanceResistance resistance(o.disturbanceCones(model, DisturbanceOptions{}), spec.contacts);
+          if (resistance.forceClosure()) out = limitingJson(resistance.limiting());
+        }
+        return out.is_null() ? py::object(py::none()) : toPython(out);
+      },
+      py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("friction") = 0.5,
+      py::arg("cone_edges") = 8,
+      "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8) -> dict | None\n\n"
+      "The disturbance that limits Q_OWS (Fig. 6 of the seed paper), as `graspq compare` reports it: every unit "
+      "disturbance force (any vertex, any cone edge) is resisted up to intensity Q_OWS, and this one, at "
+      "'position' along 'direction', reaches the GWS boundary exactly there: {'intensity', 'vertex', 'position', "
+      "'direction', 'force', 'torque', 'facet_offset'}. None unless force closure.");
+}
+
+}  // namespace graspq::python
