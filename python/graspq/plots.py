@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import os
 import sys
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple, Union
@@ -68,11 +69,23 @@ def _figure(name: str) -> Figure:
 
 
 def _save(fig: Figure, png: Optional[Union[str, os.PathLike]]) -> Figure:
-    if png is not None:
-        directory = os.path.dirname(os.fspath(png))
-        if directory:
-            os.makedirs(directory, exist_ok=True)
-        fig.savefig(png, dpi=DPI)
+    """Saves the figure as a PNG of its fixed pixel size, with a 256-colour palette (Pillow, which
+    matplotlib needs anyway): a third of the size of a truecolour PNG, no visible difference."""
+    if png is None:
+        return fig
+    directory = os.path.dirname(os.fspath(png))
+    if directory:
+        os.makedirs(directory, exist_ok=True)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=DPI)
+    try:
+        from PIL import Image
+    except ImportError:  # pragma: no cover (Debian's python3-matplotlib depends on python3-pil)
+        with open(png, "wb") as handle:
+            handle.write(buffer.getvalue())
+        return fig
+    image = Image.open(io.BytesIO(buffer.getvalue())).convert("RGB")
+    image.quantize(colors=256).save(png, format="png", optimize=True)
     return fig
 
 
@@ -180,7 +193,11 @@ def draw_grasp(ax, obj, grasp, friction: Optional[float] = None, cone_edges: Opt
     mu = friction if friction is not None else (getattr(grasp, "friction", None) or 0.5)
     d = cone_edges if cone_edges is not None else (getattr(grasp, "cone_edges", None) or 8)
     vertices = np.asarray(obj.mesh.vertices)
-    ax.add_collection3d(shaded_mesh(vertices, np.asarray(obj.properties.oriented_triangles), alpha=0.55))
+    # painter's order by layer, not by depth: mesh, cones, then contacts and disturbances on top
+    ax.computed_zorder = False
+    mesh = shaded_mesh(vertices, np.asarray(obj.properties.oriented_triangles), alpha=0.55)
+    mesh.set_zorder(1)
+    ax.add_collection3d(mesh)
     length = cone_length if cone_length is not None else 0.35 * obj.rho
     cone_faces = []
     for p, n in zip(positions, normals):
@@ -189,15 +206,26 @@ def draw_grasp(ax, obj, grasp, friction: Optional[float] = None, cone_edges: Opt
         for j in range(len(tips)):
             cone_faces.append([p, tips[j], tips[(j + 1) % len(tips)]])
         for tip in tips:
-            ax.plot(*np.stack([p, tip]).T, color="#1f4e9c", linewidth=0.6)
+            ax.plot(*np.stack([p, tip]).T, color="#1f4e9c", linewidth=0.6, zorder=3)
     if cone_faces:
-        ax.add_collection3d(Poly3DCollection(np.array(cone_faces), facecolors=(0.2, 0.45, 0.9, 0.25),
-                                             edgecolors="none"))
+        cones = Poly3DCollection(np.array(cone_faces), facecolors=(0.2, 0.45, 0.9, 0.25), edgecolors="none")
+        cones.set_zorder(2)
+        ax.add_collection3d(cones)
     ax.scatter(*positions.T, color="#d62728", s=28, depthshade=False, zorder=10)
     _equal_axes(ax, np.vstack([vertices, positions - length * normals]))
     ax.set_axis_off()
     if title:
         ax.set_title(title, fontsize=10)
+
+
+def draw_disturbance(ax, disturbance, length: float, color: str = "#ff7f0e") -> None:
+    """Draws a disturbance force as an arrow pushing on the surface: ``disturbance`` has 'position'
+    and 'direction' (a unit force), as GraspedObject.limiting_disturbance() returns it."""
+    p = np.asarray(disturbance["position"], float)
+    u = np.asarray(disturbance["direction"], float)
+    tail = p - length * u
+    ax.quiver(*tail, *(length * u), color=color, linewidth=2.5, arrow_length_ratio=0.3, zorder=8)
+    ax.scatter(*p, color=color, s=20, depthshade=False, zorder=9)
 
 
 def plot_grasp(obj, grasp, png: Optional[Union[str, os.PathLike]] = None, title: Optional[str] = None,
@@ -341,24 +369,28 @@ def plot_pair(obj, grasp_a, grasp_b, png: Optional[Union[str, os.PathLike]] = No
               titles: Optional[Sequence[str]] = None, surfaces: Optional[Sequence] = None,
               friction: Optional[float] = None, cone_edges: Optional[int] = None,
               suptitle: Optional[str] = None, elevation: float = 25.0, azimuth: float = -60.0,
-              vertical_axis: str = "z") -> Figure:
+              vertical_axis: str = "z", disturbances: Optional[Sequence] = None) -> Figure:
     """Two grasps of one object side by side (Fig. 6), each above its disturbance surface when
     `surfaces` (two PLY paths or surface objects) is given (Figs. 7 and 8). The surfaces are drawn
-    in the object's frame (force directions), viewed like the object."""
+    in the object's frame (force directions), viewed like the object. `disturbances`: for each grasp
+    a disturbance to draw as an arrow (GraspedObject.limiting_disturbance()), or None."""
     titles = list(titles) if titles is not None else ["", ""]
     fig = _figure("pair_surfaces" if surfaces is not None else "pair")
     rows = 2 if surfaces is not None else 1
     for k, grasp in enumerate((grasp_a, grasp_b)):
         ax = fig.add_subplot(rows, 2, k + 1, projection="3d")
         draw_grasp(ax, obj, grasp, friction=friction, cone_edges=cone_edges, title=titles[k])
+        if disturbances is not None and disturbances[k] is not None:
+            draw_disturbance(ax, disturbances[k], length=0.7 * obj.rho)
         ax.view_init(elev=elevation, azim=azimuth, vertical_axis=vertical_axis)
         if surfaces is not None:
             surface_ax = fig.add_subplot(rows, 2, k + 3, projection="3d")
             draw_surface(surface_ax, surfaces[k], colorbar_figure=fig)
             surface_ax.view_init(elev=elevation, azim=azimuth, vertical_axis=vertical_axis)
     if suptitle:
-        fig.suptitle(suptitle, fontsize=11)
-    fig.subplots_adjust(left=0.02, right=0.95, bottom=0.02, top=0.9 if suptitle else 0.95, wspace=0.1, hspace=0.12)
+        fig.suptitle(suptitle, fontsize=12, y=0.995)
+    top = (0.86 if suptitle else 0.9) if surfaces is None else (0.92 if suptitle else 0.95)
+    fig.subplots_adjust(left=0.02, right=0.95, bottom=0.02, top=top, wspace=0.1, hspace=0.12)
     return _save(fig, png)
 
 

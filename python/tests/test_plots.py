@@ -134,8 +134,12 @@ def test_surface_from_arrays(tmp_path):
 
 def test_two_grasps_side_by_side(ellipsoid, ellipsoid_grasps, tmp_path):
     png = tmp_path / "pair.png"
-    plots.plot_pair(ellipsoid, ellipsoid_grasps[1], ellipsoid_grasps[5], png, titles=["tripod", "power"])
+    limit = ellipsoid.limiting_disturbance(ellipsoid_grasps[1])
+    fig = plots.plot_pair(ellipsoid, ellipsoid_grasps[1], ellipsoid_grasps[5], png, titles=["tripod", "power"],
+                          disturbances=[limit, None])
     check_png(png, "pair")
+    assert [ax.get_title() for ax in fig.axes] == ["tripod", "power"]
+    assert limit["intensity"] == pytest.approx(ellipsoid.evaluate(ellipsoid_grasps[1]).qows, rel=1e-9)
     write_star_ply(tmp_path / "a.ply", [0.2, 0.3, 0.25, 0.25, 0.1, 0.4])
     write_star_ply(tmp_path / "b.ply", [0.3, 0.3, 0.2, 0.2, 0.3, 0.3])
     png = tmp_path / "pair_surfaces.png"

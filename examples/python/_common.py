@@ -1,0 +1,40 @@
+"""What the examples share: where the repository, ../shared, the graspq executable and the
+figures are, and a readable error when graspq is not importable."""
+import os
+import pathlib
+import shutil
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SHARED = ROOT.parent / "shared"
+FIGURES = ROOT / "docs" / "figures"
+
+try:
+    import graspq  # noqa: F401
+except ImportError as error:  # not set up: say how
+    sys.exit(f"{error}\nRun scripts/setup.sh first (it builds graspq and lets /usr/bin/python3 import it), "
+             f"or set PYTHONPATH={ROOT / 'python'}")
+
+
+def default_mesh(name="elephant.off"):
+    """A mesh of ../shared/meshes, or the bundled ellipsoid when ../shared is not there."""
+    path = SHARED / "meshes" / name
+    if path.exists():
+        return path
+    print(f"note: {path} not found; using the bundled examples/ellipsoid.off", file=sys.stderr)
+    return ROOT / "examples" / "ellipsoid.off"
+
+
+def vertical_axis(mesh):
+    """elephant.off and the bunny stand along y; the others along z."""
+    return "y" if pathlib.Path(mesh).stem.split("-")[0] in ("elephant", "bunny") else "z"
+
+
+def graspq_cli():
+    """The graspq executable: $GRASPQ_CLI, build/, build-python/, or on PATH."""
+    candidates = [os.environ.get("GRASPQ_CLI"), ROOT / "build" / "apps" / "graspq" / "graspq",
+                  ROOT / "build-python" / "apps" / "graspq" / "graspq", shutil.which("graspq")]
+    for candidate in candidates:
+        if candidate and pathlib.Path(candidate).exists():
+            return pathlib.Path(candidate)
+    sys.exit("the graspq executable was not found (build it with scripts/setup.sh, or set GRASPQ_CLI)")
