@@ -32,10 +32,18 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
     }
   }
   const int vertex_count = static_cast<int>(arms.rows());
+  // Each vertex's mean edge direction (its inward normal), for the splits; freed after the build.
+  mean_edges_.resize(3, vertex_count);
+  for (int k = 0; k < vertex_count; ++k) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int j = 0; j < d_; ++j) mean += points.row(k * d_ + j).head<3>().transpose();
+    mean_edges_.col(k) = mean.normalized();
+  }
   std::vector<int> vertices(static_cast<std::size_t>(vertex_count));
   std::iota(vertices.begin(), vertices.end(), 0);
   nodes_.reserve(static_cast<std::size_t>(4 * vertex_count / options_.leaf_vertices + 4));
   build(vertices, 0, vertex_count, points, arms);
+  mean_edges_.resize(3, 0);
 
   points_.resize(6, points.rows());
   order_.resize(static_cast<std::size_t>(points.rows()));
@@ -96,10 +104,7 @@ int SurfaceSupportIndex::build(std::vector<int>& vertices, int begin, int end, c
     // one radian like the half-size of the patch's bounding box.
     const double scale = 0.5 * (hi - lo).maxCoeff();
     auto coordinate = [&](int k, int axis) {
-      if (axis < 3) return arms(k, axis);
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (int j = 0; j < d_; ++j) mean += points.row(k * d_ + j).head<3>().transpose();
-      return scale * mean.normalized()(axis - 3);
+      return axis < 3 ? arms(k, axis) : scale * mean_edges_(axis - 3, k);
     };
     int axis = 0;
     double widest = -1.0;

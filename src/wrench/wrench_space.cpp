@@ -1,5 +1,8 @@
 #include "graspq/wrench/wrench_space.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 
 namespace graspq {
@@ -27,17 +30,22 @@ WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::V
 WrenchPoints objectWrenchPoints(const TriangleMesh& mesh, const MeshProperties& properties,
                                 const FrictionModel& model, double torque_scale) {
   const int d = model.cone_edges;
-  WrenchPoints points(static_cast<Eigen::Index>(properties.normal_vertices.size()) * d, 6);
-  Eigen::Index row = 0;
-  for (int v : properties.normal_vertices) {
-    // A disturbance pushes on the surface: the cone around -n_a, i.e. the contact cone of a
-    // contact whose outward normal is n_a.
-    const Points3 edges = frictionConeEdges(properties.vertex_normals.row(v).transpose(), model);
-    const Eigen::Vector3d point = mesh.vertices.row(v).transpose();
-    for (int j = 0; j < d; ++j) {
-      points.row(row++) = wrenchOf(edges.row(j).transpose(), point, properties.center_of_mass, torque_scale).transpose();
+  const std::size_t count = properties.normal_vertices.size();
+  WrenchPoints points(static_cast<Eigen::Index>(count) * d, 6);
+  // Vertices are independent: built in parallel (the result does not depend on the thread count).
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t k = range.begin(); k < range.end(); ++k) {
+      const int v = properties.normal_vertices[k];
+      // A disturbance pushes on the surface: the cone around -n_a, i.e. the contact cone of a
+      // contact whose outward normal is n_a.
+      const Points3 edges = frictionConeEdges(properties.vertex_normals.row(v).transpose(), model);
+      const Eigen::Vector3d point = mesh.vertices.row(v).transpose();
+      for (int j = 0; j < d; ++j) {
+        points.row(static_cast<Eigen::Index>(k) * d + j) =
+            wrenchOf(edges.row(j).transpose(), point, properties.center_of_mass, torque_scale).transpose();
+      }
     }
-  }
+  });
   return points;
 }
 

@@ -58,6 +58,7 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::vector<int> order_;                            // tree position of a point -> original row
   std::vector<int> position_;                         // original row -> tree position
   std::vector<Node> nodes_;
+  Eigen::Matrix3Xd mean_edges_;  // during the build only
 };
 
 }  // namespace graspq
