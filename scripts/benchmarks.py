@@ -113,7 +113,17 @@ compiler = shell("c++ --version | head -1")
 commit = shell("git rev-parse --short HEAD")
 md.append(f"- CPU: {cpu}, {os.cpu_count()} cores; memory {memory} GiB")
 md.append(f"- OS: {system}, {platform.release()}; compiler: {compiler}")
-md.append(f"- graspq commit: {commit}; build: Release (CMake's -O3)\n")
+md.append(f"- graspq commit when this page was generated: {commit}; build: Release (CMake's -O3)")
+loads = []
+for path in glob.glob(os.path.join(results, "*.load")):
+    try:
+        loads.append(float(open(path).read().split()[0]))
+    except (ValueError, IndexError):
+        pass
+if loads:
+    md.append(f"- load average (1 min) when the runs started: {min(loads):.1f} to {max(loads):.1f} on {os.cpu_count()} cores"
+              + (" (other work was running: the absolute times and the thread scaling are pessimistic)" if max(loads) > 1.5 else ""))
+md.append("")
 
 # --- Fig. 5
 md.append("## The seed paper's Fig. 5: time per grasp, every method\n")

@@ -16,6 +16,7 @@ run() {  # name, then graspq bench arguments; a run that finds no grasp is recor
   local name="$1"; shift
   echo "== $name: graspq bench $*" >&2
   echo "graspq bench $*" > "$out/$name.cmd"
+  cut -d' ' -f1 /proc/loadavg > "$out/$name.load"  # other work on the machine skews the threads study
   if ! "$graspq" bench "$@" --json "$out/$name.json" > "$out/$name.txt" 2> "$out/$name.err"; then
     echo "   (exit $?: $(tail -1 "$out/$name.err"))" >&2
   fi
@@ -45,7 +46,7 @@ for n in 2 3 4 5 6; do
 done
 # 5. Batch throughput on 1 and 2 threads (the same grasps; support computes Q_OWS).
 for t in 1 2; do
-  run "threads-$t" --mesh "$meshes/elephant.off" --grasps $((grasps * 4)) --methods support,support-q1 --threads "$t" --no-setup --seed 5
+  run "threads-$t" --mesh "$meshes/elephant.off" --grasps $((grasps * 20)) --methods support,support-q1,pqh --threads "$t" --no-setup --seed 5
 done
 /usr/bin/python3 scripts/benchmarks.py "$out" docs/benchmarks.md
 echo "wrote docs/benchmarks.md" >&2
