@@ -61,9 +61,15 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
   std::lock_guard lock(ows_mutex_);
   auto& slot = ows_[key];
   if (!slot) {
-    slot = std::make_unique<ObjectWrenchSpace>(graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale),
-                                               model.cone_edges,
-                                               graspq::objectWrenchArms(mesh_, properties_, torque_scale));
+    WrenchPoints points = graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale);
+    if (model.convention == ConeConvention::kUnitEdges) {
+      // Unit forces: the surface index's cone bounds apply (SurfaceSupportIndex).
+      slot = std::make_unique<ObjectWrenchSpace>(std::move(points), model.cone_edges,
+                                                 graspq::objectWrenchArms(mesh_, properties_, torque_scale));
+    } else {
+      // Edges longer than 1 (unit normal component): the generic 6-D index, exact but slower.
+      slot = std::make_unique<ObjectWrenchSpace>(std::move(points));
+    }
   }
   return *slot;
 }

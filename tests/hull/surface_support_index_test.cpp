@@ -107,5 +107,31 @@ TEST(SurfaceSupportIndex, IsWhatGraspedObjectUses) {
   EXPECT_NE(dynamic_cast<const SurfaceSupportIndex*>(&index), nullptr);
 }
 
+// The unit-normal-component convention has edges longer than 1: the surface bound does not apply,
+// so GraspedObject falls back to the generic index, and `support` still equals `brute`.
+TEST(SurfaceSupportIndex, UnitNormalConventionUsesTheGenericIndexAndStaysExact) {
+  const GraspedObject object(testing::ellipsoid(2, 1.0, 0.7, 0.5));
+  FrictionModel model{0.5, 8};
+  model.convention = ConeConvention::kUnitNormalComponent;
+  const SupportQueries& index = object.objectWrenchSpace(model, object.properties().rho).supportIndex();
+  EXPECT_NE(dynamic_cast<const SupportIndex*>(&index), nullptr);
+  std::mt19937_64 random(8);
+  int checked = 0;
+  for (int trial = 0; trial < 100 && checked < 5; ++trial) {
+    const std::vector<Contact> contacts = testing::randomContacts(object.mesh(), 4, random);
+    EvaluationOptions options;
+    options.method = "brute";
+    const GraspQuality brute = object.evaluate(contacts, model, options);
+    if (!brute.force_closure) continue;
+    options.method = "support";
+    const GraspQuality support = object.evaluate(contacts, model, options);
+    ASSERT_EQ(support.status, QualityStatus::kOk) << support.message;
+    EXPECT_NEAR(support.qows, brute.qows, 1e-9 * brute.qows);
+    EXPECT_NEAR(support.q1, brute.q1, 1e-9 * brute.q1);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+}
+
 }  // namespace
 }  // namespace graspq
