@@ -45,20 +45,23 @@ struct Limit {
 }  // namespace
 
 CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
-  CLI::App* command = app.add_subcommand(
-      "compare", "Q1 against Q_OWS over a set of grasps: Kendall tau-b and the most discordant pairs with the "
-                 "disturbance that limits each grasp (the seed paper's Fig. 6)");
+  CLI::App* command =
+      app.add_subcommand("compare",
+                         "Q1 against Q_OWS over a set of grasps: Kendall tau-b and the most discordant pairs with the "
+                         "disturbance that limits each grasp (the seed paper's Fig. 6)");
   command->add_option("--mesh,-m", a.mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
-  command->add_flag("--lenient-stl", a.mesh.lenient_stl, "read STL files that break the format's soft rules, with warnings");
+  command->add_flag("--lenient-stl", a.mesh.lenient_stl,
+                    "read STL files that break the format's soft rules, with warnings");
   CLI::Option* grasps = command->add_option("--grasps,-g", a.grasps, "grasp file, JSON Lines (one grasp a line)");
-  CLI::Option* sample =
-      command->add_option("--sample", a.sample, "compare this many sampled grasps instead (uniform by area, face normals)");
+  CLI::Option* sample = command->add_option("--sample", a.sample,
+                                            "compare this many sampled grasps instead (uniform by area, face normals)");
   grasps->excludes(sample);
   command->add_option("--contacts", a.contacts, "contacts per sampled grasp")->default_val(4);
   command->add_option("--seed", a.seed, "random seed of the sampler")->default_val(1);
   command->add_option("--friction,--mu", a.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
       ->default_val(0.5);
-  command->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
+  command
+      ->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
       ->default_val(8);
   command->add_option("--top-pairs", a.top_pairs, "how many of the most discordant pairs to report")->default_val(5);
   command->add_option("--format", a.format, "json (machine-readable) or table (for people)")
@@ -218,18 +221,20 @@ int runCompare(const CompareArguments& arguments) {
   };
 
   if (arguments.format == "table") {
-    std::cout << "graspq compare: " << arguments.mesh.mesh << ": " << total << " grasps, " << closure.size() << " force closure, " << not_closure << " not force closure"
+    std::cout << "graspq compare: " << arguments.mesh.mesh << ": " << total << " grasps, " << closure.size()
+              << " force closure, " << not_closure << " not force closure"
               << (failed ? ", " + std::to_string(failed) + " numerical failures" : "")
               << (malformed ? ", " + std::to_string(malformed) + " malformed" : "") << "\n";
-    std::cout << "Kendall tau-b (Q1 vs Q_OWS): " << (std::isnan(tau.tau_b) ? std::string("undefined") : formatValue(tau.tau_b))
-              << " over " << tau.pairs << " pairs (" << tau.concordant << " concordant, " << tau.discordant
-              << " discordant, " << tau.pairs - tau.concordant - tau.discordant << " tied)\n";
+    std::cout << "Kendall tau-b (Q1 vs Q_OWS): "
+              << (std::isnan(tau.tau_b) ? std::string("undefined") : formatValue(tau.tau_b)) << " over " << tau.pairs
+              << " pairs (" << tau.concordant << " concordant, " << tau.discordant << " discordant, "
+              << tau.pairs - tau.concordant - tau.discordant << " tied)\n";
     if (pairs.empty()) {
       std::cout << "no discordant pair: the two metrics rank these grasps alike\n";
     } else {
       std::cout << "\nmost discordant pairs (discordance = sqrt(ln(q1 ratio) * ln(qows ratio))):\n";
-      std::vector<std::vector<std::string>> rows = {
-          {"pair", "discordance", "prefers", "grasp", "q1", "rank", "qows", "rank", "limiting vertex", "limiting force"}};
+      std::vector<std::vector<std::string>> rows = {{"pair", "discordance", "prefers", "grasp", "q1", "rank", "qows",
+                                                     "rank", "limiting vertex", "limiting force"}};
       for (std::size_t p = 0; p < pairs.size(); ++p) {
         for (int side = 0; side < 2; ++side) {
           const std::size_t k = side == 0 ? pairs[p].preferred_by_x : pairs[p].preferred_by_y;
@@ -239,8 +244,9 @@ int runCompare(const CompareArguments& arguments) {
                           side == 0 ? "q1" : "qows", c.grasp.id, formatValue(c.quality.q1), std::to_string(rank_q1[k]),
                           formatValue(c.quality.qows), std::to_string(rank_qows[k]),
                           limit.valid ? std::to_string(limit.disturbance.mesh_vertex) : "-",
-                          limit.valid ? formatValue(limit.disturbance.qows) + " x " + directionText(limit.disturbance.direction)
-                                      : "-"});
+                          limit.valid
+                              ? formatValue(limit.disturbance.qows) + " x " + directionText(limit.disturbance.direction)
+                              : "-"});
         }
       }
       printTable(rows);

@@ -26,14 +26,13 @@ double millisecondsSince(Clock::time_point start) {
 /// Viridis (matplotlib's perceptually uniform colormap) as a degree-6 polynomial fit in t in
 /// [0, 1]; within 3/255 of the tabulated map in every channel.
 std::array<unsigned char, 3> viridis(double t) {
-  static constexpr double kCoefficients[7][3] = {
-      {0.2777273272234177, 0.005407344544966578, 0.3340998053353061},
-      {0.1050930431085774, 1.404613529898575, 1.384590162594685},
-      {-0.3308618287255563, 0.214847559468213, 0.09509516302823659},
-      {-4.634230498983486, -5.799100973351585, -19.33244095627987},
-      {6.228269936347081, 14.17993336680509, 56.69055260068105},
-      {4.776384997670288, -13.74514537774601, -65.35303263337234},
-      {-5.435455855934631, 4.645852612178535, 26.3124352495832}};
+  static constexpr double kCoefficients[7][3] = {{0.2777273272234177, 0.005407344544966578, 0.3340998053353061},
+                                                 {0.1050930431085774, 1.404613529898575, 1.384590162594685},
+                                                 {-0.3308618287255563, 0.214847559468213, 0.09509516302823659},
+                                                 {-4.634230498983486, -5.799100973351585, -19.33244095627987},
+                                                 {6.228269936347081, 14.17993336680509, 56.69055260068105},
+                                                 {4.776384997670288, -13.74514537774601, -65.35303263337234},
+                                                 {-5.435455855934631, 4.645852612178535, 26.3124352495832}};
   t = std::clamp(t, 0.0, 1.0);
   std::array<unsigned char, 3> rgb{};
   for (int c = 0; c < 3; ++c) {
@@ -65,8 +64,10 @@ void writePly(const std::string& path, const DisturbanceSurface& surface, const 
   for (std::size_t i = 0; i < n; ++i) {
     if (std::isfinite(surface.values[i].intensity)) index[i] = kept++;
   }
-  const double lo = surface.min_direction >= 0 ? surface.values[static_cast<std::size_t>(surface.min_direction)].intensity : 0.0;
-  const double hi = surface.max_direction >= 0 ? surface.values[static_cast<std::size_t>(surface.max_direction)].intensity : 1.0;
+  const double lo =
+      surface.min_direction >= 0 ? surface.values[static_cast<std::size_t>(surface.min_direction)].intensity : 0.0;
+  const double hi =
+      surface.max_direction >= 0 ? surface.values[static_cast<std::size_t>(surface.max_direction)].intensity : 1.0;
   out << "ply\nformat ascii 1.0\n";
   std::istringstream comments(header_comment);
   for (std::string line; std::getline(comments, line);) out << "comment " << line << "\n";
@@ -83,8 +84,8 @@ void writePly(const std::string& path, const DisturbanceSurface& surface, const 
     const double value = surface.values[i].intensity;
     const Eigen::Vector3d p = value * surface.sphere.directions.row(static_cast<Eigen::Index>(i)).transpose();
     const auto rgb = viridis(hi > lo ? (value - lo) / (hi - lo) : 0.5);
-    std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g %d %d %d %.17g\n", p.x(), p.y(), p.z(), rgb[0], rgb[1], rgb[2],
-                  value);
+    std::snprintf(buffer, sizeof buffer, "%.17g %.17g %.17g %d %d %d %.17g\n", p.x(), p.y(), p.z(), rgb[0], rgb[1],
+                  rgb[2], value);
     out << buffer;
   }
   for (int t : surface.complete_triangles) {
@@ -145,27 +146,34 @@ GraspSpec readOneGrasp(const std::string& path, const std::string& id) {
 }
 
 CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
-  CLI::App* command = app.add_subcommand(
-      "surface", "disturbance-force surface of one grasp as PLY, with its volume and the Q_OWS check as JSON "
-                 "(the seed paper's Figs. 7 and 8)");
+  CLI::App* command =
+      app.add_subcommand("surface",
+                         "disturbance-force surface of one grasp as PLY, with its volume and the Q_OWS check as JSON "
+                         "(the seed paper's Figs. 7 and 8)");
   command->add_option("--mesh,-m", a.mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
-  command->add_flag("--lenient-stl", a.mesh.lenient_stl, "read STL files that break the format's soft rules, with warnings");
-  command->add_option("--grasp,-g", a.grasp, "one grasp: a JSON object, an array of grasps, or a JSON Lines file")->required();
+  command->add_flag("--lenient-stl", a.mesh.lenient_stl,
+                    "read STL files that break the format's soft rules, with warnings");
+  command->add_option("--grasp,-g", a.grasp, "one grasp: a JSON object, an array of grasps, or a JSON Lines file")
+      ->required();
   command->add_option("--id", a.id, "the grasp to take from the file (default: the first)");
-  command->add_option("--directions", a.directions,
-                      "force directions: the vertices of an icosphere, 12, 42, 162, 642, 2562, 10242 or 40962")
+  command
+      ->add_option("--directions", a.directions,
+                   "force directions: the vertices of an icosphere, 12, 42, 162, 642, 2562, 10242 or 40962")
       ->default_val(2562);
   command->add_option("--friction,--mu", a.friction, "friction coefficient mu > 0 (the grasp's \"friction\" overrides)")
       ->default_val(0.5);
-  command->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (the grasp's \"cone_edges\" overrides)")
+  command
+      ->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (the grasp's \"cone_edges\" overrides)")
       ->default_val(8);
-  command->add_option("--cone", a.cone,
-                      "which cone of a vertex must contain a force direction: polyhedral (the d edges, the OWS's "
-                      "model) or circular (the Coulomb cone)")
+  command
+      ->add_option("--cone", a.cone,
+                   "which cone of a vertex must contain a force direction: polyhedral (the d edges, the OWS's "
+                   "model) or circular (the Coulomb cone)")
       ->check(CLI::IsMember({"polyhedral", "circular"}))
       ->default_val("polyhedral");
-  command->add_option("--angular-tolerance", a.angular_tolerance,
-                      "radians by which the cones are widened so that a vertex's own edges are admitted")
+  command
+      ->add_option("--angular-tolerance", a.angular_tolerance,
+                   "radians by which the cones are widened so that a vertex's own edges are admitted")
       ->default_val(1e-9);
   command->add_option("--ply", a.ply, "output: the surface I(u) u as ASCII PLY, coloured by I (viridis)")->required();
   return command;
@@ -199,7 +207,9 @@ int runSurface(const SurfaceArguments& arguments) {
     nlohmann::ordered_json moved = nlohmann::ordered_json::array();
     for (const SnappedContact& m : snapped) {
       const Contact& c = grasp.contacts[m.contact];
-      moved.push_back({{"contact", m.contact}, {"distance", m.distance}, {"position", toJson(c.position)},
+      moved.push_back({{"contact", m.contact},
+                       {"distance", m.distance},
+                       {"position", toJson(c.position)},
                        {"normal", toJson(c.normal)}});
     }
     out["snapped"] = std::move(moved);
@@ -238,10 +248,10 @@ int runSurface(const SurfaceArguments& arguments) {
   const LimitingDisturbance limit = resistance.limiting();
 
   std::ostringstream comment;
-  comment << "graspq disturbance-force surface: vertex = I(u) u for the icosphere directions u (" << arguments.directions
-          << ", level " << level << ")\n"
-          << "mesh " << arguments.mesh.mesh << ", grasp " << grasp.id << ", friction " << model.friction << ", cone edges "
-          << model.cone_edges << ", " << toString(options.cone) << " cones\n"
+  comment << "graspq disturbance-force surface: vertex = I(u) u for the icosphere directions u ("
+          << arguments.directions << ", level " << level << ")\n"
+          << "mesh " << arguments.mesh.mesh << ", grasp " << grasp.id << ", friction " << model.friction
+          << ", cone edges " << model.cone_edges << ", " << toString(options.cone) << " cones\n"
           << "colour: viridis from min I (dark) to max I (yellow); property intensity = I(u)\n"
           << surface.unadmitted << " directions no vertex admits are left out, with the "
           << surface.sphere.triangles.rows() - static_cast<Eigen::Index>(surface.complete_triangles.size())
@@ -250,7 +260,8 @@ int runSurface(const SurfaceArguments& arguments) {
 
   const std::size_t n = surface.values.size();
   const bool below = check.min_intensity <= check.qows * (1.0 + 1e-12);
-  const bool above = options.cone != AdmissibleCone::kPolyhedral || check.min_intensity >= check.lower_bound * (1.0 - 1e-9);
+  const bool above =
+      options.cone != AdmissibleCone::kPolyhedral || check.min_intensity >= check.lower_bound * (1.0 - 1e-9);
   const double own_vs_support = std::abs(check.qows - quality.qows) / std::max(check.qows, quality.qows);
   if (quality.status == QualityStatus::kOk && own_vs_support > 1e-9) {
     warn("Q_OWS from the full hull (" + formatValue(check.qows) + ") and from the support method (" +
@@ -278,7 +289,8 @@ int runSurface(const SurfaceArguments& arguments) {
       {"q_ows_own_edges", check.qows},
       {"min_intensity", check.min_intensity},
       {"ratio", check.min_intensity / check.qows},
-      {"lower_bound", options.cone == AdmissibleCone::kPolyhedral ? nlohmann::json(check.lower_bound) : nlohmann::json(nullptr)},
+      {"lower_bound",
+       options.cone == AdmissibleCone::kPolyhedral ? nlohmann::json(check.lower_bound) : nlohmann::json(nullptr)},
       {"holds", below && above},
       {"direction", toJson(cones.edges().row(check.direction).transpose())},
       {"edge_of_vertex", cones.meshVertex(check.direction / d)},

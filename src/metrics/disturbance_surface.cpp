@@ -66,7 +66,8 @@ std::string_view toString(AdmissibleCone cone) {
 
 void validateDisturbanceOptions(const DisturbanceOptions& options) {
   if (!(options.angular_tolerance >= 1e-12 && options.angular_tolerance <= 0.1)) {
-    throw InputError("angular tolerance must be in [1e-12, 0.1] radians, got " + std::to_string(options.angular_tolerance));
+    throw InputError("angular tolerance must be in [1e-12, 0.1] radians, got " +
+                     std::to_string(options.angular_tolerance));
   }
   if (!(std::isfinite(options.force_closure_tolerance) && options.force_closure_tolerance >= 0.0)) {
     throw InputError("force closure tolerance must be finite and >= 0");
@@ -97,10 +98,12 @@ DirectionBuckets::DirectionBuckets(const Eigen::Ref<const Points3>& directions, 
   bucket_begin_.assign(static_cast<std::size_t>(buckets) + 1, 0);
   for (int c = 0; c < cells; ++c) {
     if (compact[static_cast<std::size_t>(c)] >= 0) {
-      bucket_begin_[static_cast<std::size_t>(compact[static_cast<std::size_t>(c)]) + 1] = count[static_cast<std::size_t>(c)];
+      bucket_begin_[static_cast<std::size_t>(compact[static_cast<std::size_t>(c)]) + 1] =
+          count[static_cast<std::size_t>(c)];
     }
   }
-  for (int b = 0; b < buckets; ++b) bucket_begin_[static_cast<std::size_t>(b) + 1] += bucket_begin_[static_cast<std::size_t>(b)];
+  for (int b = 0; b < buckets; ++b)
+    bucket_begin_[static_cast<std::size_t>(b) + 1] += bucket_begin_[static_cast<std::size_t>(b)];
   members_.resize(static_cast<std::size_t>(directions.rows()));
   std::vector<int> fill(bucket_begin_.begin(), bucket_begin_.end() - 1);
   for (Eigen::Index i = 0; i < directions.rows(); ++i) {
@@ -118,7 +121,8 @@ DirectionBuckets::DirectionBuckets(const Eigen::Ref<const Points3>& directions, 
     const Eigen::Vector3d centre = sum.normalized();
     double radius = 0.0;
     for (int k = bucket_begin_[static_cast<std::size_t>(b)]; k < bucket_begin_[static_cast<std::size_t>(b) + 1]; ++k) {
-      const double c = std::clamp(centre.dot(directions.row(members_[static_cast<std::size_t>(k)]).transpose()), -1.0, 1.0);
+      const double c =
+          std::clamp(centre.dot(directions.row(members_[static_cast<std::size_t>(k)]).transpose()), -1.0, 1.0);
       radius = std::max(radius, std::acos(c));
     }
     centres_.row(b) = centre.transpose();
@@ -347,8 +351,8 @@ DirectionResistance DisturbanceResistance::resistance(const Eigen::Vector3d& u) 
     if (polyhedral) {
       const double lambda = cones_.axes().row(k).dot(u) / cones_.cosAlpha();
       const double lipschitz = lipschitz_[static_cast<std::size_t>(k)];
-      bound = std::min(bound, lambda * own_gauge_[static_cast<std::size_t>(k)] +
-                                  (slack_factor + kBoundRoundingSlack) * lipschitz);
+      bound = std::min(
+          bound, lambda * own_gauge_[static_cast<std::size_t>(k)] + (slack_factor + kBoundRoundingSlack) * lipschitz);
     }
     scratch.order.emplace_back(-bound, k);
   }
@@ -424,7 +428,8 @@ OwsEdgeCheck DisturbanceResistance::owsEdgeCheck() const {
   auto offer = [&](double value, int direction, int vertex) {
     if (value < best_value.load(std::memory_order_relaxed)) return;
     std::lock_guard lock(best_mutex);
-    if (value > best.value || (value == best.value && std::pair(direction, vertex) < std::pair(best.direction, best.vertex))) {
+    if (value > best.value ||
+        (value == best.value && std::pair(direction, vertex) < std::pair(best.direction, best.vertex))) {
       best = {value, direction, vertex};
       best_value.store(value, std::memory_order_relaxed);
     }
@@ -480,8 +485,8 @@ int icosphereLevel(std::size_t count) {
 IcosphereDirections icosphereDirections(int level) {
   if (level < 0 || level > 6) throw InputError("icosphere level must be in [0, 6], got " + std::to_string(level));
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -537,10 +542,12 @@ DisturbanceSurface disturbanceSurface(const DisturbanceResistance& resistance, I
       continue;
     }
     const int index = static_cast<int>(i);
-    if (surface.min_direction < 0 || r.intensity < surface.values[static_cast<std::size_t>(surface.min_direction)].intensity) {
+    if (surface.min_direction < 0 ||
+        r.intensity < surface.values[static_cast<std::size_t>(surface.min_direction)].intensity) {
       surface.min_direction = index;
     }
-    if (surface.max_direction < 0 || r.intensity > surface.values[static_cast<std::size_t>(surface.max_direction)].intensity) {
+    if (surface.max_direction < 0 ||
+        r.intensity > surface.values[static_cast<std::size_t>(surface.max_direction)].intensity) {
       surface.max_direction = index;
     }
   }

@@ -76,11 +76,11 @@ KendallTau kendallTau(std::span<const double> x, std::span<const double> y) {
   if (n < 2) return out;
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::tie(x[a], y[a]) < std::tie(x[b], y[b]); });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return std::tie(x[a], y[a]) < std::tie(x[b], y[b]); });
   out.ties_x = tiedPairs(n, [&](std::size_t a, std::size_t b) { return x[order[a]] == x[order[b]]; });
-  out.ties_both = tiedPairs(n, [&](std::size_t a, std::size_t b) {
-    return x[order[a]] == x[order[b]] && y[order[a]] == y[order[b]];
-  });
+  out.ties_both = tiedPairs(
+      n, [&](std::size_t a, std::size_t b) { return x[order[a]] == x[order[b]] && y[order[a]] == y[order[b]]; });
   out.discordant = mergeSortCountingExchanges(order, y);
   out.ties_y = tiedPairs(n, [&](std::size_t a, std::size_t b) { return y[order[a]] == y[order[b]]; });
   out.concordant = out.pairs - out.ties_x - out.ties_y + out.ties_both - out.discordant;
@@ -106,7 +106,8 @@ std::vector<std::size_t> descendingRanks(std::span<const double> values) {
   return ranks;
 }
 
-std::vector<DiscordantPair> mostDiscordantPairs(std::span<const double> x, std::span<const double> y, std::size_t count) {
+std::vector<DiscordantPair> mostDiscordantPairs(std::span<const double> x, std::span<const double> y,
+                                                std::size_t count) {
   checkPaired(x, y, true);
   if (count == 0) return {};
   const std::size_t n = x.size();

@@ -2,6 +2,8 @@
 // the JSON, unadmitted directions are counted, bad inputs give one-line errors, compare's
 // Kendall tau and pairs agree with the library on the values graspq eval prints.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -11,8 +13,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
@@ -125,13 +125,31 @@ class SurfaceCli : public ::testing::Test {
 
 TEST_F(SurfaceCli, WritesAPlyThatAgreesWithTheJson) {
   const std::string ply_path = (scratch() / "tripod.ply").string();
-  const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --grasp " + example("ellipsoid.grasps.jsonl") +
-                            " --id tripod --directions 642 --ply " + ply_path);
+  const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --grasp " +
+                            example("ellipsoid.grasps.jsonl") + " --id tripod --directions 642 --ply " + ply_path);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
-  for (const char* key : {"mesh", "grasp", "friction", "cone_edges", "cone", "status", "directions", "unadmitted_directions",
-                          "triangles", "triangles_written", "closed", "volume", "min", "max", "q1", "q_ows",
-                          "ows_edge_check", "limiting_disturbance", "gws_facets", "ply", "time_ms"}) {
+  for (const char* key : {"mesh",
+                          "grasp",
+                          "friction",
+                          "cone_edges",
+                          "cone",
+                          "status",
+                          "directions",
+                          "unadmitted_directions",
+                          "triangles",
+                          "triangles_written",
+                          "closed",
+                          "volume",
+                          "min",
+                          "max",
+                          "q1",
+                          "q_ows",
+                          "ows_edge_check",
+                          "limiting_disturbance",
+                          "gws_facets",
+                          "ply",
+                          "time_ms"}) {
     EXPECT_TRUE(out.contains(key)) << key;
   }
   EXPECT_EQ(out["status"], "ok");
@@ -168,8 +186,8 @@ TEST_F(SurfaceCli, WritesAPlyThatAgreesWithTheJson) {
   EXPECT_GT(volume, 0.0);
   // Q_OWS (support method) and the check at the OWS edge directions.
   const GraspedObject object(loadMesh(example("ellipsoid.off")).mesh);
-  const CliRun eval = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl") +
-                             " --method brute");
+  const CliRun eval = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " +
+                             example("ellipsoid.grasps.jsonl") + " --method brute");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   double brute_qows = 0.0;
   std::istringstream lines(eval.out);
@@ -213,8 +231,8 @@ TEST_F(SurfaceCli, CountsUnadmittedDirectionsAndLeavesThemOut) {
 })");
   for (const char* cone : {"polyhedral", "circular"}) {
     const std::string ply_path = (scratch() / "box.ply").string();
-    const CliRun run = graspq("surface --mesh " + mesh_path + " --grasp " + grasp + " --directions 2562 --cone " + cone +
-                              " --ply " + ply_path);
+    const CliRun run = graspq("surface --mesh " + mesh_path + " --grasp " + grasp + " --directions 2562 --cone " +
+                              cone + " --ply " + ply_path);
     ASSERT_EQ(run.exit_code, 0) << run.err;
     const nlohmann::json out = nlohmann::json::parse(run.out);
     const std::size_t unadmitted = out["unadmitted_directions"];
@@ -230,9 +248,9 @@ TEST_F(SurfaceCli, CountsUnadmittedDirectionsAndLeavesThemOut) {
     DisturbanceOptions options;
     options.cone = std::string(cone) == "circular" ? AdmissibleCone::kCircular : AdmissibleCone::kPolyhedral;
     const DisturbanceCones cones(object.mesh(), object.properties(), {0.3, 8}, options);
-    const std::vector<Contact> contacts = {{{0.05, 0.009, 0.004}, {1, 0, 0}},   {{0.02, -0.03, -0.01}, {0, -1, 0}},
-                                           {{0.01, 0.003, 0.02}, {0, 0, 1}},    {{-0.05, -0.009, -0.004}, {-1, 0, 0}},
-                                           {{-0.02, 0.03, 0.01}, {0, 1, 0}},    {{-0.01, -0.003, -0.02}, {0, 0, -1}}};
+    const std::vector<Contact> contacts = {{{0.05, 0.009, 0.004}, {1, 0, 0}}, {{0.02, -0.03, -0.01}, {0, -1, 0}},
+                                           {{0.01, 0.003, 0.02}, {0, 0, 1}},  {{-0.05, -0.009, -0.004}, {-1, 0, 0}},
+                                           {{-0.02, 0.03, 0.01}, {0, 1, 0}},  {{-0.01, -0.003, -0.02}, {0, 0, -1}}};
     const DisturbanceResistance resistance(cones, contacts);
     ASSERT_TRUE(resistance.forceClosure()) << resistance.message();
     const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(4));
@@ -244,8 +262,8 @@ TEST_F(SurfaceCli, CountsUnadmittedDirectionsAndLeavesThemOut) {
 TEST_F(SurfaceCli, NotForceClosureWritesNoSurface) {
   const std::string ply_path = (scratch() / "pinch.ply").string();
   std::filesystem::remove(ply_path);
-  const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --grasp " + example("ellipsoid.grasps.jsonl") +
-                            " --id pinch --directions 162 --ply " + ply_path);
+  const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --grasp " +
+                            example("ellipsoid.grasps.jsonl") + " --id pinch --directions 162 --ply " + ply_path);
   EXPECT_EQ(run.exit_code, 2) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
   EXPECT_EQ(out["status"], "not_force_closure");
@@ -264,13 +282,15 @@ TEST_F(SurfaceCli, ReadsOneGraspObjectsArraysAndTheFirstJsonLine) {
   std::getline(in, second);  // tripod
   const nlohmann::json tripod = nlohmann::json::parse(second);
   const std::string single = writeFile("tripod.json", tripod.dump(2));
-  const std::string array = writeFile("array.json", nlohmann::json::array({nlohmann::json::parse(first), tripod}).dump());
+  const std::string array =
+      writeFile("array.json", nlohmann::json::array({nlohmann::json::parse(first), tripod}).dump());
   const std::string lines = writeFile("tripod-first.jsonl", second + "\n" + first + "\n");
   const std::string ply = (scratch() / "read.ply").string();
   std::vector<double> volumes;
   for (const std::string& arguments : {"--grasp " + single, "--grasp " + array + " --id tripod", "--grasp " + lines,
                                        "--grasp " + example("ellipsoid.grasps.jsonl") + " --id tripod"}) {
-    const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --directions 162 --ply " + ply + " " + arguments);
+    const CliRun run =
+        graspq("surface --mesh " + example("ellipsoid.off") + " --directions 162 --ply " + ply + " " + arguments);
     ASSERT_EQ(run.exit_code, 0) << arguments << ": " << run.err;
     const nlohmann::json out = nlohmann::json::parse(run.out);
     EXPECT_EQ(out["grasp"], "tripod");
@@ -281,8 +301,8 @@ TEST_F(SurfaceCli, ReadsOneGraspObjectsArraysAndTheFirstJsonLine) {
   // A contact without a normal is snapped to the surface, and the JSON says so.
   nlohmann::json unsnapped = tripod;
   unsnapped["contacts"][1].erase("normal");
-  const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --directions 162 --ply " + ply + " --grasp " +
-                            writeFile("unsnapped.json", unsnapped.dump()));
+  const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --directions 162 --ply " + ply +
+                            " --grasp " + writeFile("unsnapped.json", unsnapped.dump()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
   ASSERT_TRUE(out.contains("snapped")) << run.out;
@@ -307,7 +327,8 @@ TEST_F(SurfaceCli, BadInputsAreOneLineErrors) {
       {"--grasp " + (scratch() / "missing.json").string(), "cannot open grasp file"},
       {"--grasp " + example("ellipsoid.grasps.jsonl") + " --id nosuch", "no grasp with id 'nosuch'"},
       {"--grasp " + example("ellipsoid.grasps.jsonl") + " --directions 100", "12, 42, 162, 642, 2562, 10242"},
-      {"--grasp " + example("ellipsoid.grasps.jsonl") + " --friction -1", "friction coefficient must be finite and > 0"},
+      {"--grasp " + example("ellipsoid.grasps.jsonl") + " --friction -1",
+       "friction coefficient must be finite and > 0"},
   };
   for (const Case& c : cases) {
     const CliRun run = graspq("surface --mesh " + mesh + " --ply " + ply + " " + c.arguments);
@@ -338,7 +359,8 @@ TEST_F(SurfaceCli, CompareAgreesWithEvalAndTheLibrary) {
   EXPECT_GE(tau, -1.0);
   EXPECT_LE(tau, 1.0);
   const double n0 = out["pairs"], n1 = out["ties_q1"], n2 = out["ties_qows"];
-  EXPECT_NEAR(tau, (out["concordant"].get<double>() - out["discordant"].get<double>()) / std::sqrt((n0 - n1) * (n0 - n2)),
+  EXPECT_NEAR(tau,
+              (out["concordant"].get<double>() - out["discordant"].get<double>()) / std::sqrt((n0 - n1) * (n0 - n2)),
               1e-12);
   ASSERT_EQ(out["top_pairs"].size(), 3u);
   std::string pair_grasps;
@@ -355,7 +377,8 @@ TEST_F(SurfaceCli, CompareAgreesWithEvalAndTheLibrary) {
     EXPECT_LE(pair["discordance"].get<double>(), previous);
     previous = pair["discordance"];
     for (const nlohmann::json* g : {&a, &b}) {
-      EXPECT_NEAR((*g)["largest_disturbance"].get<double>(), (*g)["qows"].get<double>(), 1e-9 * (*g)["qows"].get<double>());
+      EXPECT_NEAR((*g)["largest_disturbance"].get<double>(), (*g)["qows"].get<double>(),
+                  1e-9 * (*g)["qows"].get<double>());
       EXPECT_TRUE((*g)["limiting_disturbance"].contains("vertex"));
       pair_grasps += (*g)["grasp"].dump() + "\n";
     }

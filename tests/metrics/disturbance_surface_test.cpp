@@ -117,7 +117,8 @@ TEST(Icosphere, CountsOrientationAndValidLevels) {
     std::set<std::pair<int, int>> directed;
     double volume = 0.0;
     for (Eigen::Index t = 0; t < s.triangles.rows(); ++t) {
-      const Eigen::Vector3d a = s.directions.row(s.triangles(t, 0)).transpose(), b = s.directions.row(s.triangles(t, 1)).transpose(),
+      const Eigen::Vector3d a = s.directions.row(s.triangles(t, 0)).transpose(),
+                            b = s.directions.row(s.triangles(t, 1)).transpose(),
                             c = s.directions.row(s.triangles(t, 2)).transpose();
       EXPECT_GT((b - a).cross(c - a).dot(a + b + c), 0.0) << "triangle " << t << " faces inward";
       volume += a.dot(b.cross(c)) / 6.0;
@@ -252,7 +253,8 @@ TEST(DisturbanceResistance, PrunedSearchEqualsTheFullScan) {
           cones.admittingVertices(u, admitting);
           double smallest = std::numeric_limits<double>::infinity();
           for (int k : admitting) {
-            smallest = std::min(smallest, resistance.rayExit(wrenchOf(u, cones.positions().row(k).transpose(), p.center_of_mass, p.rho)));
+            smallest = std::min(smallest, resistance.rayExit(wrenchOf(u, cones.positions().row(k).transpose(),
+                                                                      p.center_of_mass, p.rho)));
           }
           const DirectionResistance& r = values[static_cast<std::size_t>(i)];
           ASSERT_EQ(r.admitting, static_cast<int>(admitting.size()));
@@ -310,9 +312,8 @@ Asymmetry asymmetry(const DisturbanceSurface& surface, const Eigen::Vector3d& mi
 /// DESIGN.md's cone edges of mirrored contacts are the mirrored edges (the tangent basis only
 /// depends on the |u_k|), and a reflected force at the reflected point has the same torque.
 std::vector<Contact> centrallySymmetricBoxGrasp(double a, double b, double c) {
-  const std::vector<Contact> half = {{{a, 0.3 * b, 0.2 * c}, {1, 0, 0}},
-                                     {{0.4 * a, -b, -0.5 * c}, {0, -1, 0}},
-                                     {{0.2 * a, 0.1 * b, c}, {0, 0, 1}}};
+  const std::vector<Contact> half = {
+      {{a, 0.3 * b, 0.2 * c}, {1, 0, 0}}, {{0.4 * a, -b, -0.5 * c}, {0, -1, 0}}, {{0.2 * a, 0.1 * b, c}, {0, 0, 1}}};
   std::vector<Contact> contacts = half;
   for (const Contact& contact : half) contacts.push_back({-contact.position, -contact.normal});
   return contacts;
@@ -364,7 +365,8 @@ TEST(DisturbanceSurface, SymmetricGraspsGiveSymmetricSurfaces) {
   const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(3));
   EXPECT_EQ(surface.unadmitted, 0u);
   EXPECT_TRUE(surface.closed());
-  for (const Eigen::Vector3d& mirror : {Eigen::Vector3d(1, -1, 1), Eigen::Vector3d(1, 1, -1), Eigen::Vector3d(1, -1, -1)}) {
+  for (const Eigen::Vector3d& mirror :
+       {Eigen::Vector3d(1, -1, 1), Eigen::Vector3d(1, 1, -1), Eigen::Vector3d(1, -1, -1)}) {
     const Asymmetry s = asymmetry(surface, mirror);
     EXPECT_EQ(s.admission_mismatches, 0);
     EXPECT_LT(s.largest, 1e-9) << mirror.transpose();
@@ -375,8 +377,9 @@ TEST(DisturbanceSurface, SymmetricGraspsGiveSymmetricSurfaces) {
 
 /// The statements of the header at the OWS edge directions E, on one grasp. `exhaustive` also
 /// evaluates I at every direction of E (small meshes) to check the pruned search.
-void expectOwsEdgeStatements(const GraspedObject& object, const std::vector<Contact>& contacts, const FrictionModel& model,
-                             AdmissibleCone cone, bool exhaustive, double* min_over_qows = nullptr) {
+void expectOwsEdgeStatements(const GraspedObject& object, const std::vector<Contact>& contacts,
+                             const FrictionModel& model, AdmissibleCone cone, bool exhaustive,
+                             double* min_over_qows = nullptr) {
   DisturbanceOptions options;
   options.cone = cone;
   const DisturbanceCones cones(object.mesh(), object.properties(), model, options);
@@ -508,7 +511,8 @@ TEST(DisturbanceSurface, InvariantUnderUniformScalingOfTheObject) {
   const GraspedObject scaled(testing::transformed(mesh, scale * Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()));
   std::vector<Contact> scaled_contacts = contacts;
   for (Contact& c : scaled_contacts) c.position *= scale;
-  const DisturbanceCones cones(object.mesh(), object.properties(), model), scaled_cones(scaled.mesh(), scaled.properties(), model);
+  const DisturbanceCones cones(object.mesh(), object.properties(), model),
+      scaled_cones(scaled.mesh(), scaled.properties(), model);
   const DisturbanceResistance r(cones, contacts), rs(scaled_cones, scaled_contacts);
   ASSERT_TRUE(r.forceClosure() && rs.forceClosure());
   const IcosphereDirections sphere = icosphereDirections(2);
@@ -549,7 +553,8 @@ TEST(DisturbanceResistance, LimitingDisturbanceLiesOnItsFacet) {
   EXPECT_LT(relativeDifference(limit.qows, brute.qows), 1e-9);
   const MeshProperties& p = blob.properties();
   EXPECT_EQ(limit.position, blob.mesh().vertices.row(limit.mesh_vertex).transpose());
-  EXPECT_EQ(limit.direction, frictionConeEdges(p.vertex_normals.row(limit.mesh_vertex).transpose(), model).row(limit.edge).transpose());
+  EXPECT_EQ(limit.direction,
+            frictionConeEdges(p.vertex_normals.row(limit.mesh_vertex).transpose(), model).row(limit.edge).transpose());
   // The scaled limiting wrench is on the facet plane: n . (w with torque / rho) = o.
   const WrenchPoints gws = graspWrenchPoints(contacts, p.center_of_mass, model, p.rho);
   const ConvexHull hull = convexHull6(gws);
@@ -572,7 +577,8 @@ TEST(OwsEdgeCheck, StatementsHoldOnRealMeshes) {
     const char* grasps;
     int count;
   };
-  for (const Case& c : {Case{"elephant.off", "elephant-fc.grasps.jsonl", 3}, Case{"bunny.off", "bunny-mixed.grasps.jsonl", 3}}) {
+  for (const Case& c :
+       {Case{"elephant.off", "elephant-fc.grasps.jsonl", 3}, Case{"bunny.off", "bunny-mixed.grasps.jsonl", 3}}) {
     const GraspedObject object(loadMesh(testing::sharedDir() / "meshes" / c.mesh).mesh);
     const std::vector<GraspLine> lines = readGraspFile(testing::sharedDir() / "reference" / c.grasps);
     int done = 0;

@@ -29,8 +29,10 @@ KendallTau quadraticTau(const std::vector<double>& x, const std::vector<double>&
       ((x[i] < x[j]) == (y[i] < y[j]) ? t.concordant : t.discordant) += 1;
     }
   }
-  const double denominator = std::sqrt(static_cast<double>(t.pairs - t.ties_x) * static_cast<double>(t.pairs - t.ties_y));
-  if (denominator > 0.0) t.tau_b = (static_cast<double>(t.concordant) - static_cast<double>(t.discordant)) / denominator;
+  const double denominator =
+      std::sqrt(static_cast<double>(t.pairs - t.ties_x) * static_cast<double>(t.pairs - t.ties_y));
+  if (denominator > 0.0)
+    t.tau_b = (static_cast<double>(t.concordant) - static_cast<double>(t.discordant)) / denominator;
   return t;
 }
 
@@ -76,7 +78,8 @@ TEST(KendallTau, HandComputedExamples) {
   EXPECT_DOUBLE_EQ(b.tau_b, 0.5);
 
   // x = 1 2 2 3, y = 1 3 2 4: one tie in x, five concordant pairs: 5 / sqrt(5 * 6).
-  EXPECT_NEAR(kendallTau(std::vector<double>{1, 2, 2, 3}, std::vector<double>{1, 3, 2, 4}).tau_b, 5.0 / std::sqrt(30.0), 1e-15);
+  EXPECT_NEAR(kendallTau(std::vector<double>{1, 2, 2, 3}, std::vector<double>{1, 3, 2, 4}).tau_b, 5.0 / std::sqrt(30.0),
+              1e-15);
 
   // A pair tied in both counts in n1, n2 and n3 and leaves tau_b = 1: 2 / sqrt(2 * 2).
   const KendallTau c = kendallTau(std::vector<double>{1, 1, 2}, std::vector<double>{5, 5, 6});
@@ -153,11 +156,13 @@ TEST(MostDiscordantPairs, MatchesEnumerationAndIgnoresUnits) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < n; ++j) {
         if (x[i] > x[j] && y[i] < y[j]) {
-          all.push_back({i, j, std::log(x[i] / x[j]), std::log(y[j] / y[i]), std::sqrt(std::log(x[i] / x[j]) * std::log(y[j] / y[i]))});
+          all.push_back({i, j, std::log(x[i] / x[j]), std::log(y[j] / y[i]),
+                         std::sqrt(std::log(x[i] / x[j]) * std::log(y[j] / y[i]))});
         }
       }
     }
-    std::sort(all.begin(), all.end(), [](const DiscordantPair& a, const DiscordantPair& b) { return a.discordance > b.discordance; });
+    std::sort(all.begin(), all.end(),
+              [](const DiscordantPair& a, const DiscordantPair& b) { return a.discordance > b.discordance; });
     const std::size_t count = 6;
     const std::vector<DiscordantPair> top = mostDiscordantPairs(x, y, count);
     ASSERT_EQ(top.size(), std::min(count, all.size()));

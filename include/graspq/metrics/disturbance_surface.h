@@ -31,13 +31,13 @@
 ///  (1) own edges: min over (a, j) of r(w_a(f_{a,j})) = Q_OWS exactly (it is Eq. 3, since
 ///      w_a(f_{a,j}) are the OWS points);
 ///  (2) both rules: min over u in E of I(u) <= Q_OWS (each vertex admits its own edges);
-///  (3) kPolyhedral: for every admitted u, I(u) >= Q_OWS cos(alpha) / max_a (A_a . u) >= Q_OWS
-///      cos(alpha), so Q_OWS cos(alpha) <= min over E of I <= Q_OWS. A unit force strictly inside
-///      vertex b's cone is a conic combination of b's unit edges with weights summing to
-///      Lambda = (A_b . u) / cos(alpha) >= 1, so its wrench is Lambda times a point of CH(OWS):
-///      I can be below Q_OWS by up to that factor, and is, on smooth meshes; equality in (2)
-///      holds when no vertex admits another vertex's edge direction strictly inside its cone with
-///      a larger gauge (for example when the vertex cones are pairwise disjoint, as on an
+///  (3) kPolyhedral: for every admitted u, I(u) >= Q_OWS cos(alpha) / max over admitting a of
+///      (A_a . u) >= Q_OWS cos(alpha), so Q_OWS cos(alpha) <= min over E of I <= Q_OWS. A unit
+///      force in vertex b's cone is a conic combination of b's unit edges with weights summing to
+///      Lambda = (A_b . u) / cos(alpha) >= 1 (= 1 only at b's edges), so its wrench is Lambda times
+///      a point of CH(OWS): I can be below Q_OWS by up to that factor, and is, on smooth meshes.
+///      Equality in (2) holds iff no vertex b admits an edge direction u in E with
+///      g(w_b(u)) > 1 / Q_OWS; for example when the vertex cones are pairwise disjoint (an
 ///      icosahedron with mu = 0.5).
 ///  kCircular has no lower bound in terms of Q_OWS: a force in the circular cone but outside the
 ///  polyhedral one is not in the OWS at all.
@@ -48,6 +48,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "graspq/hull/convex_hull.h"
@@ -106,7 +107,7 @@ class DirectionBuckets {
   std::size_t bucketCount() const { return cos_reach_.size(); }
 
  private:
-  Points3 centres_;               // unit centre of each non-empty bucket
+  Points3 centres_;                // unit centre of each non-empty bucket
   std::vector<double> cos_reach_;  // cos(min(pi, angle + radius of the bucket))
   std::vector<int> bucket_begin_;  // CSR offsets into members_
   std::vector<int> members_;
@@ -155,7 +156,7 @@ class DisturbanceCones {
   double torque_scale_ = 1.0;
   Eigen::Vector3d center_;
   double cos_alpha_ = 1.0;
-  double cos_reach_ = 1.0;  // cos(alpha + tau)
+  double cos_reach_ = 1.0;   // cos(alpha + tau)
   double side_slack_ = 0.0;  // sin(tau)
   std::vector<int> mesh_vertex_;
   Points3 positions_, axes_, arms_, edges_, sides_;  // sides_: d rows per vertex, inward unit normals
@@ -169,8 +170,8 @@ struct DirectionResistance {
   /// NaN when no vertex admits u; +inf when some admitting vertex's wrench never leaves the GWS
   /// (impossible for a bounded GWS; counted, not hidden).
   double intensity = std::numeric_limits<double>::quiet_NaN();
-  int vertex = -1;     ///< the OWS vertex whose wrench attains I(u) (smallest index on ties); -1 if none
-  int admitting = 0;   ///< how many vertices admit u
+  int vertex = -1;    ///< the OWS vertex whose wrench attains I(u) (smallest index on ties); -1 if none
+  int admitting = 0;  ///< how many vertices admit u
   bool admitted() const { return admitting > 0; }
 };
 
@@ -178,16 +179,16 @@ struct DirectionResistance {
 /// any vertex and along any cone edge, is resisted up to intensity Q_OWS, and this one reaches
 /// the GWS boundary exactly at Q_OWS.
 struct LimitingDisturbance {
-  double qows = 0.0;              ///< Q_OWS = 1 / max over OWS points v of g(v)
-  int vertex = -1;                ///< OWS vertex (index into DisturbanceCones)
-  int mesh_vertex = -1;           ///< the same vertex in the mesh
-  int edge = -1;                  ///< its cone edge j
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< where the force pushes (mesh frame)
+  double qows = 0.0;                                    ///< Q_OWS = 1 / max over OWS points v of g(v)
+  int vertex = -1;                                      ///< OWS vertex (index into DisturbanceCones)
+  int mesh_vertex = -1;                                 ///< the same vertex in the mesh
+  int edge = -1;                                        ///< its cone edge j
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   ///< where the force pushes (mesh frame)
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< the unit force f_{a,j}
   /// Q_OWS * (f, (p - c) x f): the limiting wrench, torque about the centre of mass, unscaled.
   Wrench wrench = Wrench::Zero();
-  int facet = -1;                 ///< the GWS facet attaining Q_OWS (index into the full hull)
-  double facet_offset = 0.0;      ///< its offset o_j (torque-scaled GWS)
+  int facet = -1;             ///< the GWS facet attaining Q_OWS (index into the full hull)
+  double facet_offset = 0.0;  ///< its offset o_j (torque-scaled GWS)
 };
 
 /// The Q_OWS check at the OWS edge directions E (see the file comment for what is exact).
@@ -196,8 +197,8 @@ struct OwsEdgeCheck {
   double qows = 0.0;           ///< min over own edges of r(w_a(f_{a,j})) = Q_OWS, statement (1)
   /// min over u in E of I(u) under the options' admissibility rule, statement (2): <= qows.
   double min_intensity = 0.0;
-  int direction = -1;          ///< row of DisturbanceCones::edges() attaining it (smallest on ties)
-  int vertex = -1;             ///< the admitting OWS vertex whose wrench attains it
+  int direction = -1;  ///< row of DisturbanceCones::edges() attaining it (smallest on ties)
+  int vertex = -1;     ///< the admitting OWS vertex whose wrench attains it
   /// kPolyhedral: Q_OWS cos(alpha), statement (3): min_intensity >= lower_bound. kCircular: NaN.
   double lower_bound = std::numeric_limits<double>::quiet_NaN();
   std::size_t vertices_searched = 0;  ///< vertices whose bound did not prune them
@@ -247,10 +248,10 @@ class DisturbanceResistance {
   // Scaled facet normals n_j / o_j, split into force and torque parts (column-major F x 3 each).
   Eigen::MatrixXd force_normals_, torque_normals_;
   Eigen::VectorXd offsets_;
-  std::vector<double> own_gauge_;    // per vertex: max over its edges of g(w_k(f_kj))
-  std::vector<int> own_edge_;        // the edge attaining it
-  std::vector<double> cone_bound_;   // per vertex: >= max over its admitted u of g(w_k(u))
-  std::vector<double> lipschitz_;    // per vertex: max_j |m_jk|, m_jk = n^f_j/o_j + n^t_j/o_j x r_k
+  std::vector<double> own_gauge_;   // per vertex: max over its edges of g(w_k(f_kj))
+  std::vector<int> own_edge_;       // the edge attaining it
+  std::vector<double> cone_bound_;  // per vertex: >= max over its admitted u of g(w_k(u))
+  std::vector<double> lipschitz_;   // per vertex: max_j |m_jk|, m_jk = n^f_j/o_j + n^t_j/o_j x r_k
 };
 
 /// Directions on an icosphere: the icosahedron subdivided `level` times (each triangle into 4,
@@ -276,8 +277,8 @@ IcosphereDirections icosphereDirections(int level);
 struct DisturbanceSurface {
   IcosphereDirections sphere;
   std::vector<DirectionResistance> values;  ///< one per direction
-  std::size_t unadmitted = 0;   ///< directions no vertex admits (I undefined)
-  std::size_t unbounded = 0;    ///< directions with I = +inf (0 for a bounded GWS)
+  std::size_t unadmitted = 0;               ///< directions no vertex admits (I undefined)
+  std::size_t unbounded = 0;                ///< directions with I = +inf (0 for a bounded GWS)
   /// Triangles whose three directions have a finite I: the surface drawn and summed.
   std::vector<int> complete_triangles;
   /// Sum over the complete triangles of det(p_a, p_b, p_c) / 6, p = I(u) u (signed tetrahedra from

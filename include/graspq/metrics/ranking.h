@@ -54,6 +54,7 @@ struct DiscordantPair {
 /// largest discordance, largest first; ties by the smaller (preferred_by_x, preferred_by_y).
 /// O(n^2) pairs with a bounded heap: meant for n up to about 10^4.
 /// @throws InputError if the spans differ in length or a value is not finite and > 0.
-std::vector<DiscordantPair> mostDiscordantPairs(std::span<const double> x, std::span<const double> y, std::size_t count);
+std::vector<DiscordantPair> mostDiscordantPairs(std::span<const double> x, std::span<const double> y,
+                                                std::size_t count);
 
 }  // namespace graspq
