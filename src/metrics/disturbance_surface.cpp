@@ -163,23 +163,26 @@ DisturbanceCones::DisturbanceCones(const TriangleMesh& mesh, const MeshPropertie
   arms_.resize(m, 3);
   edges_.resize(m * d, 3);
   sides_.resize(m * d, 3);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const int v = mesh_vertex_[static_cast<std::size_t>(k)];
-    const Eigen::Vector3d normal = properties.vertex_normals.row(v).transpose();
-    const Eigen::Vector3d point = mesh.vertices.row(v).transpose();
-    positions_.row(k) = point.transpose();
-    axes_.row(k) = -normal.transpose();
-    // The same expressions as objectWrenchPoints / objectWrenchArms, so that the OWS points are
-    // reproduced to the last bit.
-    arms_.row(k) = ((point - center_) / torque_scale_).transpose();
-    const Points3 edges = frictionConeEdges(normal, model);
-    edges_.middleRows(k * d, d) = edges;
-    for (int j = 0; j < d; ++j) {
-      Eigen::Vector3d side = edges.row(j).transpose().cross(edges.row((j + 1) % d).transpose()).normalized();
-      if (side.dot(axes_.row(k).transpose()) < 0.0) side = -side;
-      sides_.row(k * d + j) = side.transpose();
+  // Vertices are independent: built in parallel (the result does not depend on the thread count).
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, m, 1024), [&](const tbb::blocked_range<Eigen::Index>& range) {
+    for (Eigen::Index k = range.begin(); k != range.end(); ++k) {
+      const int v = mesh_vertex_[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d normal = properties.vertex_normals.row(v).transpose();
+      const Eigen::Vector3d point = mesh.vertices.row(v).transpose();
+      positions_.row(k) = point.transpose();
+      axes_.row(k) = -normal.transpose();
+      // The same expressions as objectWrenchPoints / objectWrenchArms, so that the OWS points are
+      // reproduced to the last bit.
+      arms_.row(k) = ((point - center_) / torque_scale_).transpose();
+      const Points3 edges = frictionConeEdges(normal, model);
+      edges_.middleRows(k * d, d) = edges;
+      for (int j = 0; j < d; ++j) {
+        Eigen::Vector3d side = edges.row(j).transpose().cross(edges.row((j + 1) % d).transpose()).normalized();
+        if (side.dot(axes_.row(k).transpose()) < 0.0) side = -side;
+        sides_.row(k * d + j) = side.transpose();
+      }
     }
-  }
+  });
   const double reach = alpha + options.angular_tolerance;
   axis_buckets_ = DirectionBuckets(axes_, reach, options.bucket_resolution);
   edge_buckets_ = DirectionBuckets(edges_, reach, options.bucket_resolution);
