@@ -74,7 +74,12 @@ std::vector<Token> tokenize(std::string_view text, char comment) {
   return tokens;
 }
 
-std::string quoted(std::string_view text) { return "'" + std::string(text.substr(0, 40)) + "'"; }
+std::string quoted(std::string_view text) {
+  std::string result(1, '\'');  // (not "'" + string: GCC 12 warns -Wrestrict on it)
+  result += text.substr(0, 40);
+  result += '\'';
+  return result;
+}
 
 // ---------------------------------------------------------------------------------------- OFF
 
