@@ -239,6 +239,25 @@ if t1 and t2:
         md.append(f"| {r['threads']} | {fmt(r['throughput_grasps_per_second'], 0)} | {fmt(r['wall_seconds'], 2)} |")
     md.append(f"\nTwo threads give {scaling:.2f}x the throughput of one. Commands: `{command('threads-1')}`; `{command('threads-2')}`\n")
 
+# --- plan
+plan_rates = {}
+for t in (1, 2):
+    path = os.path.join(results, f"plan-{t}.err")
+    if os.path.exists(path):
+        for line in open(path):
+            if "grasps/s" in line:
+                words = line.replace(",", " ").split()
+                plan_rates[t] = float(words[words.index("grasps/s") - 1])
+if plan_rates:
+    md.append("## `graspq plan` throughput\n")
+    md.append("elephant.off, 4 contacts, uniform sampler, method `support` (Q_OWS and Q1), candidates evaluated per second "
+              "(force closure or not; sampling included).\n")
+    md.append("| threads | candidates/s |")
+    md.append("|---|---|")
+    for t, rate in sorted(plan_rates.items()):
+        md.append(f"| {t} | {fmt(rate, 0)} |")
+    md.append("\nCommands: " + "; ".join(f"`{command(f'plan-{t}')}`" for t in sorted(plan_rates)) + "\n")
+
 # --- targets
 md.append("## Targets of issue 4\n")
 md.append("| target | measured | met |")

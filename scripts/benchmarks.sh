@@ -48,5 +48,12 @@ done
 for t in 1 2; do
   run "threads-$t" --mesh "$meshes/elephant.off" --grasps $((grasps * 20)) --methods support,support-q1,pqh --threads "$t" --no-setup --seed 5
 done
+# 6. graspq plan throughput (candidates evaluated per second) on 1 and 2 threads.
+for t in 1 2; do
+  echo "graspq plan --mesh $meshes/elephant.off --contacts 4 --samples $((grasps * 50)) --threads $t --seed 6" > "$out/plan-$t.cmd"
+  cut -d' ' -f1 /proc/loadavg > "$out/plan-$t.load"
+  "$graspq" plan --mesh "$meshes/elephant.off" --contacts 4 --samples $((grasps * 50)) --threads "$t" --seed 6 \
+      > /dev/null 2> "$out/plan-$t.err" || echo "   (plan exit $?)" >&2
+done
 /usr/bin/python3 scripts/benchmarks.py "$out" docs/benchmarks.md
 echo "wrote docs/benchmarks.md" >&2
