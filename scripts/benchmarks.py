@@ -121,8 +121,9 @@ for path in glob.glob(os.path.join(results, "*.load")):
     except (ValueError, IndexError):
         pass
 if loads:
-    md.append(f"- load average (1 min) when the runs started: {min(loads):.1f} to {max(loads):.1f} on {os.cpu_count()} cores"
-              + (" (other work was running: the absolute times and the thread scaling are pessimistic)" if max(loads) > 1.5 else ""))
+    md.append(f"- load average (1 min) when the runs with a recorded load started: {min(loads):.1f} to {max(loads):.1f} on "
+              f"{os.cpu_count()} cores" + (" (other work was running: absolute times and thread scaling are pessimistic)"
+                                           if max(loads) > 1.5 else ""))
 md.append("")
 
 # --- Fig. 5
@@ -232,7 +233,7 @@ scaling = None
 if t1 and t2:
     scaling = t2["throughput_grasps_per_second"] / t1["throughput_grasps_per_second"]
     md.append("## Batch throughput on 1 and 2 threads\n")
-    md.append(f"elephant.off, {t1['grasps']} force-closure grasps, Q_OWS and Q1 by `support` (each grasp evaluated twice, once per metric).\n")
+    md.append(f"elephant.off, {t1['grasps']} force-closure grasps, each evaluated by every method of the command below (wall time of the parallel loop).\n")
     md.append("| threads | grasps/s | wall s |")
     md.append("|---|---|---|")
     for r in (t1, t2):
