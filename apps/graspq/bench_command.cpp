@@ -1,5 +1,7 @@
 #include "bench_command.h"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <tbb/global_control.h>
@@ -8,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -18,14 +21,12 @@
 #include <map>
 #include <mutex>
 #include <new>
-#include <random>
 #include <sstream>
 #include <thread>
 
 #include "cli_common.h"
 #include "graspq/hull/convex_hull.h"
 #include "graspq/hull/surface_support_index.h"
-#include "graspq/mesh/surface_sampling.h"
 #include "graspq/wrench/wrench_space.h"
 
 namespace graspq::cli {
@@ -37,38 +38,35 @@ double secondsSince(Clock::time_point start) { return std::chrono::duration<doub
 
 /// One line of the benchmark: a method computing one metric.
 struct BenchMethod {
-  std::string label;   // as given to --methods
-  std::string method;  // as given to GraspedObject::evaluate
-  std::string metric;  // q1, qows or qellipsoid
+  std::string_view label;  // as given to --methods
+  Method method;
+  Metric metric;
 };
 
 /// The labels --methods accepts. Q_OWS by brute, paper and support; the ellipsoid of Borst et al.
 /// by full and partial hull; Q1 by qhull's full hull (qhull-q1), the partial QuickHull (pqh) and
 /// the support method with K = unit ball (support-q1).
-const std::vector<BenchMethod>& knownMethods() {
-  static const std::vector<BenchMethod> methods = {
-      {"brute", "brute", "qows"},
-      {"ellipsoid-qhull", "ellipsoid-qhull", "qellipsoid"},
-      {"ellipsoid-partial", "ellipsoid-partial", "qellipsoid"},
-      {"paper", "paper", "qows"},
-      {"support", "support", "qows"},
-      {"qhull-q1", "brute", "q1"},
-      {"pqh", "pqh", "q1"},
-      {"support-q1", "support", "q1"},
-  };
-  return methods;
-}
+constexpr std::array<BenchMethod, 8> kBenchMethods{{
+    {"brute", Method::kBrute, Metric::kQows},
+    {"ellipsoid-qhull", Method::kEllipsoidQhull, Metric::kQellipsoid},
+    {"ellipsoid-partial", Method::kEllipsoidPartial, Metric::kQellipsoid},
+    {"paper", Method::kPaper, Metric::kQows},
+    {"support", Method::kSupport, Metric::kQows},
+    {"qhull-q1", Method::kBrute, Metric::kQ1},
+    {"pqh", Method::kPqh, Metric::kQ1},
+    {"support-q1", Method::kSupport, Metric::kQ1},
+}};
 
 std::vector<BenchMethod> parseMethods(const std::string& text) {
   std::vector<BenchMethod> chosen;
   std::stringstream stream(text);
   std::string label;
   while (std::getline(stream, label, ',')) {
-    const auto& known = knownMethods();
-    const auto it = std::find_if(known.begin(), known.end(), [&](const BenchMethod& m) { return m.label == label; });
-    if (it == known.end()) {
+    const auto it = std::find_if(kBenchMethods.begin(), kBenchMethods.end(),
+                                 [&](const BenchMethod& m) { return m.label == label; });
+    if (it == kBenchMethods.end()) {
       std::string list;
-      for (const BenchMethod& m : known) list += (list.empty() ? "" : ", ") + m.label;
+      for (const BenchMethod& m : kBenchMethods) list += (list.empty() ? "" : ", ") + std::string(m.label);
       throw InputError("unknown method '" + label + "' in --methods (available: " + list + ")");
     }
     if (std::none_of(chosen.begin(), chosen.end(), [&](const BenchMethod& m) { return m.label == label; })) {
@@ -79,21 +77,12 @@ std::vector<BenchMethod> parseMethods(const std::string& text) {
   return chosen;
 }
 
-MetricSelection selectionOf(const std::string& metric) {
-  return {.q1 = metric == "q1", .qows = metric == "qows", .qellipsoid = metric == "qellipsoid", .qtws = false};
-}
-
-double valueOf(const GraspQuality& q, const std::string& metric) {
-  return metric == "q1" ? q.q1 : metric == "qows" ? q.qows : q.qellipsoid;
-}
-
-/// splitmix64: a candidate's generator depends only on (seed, index), so the grasps sampled do not
-/// depend on the thread count.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+EvaluationOptions optionsOf(const BenchMethod& m, const FrictionModel& model) {
+  EvaluationOptions options;
+  options.method = m.method;
+  options.metrics = MetricSelection::only(m.metric);
+  options.friction = model;
+  return options;
 }
 
 double quantile(std::vector<double> values, double q) {
@@ -229,124 +218,94 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-}  // namespace
-
-int runBench(const BenchArguments& a) {
-  if (a.grasps < 1) throw InputError("--grasps must be >= 1, got " + std::to_string(a.grasps));
-  if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
-  if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
-  const FrictionModel model{a.friction, a.cone_edges};
-  validateFrictionModel(model);
-  const std::vector<BenchMethod> methods = parseMethods(a.methods);
-  const auto owned = loadObject(a.mesh);
-  const GraspedObject& object = *owned;
+/// Phase 1: the object set-up, graspq's (OWS + support index) against CH(OWS) by qhull in a
+/// bounded child. Call before any worker thread exists (the qhull run is forked).
+nlohmann::ordered_json compareSetup(const GraspedObject& object, const FrictionModel& model, const BenchArguments& a) {
   const MeshProperties& properties = object.properties();
   const double rho = properties.rho;
-  nlohmann::ordered_json report;
-  report["mesh"] = a.mesh.mesh;
-  report["vertices"] = object.mesh().vertices.rows();
-  report["triangles"] = object.mesh().triangles.rows();
-  report["ows_points"] = properties.normal_vertices.size() * static_cast<std::size_t>(a.cone_edges);
-  report["contacts"] = a.contacts;
-  report["friction"] = a.friction;
-  report["cone_edges"] = a.cone_edges;
-  report["seed"] = a.seed;
-  report["threads"] = a.threads;
+  auto start = Clock::now();
+  const WrenchPoints points = objectWrenchPoints(object.mesh(), properties, model, rho);
+  const Points3 arms = objectWrenchArms(object.mesh(), properties, rho);
+  const double ows_s = secondsSince(start);
+  start = Clock::now();
+  const SurfaceSupportIndex index(points, model.cone_edges, arms);
+  const double index_s = secondsSince(start);
+  const double graspq_mib = static_cast<double>(points.size() * sizeof(double) + index.memoryBytes()) / (1 << 20);
+  std::cerr << "bench: object set-up: OWS " << points.rows() << " points in " << formatValue(ows_s * 1e3)
+            << " ms, support index in " << formatValue(index_s * 1e3) << " ms; CH(OWS) by qhull (bounded to "
+            << a.setup_timeout_s << " s, " << a.setup_memory_mib << " MiB) ...\n";
+  const BoundedRun qhull = runBounded(
+      [&] {
+        ConvexHullOptions options;
+        options.want_vertices = true;
+        const ConvexHull hull = convexHull6(points, options);
+        if (hull.status != ConvexHullStatus::kOk) throw std::runtime_error("qhull: " + hull.message);
+        return std::to_string(hull.facetCount()) + " facets, " + std::to_string(hull.vertices.size()) + " vertices";
+      },
+      a.setup_timeout_s, a.setup_memory_mib << 20);
+  const double graspq_s = ows_s + index_s;
+  nlohmann::ordered_json setup;
+  setup["ows_seconds"] = ows_s;
+  setup["index_seconds"] = index_s;
+  setup["graspq_seconds"] = graspq_s;
+  setup["graspq_mib"] = graspq_mib;
+  setup["qhull_status"] = qhull.status;
+  setup["qhull_seconds"] = qhull.seconds;
+  setup["qhull_peak_mib"] = qhull.peak_mib;
+  setup["qhull_detail"] = qhull.detail;
+  setup["qhull_timeout_s"] = a.setup_timeout_s;
+  setup["qhull_memory_mib"] = a.setup_memory_mib;
+  // Finished: the ratio; not finished: a lower bound of it.
+  setup["speedup"] = qhull.seconds / graspq_s;
+  setup["speedup_is_lower_bound"] = qhull.status != "finished";
+  return setup;
+}
 
-  // 1. Object set-up, measured apart (before any worker thread exists: the qhull run is forked).
-  const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) { return m.metric != "q1"; });
-  if (a.setup && any_ows) {
-    auto start = Clock::now();
-    const WrenchPoints points = objectWrenchPoints(object.mesh(), properties, model, rho);
-    const Points3 arms = objectWrenchArms(object.mesh(), properties, rho);
-    const double ows_s = secondsSince(start);
-    start = Clock::now();
-    const SurfaceSupportIndex index(points, a.cone_edges, arms);
-    const double index_s = secondsSince(start);
-    const double graspq_mib = static_cast<double>(points.size() * sizeof(double) + index.memoryBytes()) / (1 << 20);
-    std::cerr << "bench: object set-up: OWS " << points.rows() << " points in " << formatValue(ows_s * 1e3)
-              << " ms, support index in " << formatValue(index_s * 1e3) << " ms; CH(OWS) by qhull (bounded to "
-              << a.setup_timeout_s << " s, " << a.setup_memory_mib << " MiB) ...\n";
-    const BoundedRun qhull = runBounded(
-        [&] {
-          ConvexHullOptions options;
-          options.want_vertices = true;
-          const ConvexHull hull = convexHull6(points, options);
-          if (hull.status != ConvexHullStatus::kOk) throw std::runtime_error("qhull: " + hull.message);
-          return std::to_string(hull.facetCount()) + " facets, " + std::to_string(hull.vertices.size()) + " vertices";
-        },
-        a.setup_timeout_s, a.setup_memory_mib << 20);
-    const double graspq_s = ows_s + index_s;
-    nlohmann::ordered_json setup;
-    setup["ows_seconds"] = ows_s;
-    setup["index_seconds"] = index_s;
-    setup["graspq_seconds"] = graspq_s;
-    setup["graspq_mib"] = graspq_mib;
-    setup["qhull_status"] = qhull.status;
-    setup["qhull_seconds"] = qhull.seconds;
-    setup["qhull_peak_mib"] = qhull.peak_mib;
-    setup["qhull_detail"] = qhull.detail;
-    setup["qhull_timeout_s"] = a.setup_timeout_s;
-    setup["qhull_memory_mib"] = a.setup_memory_mib;
-    // Finished: the ratio; not finished: a lower bound of it.
-    setup["speedup"] = qhull.seconds / graspq_s;
-    setup["speedup_is_lower_bound"] = qhull.status != "finished";
-    report["setup"] = setup;
-  }
-
-  // 2. Force-closure grasps, sampled deterministically (candidate c uses generator (seed, c)).
-  const SurfaceSampler sampler(object.mesh(), properties);
+/// Phase 2: force-closure grasps, candidate c drawn from sampleGenerator(seed, c) (pqh decides).
+std::vector<std::vector<Contact>> sampleForceClosureGrasps(const GraspedObject& object, const FrictionModel& model,
+                                                           const BenchArguments& a, int& candidates) {
+  const SurfaceSampler sampler(object.mesh(), object.properties());
   std::vector<std::vector<Contact>> grasps;
   const int max_candidates = a.max_candidates > 0 ? a.max_candidates : 1000 * a.grasps;
-  int candidates = 0;
-  EvaluationOptions closure;
-  closure.method = "pqh";
-  closure.metrics = selectionOf("q1");
-  for (; candidates < max_candidates && static_cast<int>(grasps.size()) < a.grasps; ++candidates) {
-    std::mt19937_64 random(mix(a.seed ^ mix(static_cast<std::uint64_t>(candidates))));
-    std::vector<Contact> contacts;
-    for (int i = 0; i < a.contacts; ++i) {
-      const SurfacePoint p = sampler.sample(random);
-      contacts.push_back({p.position, p.normal});
-    }
-    if (object.evaluate(contacts, model, closure).force_closure) grasps.push_back(std::move(contacts));
+  const EvaluationOptions closure = optionsOf({"pqh", Method::kPqh, Metric::kQ1}, model);
+  for (candidates = 0; candidates < max_candidates && static_cast<int>(grasps.size()) < a.grasps; ++candidates) {
+    std::vector<Contact> contacts = sampleUniformGrasp(sampler, a.contacts, a.seed, static_cast<std::size_t>(candidates));
+    if (object.evaluate(contacts, closure).force_closure) grasps.push_back(std::move(contacts));
   }
   if (grasps.empty()) {
     throw InputError("no force-closure grasp among " + std::to_string(candidates) + " sampled candidates of " +
                      std::to_string(a.contacts) + " contacts");
   }
   if (static_cast<int>(grasps.size()) < a.grasps) {
-    warn("only " + std::to_string(grasps.size()) + " force-closure grasps among " + std::to_string(candidates) + " candidates");
+    warn("only " + std::to_string(grasps.size()) + " force-closure grasps among " + std::to_string(candidates) +
+         " candidates");
   }
-  report["grasps"] = grasps.size();
-  report["candidates"] = candidates;
+  return grasps;
+}
 
-  // 3. Object structures every method needs, built before timing.
-  for (const BenchMethod& m : methods) {
-    EvaluationOptions options;
-    options.method = m.method;
-    options.metrics = selectionOf(m.metric);
-    prepareObject(object, model, rho, options);
-  }
-
-  // 4. Every method on every grasp, interleaved (grasp by grasp, the method order rotating) so that
-  // machine drift hits all methods alike.
+/// Phase 3: every method on every grasp, interleaved (grasp by grasp, the method order rotating)
+/// so that machine drift hits all methods alike. cells[g * methods + j].
+std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std::vector<Contact>>& grasps,
+                              const std::vector<BenchMethod>& methods, const FrictionModel& model, int threads,
+                              double& wall_s) {
   const std::size_t count = grasps.size(), width = methods.size();
+  std::vector<EvaluationOptions> options;
+  for (const BenchMethod& m : methods) {
+    options.push_back(optionsOf(m, model));
+    object.prepare(options.back());  // object structures built before timing
+  }
   std::vector<Cell> cells(count * width);
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   const auto start = Clock::now();
   auto last_report = start;
-  tbb::task_arena arena(a.threads);
+  tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, count, [&](std::size_t g) {
       for (std::size_t k = 0; k < width; ++k) {
         const std::size_t j = (g + k) % width;
-        EvaluationOptions options;
-        options.method = methods[j].method;
-        options.metrics = selectionOf(methods[j].metric);
         const auto t0 = Clock::now();
-        GraspQuality q = object.evaluate(grasps[g], model, options);
+        GraspQuality q = object.evaluate(grasps[g], options[j]);
         cells[g * width + j] = {std::chrono::duration<double, std::micro>(Clock::now() - t0).count(), std::move(q)};
       }
       const std::size_t finished = ++done;
@@ -360,44 +319,120 @@ int runBench(const BenchArguments& a) {
       }
     });
   });
-  const double wall_s = secondsSince(start);
+  wall_s = secondsSince(start);
+  return cells;
+}
+
+/// Phase 4: the largest relative difference of each method from the first reference present that
+/// computes its metric (1 for a disagreement on force closure or a failed status).
+std::vector<double> agreement(const std::vector<Cell>& cells, const std::vector<BenchMethod>& methods,
+                              std::size_t count) {
+  const std::size_t width = methods.size();
+  std::vector<double> worst(width, 0.0);
+  for (std::size_t j = 0; j < width; ++j) {
+    std::ptrdiff_t reference = -1;
+    for (std::string_view candidate : {"brute", "qhull-q1", "ellipsoid-qhull", "paper", "support", "pqh"}) {
+      for (std::size_t c = 0; c < width && reference < 0; ++c) {
+        if (methods[c].label == candidate && methods[c].metric == methods[j].metric) reference = static_cast<std::ptrdiff_t>(c);
+      }
+      if (reference >= 0) break;
+    }
+    for (std::size_t g = 0; g < count && reference >= 0; ++g) {
+      const GraspQuality& q = cells[g * width + j].quality;
+      const GraspQuality& r = cells[g * width + static_cast<std::size_t>(reference)].quality;
+      if (q.force_closure != r.force_closure || q.status != QualityStatus::kOk) {
+        worst[j] = std::max(worst[j], 1.0);
+      } else {
+        worst[j] = std::max(worst[j], relativeDifference(q.value(methods[j].metric), r.value(methods[j].metric)));
+      }
+    }
+  }
+  return worst;
+}
+
+/// Phase 6: the Fig. 5 plot by the Python package (graspq.plots), run by the first interpreter
+/// that can import it: $GRASPQ_PYTHON, then python3 on PATH, then /usr/bin/python3.
+void plotFig5(const std::string& csv, const std::string& png) {
+  std::vector<std::string> interpreters;
+  if (const char* chosen = std::getenv("GRASPQ_PYTHON"); chosen != nullptr && *chosen != '\0') {
+    interpreters.emplace_back(chosen);
+  }
+  interpreters.emplace_back("python3");
+  interpreters.emplace_back("/usr/bin/python3");
+  auto run = [](const std::vector<std::string>& words, bool quiet) {
+    std::vector<char*> argv;
+    for (const std::string& w : words) argv.push_back(const_cast<char*>(w.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (quiet) {
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+      posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+    }
+    pid_t pid = 0;
+    const int spawned = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) return -1;
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  for (const std::string& python : interpreters) {
+    if (run({python, "-c", "import graspq.plots"}, true) != 0) continue;
+    if (run({python, "-m", "graspq.plots", "fig5", "--csv", csv, "--png", png}, false) != 0) {
+      throw InputError("plotting failed: " + python + " -m graspq.plots fig5 --csv " + csv + " --png " + png);
+    }
+    std::cerr << "bench: wrote " << png << "\n";
+    return;
+  }
+  throw InputError("--plot needs a Python with the graspq package and matplotlib (set GRASPQ_PYTHON, or run "
+                   "scripts/setup.sh); the data is in " + csv + ": plot it with python3 -m graspq.plots fig5 --csv " +
+                   csv + " --png " + png);
+}
+
+}  // namespace
+
+int runBench(const BenchArguments& a) {
+  if (a.grasps < 1) throw InputError("--grasps must be >= 1, got " + std::to_string(a.grasps));
+  if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
+  if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
+  const FrictionModel model{a.friction, a.cone_edges};
+  validateFrictionModel(model);
+  const std::vector<BenchMethod> methods = parseMethods(a.methods);
+  const auto owned = loadObject(a.mesh);
+  const GraspedObject& object = *owned;
+  nlohmann::ordered_json report;
+  report["mesh"] = a.mesh.mesh;
+  report["vertices"] = object.mesh().vertices.rows();
+  report["triangles"] = object.mesh().triangles.rows();
+  report["ows_points"] = object.properties().normal_vertices.size() * static_cast<std::size_t>(a.cone_edges);
+  report["contacts"] = a.contacts;
+  report["friction"] = a.friction;
+  report["cone_edges"] = a.cone_edges;
+  report["seed"] = a.seed;
+  report["threads"] = a.threads;
+
+  const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) { return m.metric != Metric::kQ1; });
+  if (a.setup && any_ows) report["setup"] = compareSetup(object, model, a);
+  int candidates = 0;
+  const std::vector<std::vector<Contact>> grasps = sampleForceClosureGrasps(object, model, a, candidates);
+  report["grasps"] = grasps.size();
+  report["candidates"] = candidates;
+  double wall_s = 0.0;
+  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, a.threads, wall_s);
+  const std::size_t count = grasps.size(), width = methods.size();
   report["wall_seconds"] = wall_s;
   report["throughput_grasps_per_second"] = static_cast<double>(count) / wall_s;
+  const std::vector<double> worst = agreement(cells, methods, count);
+  const bool disagree = std::any_of(worst.begin(), worst.end(), [](double w) { return w > 1e-9; });
 
-  // 5. Agreement of the exact methods, metric by metric, against the first reference present.
-  auto column = [&](const std::string& label) -> std::ptrdiff_t {
+  // Phase 5: medians and 90th percentiles, and the median of grasp-by-grasp time ratios.
+  auto column = [&](std::string_view label) -> std::ptrdiff_t {
     for (std::size_t j = 0; j < width; ++j) {
       if (methods[j].label == label) return static_cast<std::ptrdiff_t>(j);
     }
     return -1;
   };
-  bool disagree = false;
-  std::map<std::string, double> worst;
-  for (std::size_t j = 0; j < width; ++j) {
-    const std::string& metric = methods[j].metric;
-    std::ptrdiff_t reference = -1;
-    for (const char* candidate : {"brute", "qhull-q1", "ellipsoid-qhull", "paper", "support", "pqh"}) {
-      const std::ptrdiff_t c = column(candidate);
-      if (c >= 0 && methods[static_cast<std::size_t>(c)].metric == metric) {
-        reference = c;
-        break;
-      }
-    }
-    double w = 0.0;
-    for (std::size_t g = 0; g < count && reference >= 0; ++g) {
-      const GraspQuality& q = cells[g * width + j].quality;
-      const GraspQuality& r = cells[g * width + static_cast<std::size_t>(reference)].quality;
-      if (q.force_closure != r.force_closure || q.status != QualityStatus::kOk) {
-        w = std::max(w, 1.0);
-      } else {
-        w = std::max(w, relativeDifference(valueOf(q, metric), valueOf(r, metric)));
-      }
-    }
-    worst[methods[j].label] = w;
-    if (w > 1e-9) disagree = true;
-  }
-
-  // 6. Statistics: medians and 90th percentiles, and the median of grasp-by-grasp time ratios.
   const std::ptrdiff_t brute = column("brute"), paper = column("paper"), qhull_q1 = column("qhull-q1");
   std::vector<std::vector<std::string>> rows = {
       {"method", "metric", "median_us", "p90_us", "facets", "x_brute", "x_paper", "x_qhull_q1", "max_rel_diff"}};
@@ -412,21 +447,22 @@ int runBench(const BenchArguments& a) {
       if (paper >= 0) over_paper.push_back(cells[g * width + static_cast<std::size_t>(paper)].time_us / c.time_us);
       if (qhull_q1 >= 0) over_qhull.push_back(cells[g * width + static_cast<std::size_t>(qhull_q1)].time_us / c.time_us);
     }
+    const std::string metric(toString(methods[j].metric));
     nlohmann::ordered_json m;
-    m["method"] = methods[j].method;
-    m["metric"] = methods[j].metric;
+    m["method"] = std::string(toString(methods[j].method));
+    m["metric"] = metric;
     m["median_us"] = quantile(times, 0.5);
     m["p90_us"] = quantile(times, 0.9);
     m["median_facets"] = quantile(facets, 0.5);
     if (!over_brute.empty()) m["median_speedup_vs_brute"] = quantile(over_brute, 0.5);
     if (!over_paper.empty()) m["median_speedup_vs_paper"] = quantile(over_paper, 0.5);
     if (!over_qhull.empty()) m["median_speedup_vs_qhull_q1"] = quantile(over_qhull, 0.5);
-    m["max_rel_diff"] = worst[methods[j].label];
-    per_method[methods[j].label] = m;
-    rows.push_back({methods[j].label, methods[j].metric, fixed(quantile(times, 0.5), 1), fixed(quantile(times, 0.9), 1),
+    m["max_rel_diff"] = worst[j];
+    per_method[std::string(methods[j].label)] = m;
+    rows.push_back({std::string(methods[j].label), metric, fixed(quantile(times, 0.5), 1), fixed(quantile(times, 0.9), 1),
                     fixed(quantile(facets, 0.5), 0), fixed(over_brute.empty() ? NAN : quantile(over_brute, 0.5), 2),
                     fixed(over_paper.empty() ? NAN : quantile(over_paper, 0.5), 2),
-                    fixed(over_qhull.empty() ? NAN : quantile(over_qhull, 0.5), 2), formatValue(worst[methods[j].label])});
+                    fixed(over_qhull.empty() ? NAN : quantile(over_qhull, 0.5), 2), formatValue(worst[j])});
   }
   report["methods"] = per_method;
   report["exact_methods_agree"] = !disagree;
@@ -450,6 +486,7 @@ int runBench(const BenchArguments& a) {
             << " evaluations/s (" << fixed(static_cast<double>(count) / wall_s, 2) << " grasps/s with every method)\n";
   if (disagree) std::cout << "WARNING: exact methods disagree beyond 1e-9 (max_rel_diff)\n";
 
+  // Phase 6: the files.
   if (!a.json.empty()) {
     std::ofstream out(a.json);
     if (!out) throw InputError("cannot write " + a.json);
@@ -471,13 +508,7 @@ int runBench(const BenchArguments& a) {
       }
     }
   }
-  if (!a.plot.empty()) {
-    // The plot is matplotlib's (python/graspq/plots.py), with Debian's python3.
-    const std::string command = "PYTHONPATH=\"" GRASPQ_PYTHON_DIR "${PYTHONPATH:+:$PYTHONPATH}\" /usr/bin/python3 -m graspq.plots fig5 --csv '" +
-                                csv + "' --png '" + a.plot + "'";
-    if (std::system(command.c_str()) != 0) throw InputError("plotting failed: " + command);
-    std::cerr << "bench: wrote " << a.plot << "\n";
-  }
+  if (!a.plot.empty()) plotFig5(csv, a.plot);
   return disagree ? 4 : 0;
 }
 

@@ -10,7 +10,7 @@
 
 #include "cli_common.h"
 #include "graspq/grasp/grasp_file.h"
-#include "graspq/grasp/quality_record.h"
+#include "graspq/grasp/evaluation.h"
 #include "graspq/grasp/task_wrench_file.h"
 
 namespace graspq::cli {
@@ -45,85 +45,77 @@ int runInfo(const InfoArguments& arguments) {
 
 int runEval(const EvalArguments& arguments) {
   EvaluationOptions options;
-  options.method = arguments.method;
-  if (arguments.metrics.empty()) {
-    options.metrics = methodMetrics(options.method);
-    options.metrics.qtws = options.metrics.qtws && !arguments.tws.empty();
-  } else {
-    options.metrics = parseMetrics(arguments.metrics);
-  }
+  options.method = parseMethod(arguments.method);
   if (!arguments.tws.empty()) {
     options.task_wrenches = std::make_shared<const WrenchPoints>(readTaskWrenchFile(arguments.tws));
   }
-  options.ows_vertices = arguments.ows_vertices == "hull" ? OwsVertices::kHull : OwsVertices::kAll;
+  if (arguments.metrics.empty()) {
+    options.metrics = methodMetrics(options.method);
+    options.metrics.qtws = options.metrics.qtws && options.task_wrenches;
+  } else {
+    options.metrics = parseMetricList(arguments.metrics);
+    if (options.metrics.qtws && !options.task_wrenches) {
+      throw InputError("metric qtws needs a task wrench space (--tws FILE)");
+    }
+  }
+  options.ows_vertices = parseOwsVertices(arguments.ows_vertices);
   options.memory_budget_bytes = arguments.memory_budget_mib << 20;
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
-  options.friction.convention =
-      arguments.cone_convention == "unit-normal" ? ConeConvention::kUnitNormalComponent : ConeConvention::kUnitEdges;
+  options.friction.convention = parseConeConvention(arguments.cone_convention);
   options.torque_scale = arguments.torque_scale;
+  if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);
   const std::vector<GraspLine> lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
-  const double torque_scale = options.torque_scale.value_or(object.properties().rho);
+
+  std::vector<GraspSpec> grasps;
+  for (const GraspLine& line : lines) {
+    if (line.grasp) grasps.push_back(*line.grasp);
+  }
+  const std::vector<GraspEvaluation> evaluations = evaluateGrasps(object, grasps, options, arguments.threads);
 
   const bool table = arguments.format == "table";
   std::vector<std::string> header = {"id", "fc"};
-  for (const char* metric : {"q1", "qows", "qellipsoid", "qtws"}) {
-    if (record_has(options.metrics, metric)) header.push_back(metric);
+  for (const NamedValue<Metric>& metric : metricNames()) {
+    if (options.metrics.has(metric.value)) header.emplace_back(metric.name);
   }
   header.insert(header.end(), {"mu", "d", "status", "facets", "time_us"});
   std::vector<std::vector<std::string>> rows = {header};
-  std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0;
+  std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0, next = 0;
   double total_us = 0.0;
   for (const GraspLine& line : lines) {
     nlohmann::ordered_json record;
     std::string status;
     if (!line.grasp) {
-      status = "error";
-      record["id"] = line.id;
-      record["status"] = status;
-      record["message"] = line.error;
+      record = errorRecord(line.id, line.error);
       ++errors;
       warn(line.error);
     } else {
-      FrictionModel model = options.friction;
-      if (line.grasp->friction) model.friction = *line.grasp->friction;
-      if (line.grasp->cone_edges) model.cone_edges = *line.grasp->cone_edges;
-      prepareObject(object, model, torque_scale, options);  // object set-up, not timed
-      // A contact without a normal moves to the closest surface point and takes that triangle's
-      // normal (not timed; the surface index is built on the first such contact).
-      GraspSpec grasp = *line.grasp;
-      std::vector<SnappedContact> snapped;
-      if (!grasp.contacts_without_normal.empty()) snapped = snapContactsWithoutNormal(grasp, object.surfaceLocator());
-      const auto start = std::chrono::steady_clock::now();
-      const GraspQuality quality = object.evaluate(grasp.contacts, model, options);
-      const double time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-      total_us += time_us;
-      status = std::string(toString(quality.status));
-      record = qualityRecord(line.id, quality, options.metrics, model, time_us);
-      if (!snapped.empty()) {
-        nlohmann::ordered_json moved = nlohmann::ordered_json::array();
-        for (const SnappedContact& s : snapped) {
-          const Contact& c = grasp.contacts[s.contact];
-          moved.push_back({{"contact", s.contact}, {"distance", s.distance}, {"position", toJson(c.position)},
-                           {"normal", toJson(c.normal)}});
+      const GraspEvaluation& evaluation = evaluations[next++];
+      record = evaluationRecord(evaluation, options.metrics);
+      if (!evaluation.ok()) {
+        ++errors;
+        warn(evaluation.error);
+      } else {
+        total_us += evaluation.time_us;
+        switch (evaluation.quality.status) {
+          case QualityStatus::kOk: ++ok; break;
+          case QualityStatus::kNotForceClosure: ++not_closure; break;
+          default: ++failed; break;
         }
-        record["snapped"] = std::move(moved);
-      }
-      switch (quality.status) {
-        case QualityStatus::kOk: ++ok; break;
-        case QualityStatus::kNotForceClosure: ++not_closure; break;
-        default: ++failed; break;
       }
     }
+    status = record["status"].get<std::string>();
     if (table) {
-      auto value = [&](const char* key) { return record.contains(key) ? formatValue(record[key].get<double>()) : std::string("-"); };
+      auto value = [&](std::string_view key) {
+        return record.contains(key) ? formatValue(record[std::string(key)].get<double>()) : std::string("-");
+      };
       const std::string fc = record.contains("force_closure") ? (record["force_closure"].get<bool>() ? "yes" : "no") : "-";
       std::vector<std::string> row = {line.id, fc};
-      for (const char* metric : {"q1", "qows", "qellipsoid", "qtws"}) {
-        if (record_has(options.metrics, metric)) row.push_back(value(metric));
+      for (const NamedValue<Metric>& metric : metricNames()) {
+        if (options.metrics.has(metric.value)) row.push_back(value(metric.name));
       }
       row.insert(row.end(), {value("friction"), value("cone_edges"), status, value("facets_built"), value("time_us")});
       rows.push_back(row);
@@ -135,7 +127,8 @@ int runEval(const EvalArguments& arguments) {
   std::cout.flush();
   std::cerr << "graspq: " << lines.size() << " grasps: " << ok << " force closure, " << not_closure
             << " not force closure, " << failed << " numerical failures, " << errors << " malformed; method "
-            << options.method << ", " << formatValue(total_us / 1000.0) << " ms in metrics (object set-up excluded)\n";
+            << toString(options.method) << ", " << formatValue(total_us / 1000.0)
+            << " ms in metrics (object set-up excluded)\n";
   return errors > 0 ? 2 : 0;
 }
 

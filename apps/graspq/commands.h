@@ -32,6 +32,7 @@ struct EvalArguments {
   std::optional<double> torque_scale;
   std::string cone_convention = "unit-edges";
   std::string format = "jsonl";
+  int threads = 1;
 };
 
 int runInfo(const InfoArguments& arguments);

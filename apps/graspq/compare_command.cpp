@@ -1,18 +1,16 @@
 #include "compare_command.h"
 
-#include <tbb/parallel_for.h>
-
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 
 #include "cli_common.h"
 #include "graspq/grasp/grasp_file.h"
+#include "graspq/grasp/surface_analysis.h"
 #include "graspq/mesh/surface_sampling.h"
 #include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/ranking.h"
@@ -49,9 +47,7 @@ CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
       app.add_subcommand("compare",
                          "Q1 against Q_OWS over a set of grasps: Kendall tau-b and the most discordant pairs with the "
                          "disturbance that limits each grasp (the seed paper's Fig. 6)");
-  command->add_option("--mesh,-m", a.mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
-  command->add_flag("--lenient-stl", a.mesh.lenient_stl,
-                    "read STL files that break the format's soft rules, with warnings");
+  addMeshOptions(command, a.mesh);
   CLI::Option* grasps = command->add_option("--grasps,-g", a.grasps, "grasp file, JSON Lines (one grasp a line)");
   CLI::Option* sample = command->add_option("--sample", a.sample,
                                             "compare this many sampled grasps instead (uniform by area, face normals)");
@@ -77,16 +73,17 @@ int runCompare(const CompareArguments& arguments) {
   if (arguments.sample > 0 && arguments.contacts < 1) {
     throw InputError("--contacts must be at least 1, got " + std::to_string(arguments.contacts));
   }
-  FrictionModel defaults;
-  defaults.friction = arguments.friction;
-  defaults.cone_edges = arguments.cone_edges;
-  validateFrictionModel(defaults);
+  EvaluationOptions options;  // Q1 and Q_OWS by the support method
+  options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
+  options.friction.friction = arguments.friction;
+  options.friction.cone_edges = arguments.cone_edges;
+  validateFrictionModel(options.friction);
   std::vector<GraspLine> lines;
   if (!arguments.grasps.empty()) lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
 
-  std::vector<Candidate> candidates;
+  std::vector<GraspSpec> specs;
   std::size_t malformed = 0;
   if (!arguments.grasps.empty()) {
     for (const GraspLine& line : lines) {
@@ -95,48 +92,30 @@ int runCompare(const CompareArguments& arguments) {
         ++malformed;
         continue;
       }
-      Candidate c;
-      c.grasp = *line.grasp;
-      c.model = defaults;
-      if (c.grasp.friction) c.model.friction = *c.grasp.friction;
-      if (c.grasp.cone_edges) c.model.cone_edges = *c.grasp.cone_edges;
-      candidates.push_back(std::move(c));
+      specs.push_back(*line.grasp);
     }
   } else {
     const SurfaceSampler sampler(object.mesh(), object.properties());
-    std::mt19937_64 random(arguments.seed);
     for (int i = 0; i < arguments.sample; ++i) {
-      Candidate c;
-      c.grasp.id = "s" + std::to_string(i);
-      for (int k = 0; k < arguments.contacts; ++k) {
-        const SurfacePoint p = sampler.sample(random);
-        c.grasp.contacts.push_back({p.position, p.normal});
-      }
-      c.model = defaults;
-      candidates.push_back(std::move(c));
+      GraspSpec grasp;
+      grasp.id = "s" + std::to_string(i);
+      grasp.contacts = sampleUniformGrasp(sampler, arguments.contacts, arguments.seed, static_cast<std::size_t>(i));
+      specs.push_back(std::move(grasp));
     }
   }
-
-  // Q1 and Q_OWS of every grasp by the support method, in parallel; each object's OWS index is
-  // built once, before, and shared.
-  EvaluationOptions options;
-  options.method = "support";
-  options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
-  const double torque_scale = object.properties().rho;
-  for (Candidate& c : candidates) {
-    prepareObject(object, c.model, torque_scale, options);
-    // A contact without a normal moves to the closest surface point and takes that triangle's
-    // normal; the grasps reported carry the snapped contacts.
-    if (!c.grasp.contacts_without_normal.empty()) snapContactsWithoutNormal(c.grasp, object.surfaceLocator());
+  // In parallel; the object's OWS index is built once, before, and shared. A contact without a
+  // normal moves to the closest surface point; the grasps reported carry the snapped contacts.
+  std::vector<Candidate> candidates;
+  for (GraspEvaluation& e : evaluateGrasps(object, specs, options)) {
+    Candidate c;
+    c.grasp = specs[candidates.size()];
+    c.grasp.contacts = std::move(e.contacts);
+    c.grasp.contacts_without_normal.clear();
+    c.model = e.model;
+    c.quality = e.quality;
+    c.error = e.error;
+    candidates.push_back(std::move(c));
   }
-  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
-    Candidate& c = candidates[i];
-    try {
-      c.quality = object.evaluate(c.grasp.contacts, c.model, options);
-    } catch (const InputError& e) {
-      c.error = "grasp " + c.grasp.id + ": " + e.what();
-    }
-  });
 
   const std::size_t total = arguments.grasps.empty() ? candidates.size() : lines.size();
   std::vector<std::size_t> closure;  // indices of the force-closure grasps
@@ -165,15 +144,12 @@ int runCompare(const CompareArguments& arguments) {
   if (closure.size() < 2) warn("fewer than 2 force-closure grasps: Kendall tau is undefined");
 
   // The limiting disturbance of every grasp in a reported pair, from its full GWS.
-  std::map<std::pair<double, int>, std::unique_ptr<DisturbanceCones>> cones;
   std::map<std::size_t, Limit> limits;  // by position in `closure`
   for (const DiscordantPair& pair : pairs) {
     for (std::size_t k : {pair.preferred_by_x, pair.preferred_by_y}) {
       if (limits.count(k)) continue;
       const Candidate& c = candidates[closure[k]];
-      auto& slot = cones[{c.model.friction, c.model.cone_edges}];
-      if (!slot) slot = std::make_unique<DisturbanceCones>(object.mesh(), object.properties(), c.model);
-      const DisturbanceResistance resistance(*slot, c.grasp.contacts);
+      const DisturbanceResistance resistance(object.disturbanceCones(c.model, {}), c.grasp.contacts);
       Limit limit;
       if (resistance.forceClosure()) {
         limit.valid = true;
@@ -205,12 +181,9 @@ int runCompare(const CompareArguments& arguments) {
       // Fig. 6: every unit disturbance force (any vertex, any cone edge) is resisted up to
       // intensity Q_OWS; this one reaches the GWS boundary at exactly that intensity.
       g["largest_disturbance"] = d.qows;
-      g["limiting_disturbance"] = {{"vertex", d.mesh_vertex},
-                                   {"position", toJson(d.position)},
-                                   {"direction", toJson(d.direction)},
-                                   {"force", toJson(d.wrench.head<3>())},
-                                   {"torque", toJson(d.wrench.tail<3>())},
-                                   {"facet_offset", d.facet_offset}};
+      nlohmann::ordered_json limiting = limitingDisturbanceJson(d);
+      limiting.erase("intensity");  // it is largest_disturbance
+      g["limiting_disturbance"] = std::move(limiting);
     } else {
       g["largest_disturbance"] = nullptr;
       g["limiting_disturbance"] = nullptr;
@@ -259,7 +232,7 @@ int runCompare(const CompareArguments& arguments) {
     } else {
       out["grasps_file"] = arguments.grasps;
     }
-    out["method"] = "support";
+    out["method"] = std::string(toString(options.method));
     out["grasps"] = total;
     out["force_closure"] = closure.size();
     out["not_force_closure"] = not_closure;

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bench_command.h"
+#include "cli_common.h"
 #include "commands.h"
 #include "compare_command.h"
 #include "plan_command.h"
@@ -15,21 +16,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "graspq 0.1.0");
 
-  auto add_mesh = [](CLI::App* command, MeshArguments& mesh) {
-    command->add_option("--mesh,-m", mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
-    command->add_flag("--lenient-stl", mesh.lenient_stl,
-                      "read STL files that break the format's soft rules (stored normals, 'solid' names, binary "
-                      "header), with warnings");
-  };
 
   InfoArguments info;
   CLI::App* info_command = app.add_subcommand("info", "print a mesh's properties as JSON (closed, volume, centre of mass, rho)");
-  add_mesh(info_command, info.mesh);
+  addMeshOptions(info_command, info.mesh);
   info_command->add_option("--cone-edges", info.cone_edges, "cone edges d, for the OWS point count")->default_val(8);
 
   EvalArguments eval;
   CLI::App* eval_command = app.add_subcommand("eval", "evaluate the grasps of a JSON Lines file; JSON Lines out");
-  add_mesh(eval_command, eval.mesh);
+  addMeshOptions(eval_command, eval.mesh);
   eval_command->add_option("--grasps,-g", eval.grasps, "grasp file, JSON Lines (one grasp a line)")->required();
   eval_command->add_option("--metric", eval.metrics,
                            "comma-separated metrics: q1, qows, qellipsoid, qtws (default: q1 and qows, or qellipsoid "
@@ -58,11 +53,14 @@ int main(int argc, char** argv) {
   eval_command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
       ->check(CLI::IsMember({"jsonl", "table"}))
       ->default_val("jsonl");
+  eval_command->add_option("--threads,-j", eval.threads,
+                           "grasps evaluated in parallel (the records and their order do not depend on it)")
+      ->default_val(1);
 
   BenchArguments bench;
   CLI::App* bench_command = app.add_subcommand(
       "bench", "time every method side by side on sampled force-closure grasps (the seed paper's Fig. 5)");
-  add_mesh(bench_command, bench.mesh);
+  addMeshOptions(bench_command, bench.mesh);
   bench_command->add_option("--grasps", bench.grasps, "force-closure grasps to sample and time")->default_val(100);
   bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
   bench_command->add_option("--friction,--mu", bench.friction, "friction coefficient mu > 0")->default_val(0.5);
@@ -83,7 +81,7 @@ int main(int argc, char** argv) {
                             "stop sampling after this many candidates (default 1000 per grasp)");
 
   PlanArguments plan;
-  CLI::App* plan_command = addPlanCommand(app, plan, add_mesh);
+  CLI::App* plan_command = addPlanCommand(app, plan);
   SurfaceArguments surface;
   CLI::App* surface_command = addSurfaceCommand(app, surface);
   CompareArguments compare;

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -135,6 +136,9 @@ PlanOptions planOptions(const PlanArguments& arguments) {
   if (arguments.top < 1) throw InputError("--top must be at least 1, got " + std::to_string(arguments.top));
   if (arguments.threads < 0) throw InputError("--threads must be at least 1, got " + std::to_string(arguments.threads));
   if (!(arguments.progress_interval_s > 0.0)) throw InputError("--progress-interval must be > 0 seconds");
+  if (!std::isfinite(arguments.min_separation) || arguments.min_separation < 0.0) {
+    throw InputError("--min-separation must be finite and >= 0");
+  }
   PlanOptions options;
   options.contacts = arguments.contacts;
   options.samples = static_cast<std::size_t>(arguments.samples);
@@ -150,30 +154,12 @@ PlanOptions planOptions(const PlanArguments& arguments) {
   return options;
 }
 
-/// The `eval` record of a planned grasp, plus its rank, candidate index and the grasp itself in
-/// the grasp file format (so that the line can be fed back to `graspq eval --grasps`).
-nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, const PlanOptions& options) {
-  GraspSpec spec;
-  spec.id = "candidate-" + std::to_string(grasp.candidate);
-  spec.contacts = grasp.contacts;
-  spec.friction = options.friction.friction;
-  spec.cone_edges = options.friction.cone_edges;
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
-  nlohmann::ordered_json record =
-      qualityRecord(spec.id, grasp.quality, evaluation.metrics, options.friction, grasp.time_us);
-  record["rank"] = rank;
-  record["candidate"] = grasp.candidate;
-  record["contacts"] = nlohmann::ordered_json(graspToJson(spec)["contacts"]);
-  return record;
-}
-
 }  // namespace
 
-CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments,
-                         const std::function<void(CLI::App*, MeshArguments&)>& add_mesh) {
+CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
   CLI::App* command = app.add_subcommand(
       "plan", "sample candidate grasps, evaluate them in parallel, write the best K as JSON Lines (eval records)");
-  add_mesh(command, arguments.mesh);
+  addMeshOptions(command, arguments.mesh);
   command->add_option("--contacts,-n", arguments.contacts, "contacts per grasp (antipodal: 2 or 3)")->required();
   command->add_option("--samples,-s", arguments.samples, "candidate grasps to draw")->default_val(1000);
   command->add_option("--top,-k", arguments.top, "best grasps to keep and write")->default_val(10);
@@ -211,8 +197,7 @@ int runPlan(const PlanArguments& arguments) {
   }
   // Object set-up before the clock starts (planGrasps would build the same on its first line).
   const auto setup_start = std::chrono::steady_clock::now();
-  const ObjectWrenchSpace& ows = object.objectWrenchSpace(options.friction, object.properties().rho);
-  if (!ows.empty()) ows.supportIndex();
+  object.prepare(planEvaluationOptions(options.friction));
   if (options.sampler == ContactSampler::kAntipodal) object.surfaceLocator();
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   std::cerr << "graspq: plan: " << options.samples << " candidates of " << options.contacts << " contacts ("

@@ -29,9 +29,8 @@ struct PlanArguments {
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
 };
 
-/// Registers `plan` and its options on `app`; `add_mesh` adds the shared --mesh/--lenient-stl.
-CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments,
-                         const std::function<void(CLI::App*, MeshArguments&)>& add_mesh);
+/// Registers `plan` and its options on `app`.
+CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments);
 
 /// Exit code 0, or 130 when SIGINT stopped the run (the ranking so far is still written).
 int runPlan(const PlanArguments& arguments);

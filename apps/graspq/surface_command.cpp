@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,16 +11,10 @@
 #include <sstream>
 
 #include "cli_common.h"
-#include "graspq/metrics/disturbance_surface.h"
+#include "graspq/grasp/surface_analysis.h"
 
 namespace graspq::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 /// Viridis (matplotlib's perceptually uniform colormap) as a degree-6 polynomial fit in t in
 /// [0, 1]; within 3/255 of the tabulated map in every channel.
@@ -97,18 +90,6 @@ void writePly(const std::string& path, const DisturbanceSurface& surface, const 
   if (!out) throw InputError(path + ": error while writing the PLY file");
 }
 
-/// I at one direction, for the JSON: value, direction, and the vertex whose wrench attains it.
-nlohmann::ordered_json extreme(const DisturbanceSurface& surface, int direction, const DisturbanceCones& cones) {
-  if (direction < 0) return nullptr;
-  const DirectionResistance& r = surface.values[static_cast<std::size_t>(direction)];
-  return {{"intensity", r.intensity},
-          {"direction", toJson(surface.sphere.directions.row(direction).transpose())},
-          {"direction_index", direction},
-          {"vertex", cones.meshVertex(r.vertex)},
-          {"position", toJson(cones.positions().row(r.vertex).transpose())},
-          {"admitting_vertices", r.admitting}};
-}
-
 }  // namespace
 
 GraspSpec readOneGrasp(const std::string& path, const std::string& id) {
@@ -150,9 +131,7 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
       app.add_subcommand("surface",
                          "disturbance-force surface of one grasp as PLY, with its volume and the Q_OWS check as JSON "
                          "(the seed paper's Figs. 7 and 8)");
-  command->add_option("--mesh,-m", a.mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
-  command->add_flag("--lenient-stl", a.mesh.lenient_stl,
-                    "read STL files that break the format's soft rules, with warnings");
+  addMeshOptions(command, a.mesh);
   command->add_option("--grasp,-g", a.grasp, "one grasp: a JSON object, an array of grasps, or a JSON Lines file")
       ->required();
   command->add_option("--id", a.id, "the grasp to take from the file (default: the first)");
@@ -180,141 +159,47 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
 }
 
 int runSurface(const SurfaceArguments& arguments) {
-  const int level = icosphereLevel(arguments.directions);  // before anything is read: fail fast
-  DisturbanceOptions options;
-  options.cone = arguments.cone == "circular" ? AdmissibleCone::kCircular : AdmissibleCone::kPolyhedral;
-  options.angular_tolerance = arguments.angular_tolerance;
-  validateDisturbanceOptions(options);
+  SurfaceAnalysisOptions options;
+  options.directions = arguments.directions;
+  icosphereLevel(options.directions);  // before anything is read: fail fast
+  options.disturbance.cone = parseAdmissibleCone(arguments.cone);
+  options.disturbance.angular_tolerance = arguments.angular_tolerance;
+  validateDisturbanceOptions(options.disturbance);
+  options.friction.friction = arguments.friction;
+  options.friction.cone_edges = arguments.cone_edges;
   GraspSpec grasp = readOneGrasp(arguments.grasp, arguments.id);
-  FrictionModel model;
-  model.friction = grasp.friction.value_or(arguments.friction);
-  model.cone_edges = grasp.cone_edges.value_or(arguments.cone_edges);
-  validateFrictionModel(model);
+  EvaluationOptions defaults;
+  defaults.friction = options.friction;
+  validateFrictionModel(resolveGraspOptions(grasp, defaults).friction);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
-  // A contact without a normal moves to the closest surface point and takes that triangle's normal.
-  std::vector<SnappedContact> snapped;
-  if (!grasp.contacts_without_normal.empty()) snapped = snapContactsWithoutNormal(grasp, object.surfaceLocator());
 
-  nlohmann::ordered_json out;
-  out["mesh"] = arguments.mesh.mesh;
-  out["grasp"] = grasp.id;
-  out["friction"] = model.friction;
-  out["cone_edges"] = model.cone_edges;
-  out["cone"] = std::string(toString(options.cone));
-  out["angular_tolerance"] = options.angular_tolerance;
-  if (!snapped.empty()) {
-    nlohmann::ordered_json moved = nlohmann::ordered_json::array();
-    for (const SnappedContact& m : snapped) {
-      const Contact& c = grasp.contacts[m.contact];
-      moved.push_back({{"contact", m.contact},
-                       {"distance", m.distance},
-                       {"position", toJson(c.position)},
-                       {"normal", toJson(c.normal)}});
-    }
-    out["snapped"] = std::move(moved);
-  }
-
-  // Q1 and Q_OWS by the fastest exact method, independently of the full hull used below.
-  EvaluationOptions evaluation;
-  evaluation.friction = model;
-  const GraspQuality quality = object.evaluate(grasp.contacts, model, evaluation);
-
-  auto start = Clock::now();
-  const DisturbanceCones cones(object.mesh(), object.properties(), model, options);
-  const DisturbanceResistance resistance(cones, grasp.contacts);
-  const double setup_ms = millisecondsSince(start);
-  if (!resistance.forceClosure()) {
-    out["status"] = std::string(toString(resistance.status()));
-    out["force_closure"] = false;
-    out["message"] = resistance.message();
-    out["ply"] = nullptr;
+  const SurfaceAnalysis analysis = analyzeDisturbanceSurface(object, std::move(grasp), options);
+  const nlohmann::ordered_json out =
+      surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt);
+  if (!analysis.forceClosure()) {
     std::cout << out.dump(2) << "\n";
-    std::cerr << "graspq: grasp " << grasp.id << ": " << toString(resistance.status()) << " (" << resistance.message()
-              << "): no disturbance surface, " << arguments.ply << " not written\n";
+    std::cerr << "graspq: grasp " << analysis.grasp_id << ": " << toString(analysis.status) << " ("
+              << analysis.message << "): no disturbance surface, " << arguments.ply << " not written\n";
     return 2;
   }
-  if (quality.status != QualityStatus::kOk) {
-    warn("grasp " + grasp.id + ": the support method says " + std::string(toString(quality.status)) +
-         " but the full hull is force closure: the grasp is at the force-closure boundary");
-  }
-
-  start = Clock::now();
-  const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(level));
-  const double surface_ms = millisecondsSince(start);
-  start = Clock::now();
-  const OwsEdgeCheck check = resistance.owsEdgeCheck();
-  const double check_ms = millisecondsSince(start);
-  const LimitingDisturbance limit = resistance.limiting();
-
+  const DisturbanceSurface& surface = *analysis.surface;
   std::ostringstream comment;
   comment << "graspq disturbance-force surface: vertex = I(u) u for the icosphere directions u ("
-          << arguments.directions << ", level " << level << ")\n"
-          << "mesh " << arguments.mesh.mesh << ", grasp " << grasp.id << ", friction " << model.friction
-          << ", cone edges " << model.cone_edges << ", " << toString(options.cone) << " cones\n"
+          << arguments.directions << ", level " << analysis.level << ")\n"
+          << "mesh " << arguments.mesh.mesh << ", grasp " << analysis.grasp_id << ", friction " << analysis.model.friction
+          << ", cone edges " << analysis.model.cone_edges << ", " << toString(analysis.options.cone) << " cones\n"
           << "colour: viridis from min I (dark) to max I (yellow); property intensity = I(u)\n"
           << surface.unadmitted << " directions no vertex admits are left out, with the "
           << surface.sphere.triangles.rows() - static_cast<Eigen::Index>(surface.complete_triangles.size())
           << " triangles touching them";
   writePly(arguments.ply, surface, comment.str());
-
-  const std::size_t n = surface.values.size();
-  const bool below = check.min_intensity <= check.qows * (1.0 + 1e-12);
-  const bool above =
-      options.cone != AdmissibleCone::kPolyhedral || check.min_intensity >= check.lower_bound * (1.0 - 1e-9);
-  const double own_vs_support = std::abs(check.qows - quality.qows) / std::max(check.qows, quality.qows);
-  if (quality.status == QualityStatus::kOk && own_vs_support > 1e-9) {
-    warn("Q_OWS from the full hull (" + formatValue(check.qows) + ") and from the support method (" +
-         formatValue(quality.qows) + ") differ by " + formatValue(own_vs_support) + " relative");
+  // The boundary warning comes first, the disagreements after the surface, as they are found.
+  for (const std::string& w : analysis.warnings) {
+    if (w.rfind("the Q_OWS check", 0) != 0) warn(w);
   }
-
-  out["status"] = "ok";
-  out["force_closure"] = true;
-  out["directions"] = n;
-  out["icosphere_level"] = level;
-  out["admitted_directions"] = n - surface.unadmitted;
-  out["unadmitted_directions"] = surface.unadmitted;
-  out["unbounded_directions"] = surface.unbounded;
-  out["triangles"] = surface.sphere.triangles.rows();
-  out["triangles_written"] = surface.complete_triangles.size();
-  out["closed"] = surface.closed();
-  out["volume"] = surface.volume;
-  out["min"] = extreme(surface, surface.min_direction, cones);
-  out["max"] = extreme(surface, surface.max_direction, cones);
-  out["q1"] = quality.q1;
-  out["q_ows"] = quality.qows;
-  const int d = cones.coneEdges();
-  out["ows_edge_check"] = {
-      {"directions", check.directions},
-      {"q_ows_own_edges", check.qows},
-      {"min_intensity", check.min_intensity},
-      {"ratio", check.min_intensity / check.qows},
-      {"lower_bound",
-       options.cone == AdmissibleCone::kPolyhedral ? nlohmann::json(check.lower_bound) : nlohmann::json(nullptr)},
-      {"holds", below && above},
-      {"direction", toJson(cones.edges().row(check.direction).transpose())},
-      {"edge_of_vertex", cones.meshVertex(check.direction / d)},
-      {"limiting_vertex", cones.meshVertex(check.vertex)},
-      {"vertices_searched", check.vertices_searched},
-      {"pairs_evaluated", check.pairs_evaluated},
-  };
-  out["limiting_disturbance"] = {
-      {"intensity", limit.qows},
-      {"vertex", limit.mesh_vertex},
-      {"position", toJson(limit.position)},
-      {"direction", toJson(limit.direction)},
-      {"force", toJson(limit.wrench.head<3>())},
-      {"torque", toJson(limit.wrench.tail<3>())},
-      {"facet_offset", limit.facet_offset},
-  };
-  out["gws_facets"] = resistance.facetCount();
-  out["ply"] = arguments.ply;
-  out["time_ms"] = {{"hull_and_bounds", setup_ms}, {"surface", surface_ms}, {"ows_edge_check", check_ms}};
   std::cout << out.dump(2) << "\n";
-  if (!(below && above)) {
-    warn("the Q_OWS check at the OWS edge directions failed: min I " + formatValue(check.min_intensity) + ", Q_OWS " +
-         formatValue(check.qows));
-  }
+  if (!analysis.check_holds) warn(analysis.warnings.back());
   return 0;
 }
 

@@ -9,6 +9,7 @@
 #include "bindings.h"
 #include "evaluation.h"
 #include "graspq/grasp/quality_record.h"
+#include "graspq/grasp/surface_analysis.h"
 #include "graspq/mesh/closest_point.h"
 #include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/ranking.h"
@@ -20,12 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using PyObjectClass = py::class_<PyGraspedObject, std::shared_ptr<PyGraspedObject>>;
 
-nlohmann::ordered_json toJson3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 // ---- planning ------------------------------------------------------------------------------
 
 /// A grasp of the ranking with its `graspq plan` record.
@@ -34,14 +29,7 @@ struct PlannedRecord {
   std::size_t candidate = 0;
   GraspSpec grasp;        ///< id "candidate-<index>", the plan's friction and cone edges
   QualityResult quality;  ///< the `support` evaluation (q1 and qows)
-  /// {eval record..., "rank", "candidate", "contacts"}: a line of `graspq plan`'s output.
-  nlohmann::ordered_json record() const {
-    nlohmann::ordered_json out = quality.record();
-    out["rank"] = rank;
-    out["candidate"] = candidate;
-    out["contacts"] = nlohmann::ordered_json(graspToJson(grasp)["contacts"]);
-    return out;
-  }
+  nlohmann::ordered_json record;  ///< planRecord(): a line of `graspq plan`'s output
 };
 
 struct PyPlanResult {
@@ -57,15 +45,18 @@ PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
     PlannedRecord record;
     record.rank = r + 1;
     record.candidate = planned.candidate;
-    record.grasp.id = "candidate-" + std::to_string(planned.candidate);
+    record.record = planRecord(planned, record.rank, options);
+    record.grasp.id = record.record["id"].get<std::string>();
     record.grasp.contacts = planned.contacts;
     record.grasp.friction = options.friction.friction;
     record.grasp.cone_edges = options.friction.cone_edges;
-    record.quality.id = record.grasp.id;
-    record.quality.quality = planned.quality;
+    GraspEvaluation& e = record.quality.evaluation;
+    e.id = record.grasp.id;
+    e.quality = planned.quality;
+    e.model = options.friction;
+    e.time_us = planned.time_us;
+    e.contacts = planned.contacts;
     record.quality.metrics = evaluation.metrics;
-    record.quality.model = options.friction;
-    record.quality.time_us = planned.time_us;
     out.ranking.push_back(std::move(record));
   }
   out.result = std::move(result);
@@ -126,125 +117,22 @@ struct PySurface {
   Eigen::VectorXi admitting;           ///< how many vertices admit u
 };
 
-nlohmann::ordered_json extreme(const DisturbanceSurface& surface, int direction, const DisturbanceCones& cones) {
-  if (direction < 0) return nullptr;
-  const DirectionResistance& r = surface.values[static_cast<std::size_t>(direction)];
-  return {{"intensity", r.intensity},
-          {"direction", toJson3(surface.sphere.directions.row(direction).transpose())},
-          {"direction_index", direction},
-          {"vertex", cones.meshVertex(r.vertex)},
-          {"position", toJson3(cones.positions().row(r.vertex).transpose())},
-          {"admitting_vertices", r.admitting}};
-}
-
-nlohmann::ordered_json limitingJson(const LimitingDisturbance& limit) {
-  return {{"intensity", limit.qows},
-          {"vertex", limit.mesh_vertex},
-          {"position", toJson3(limit.position)},
-          {"direction", toJson3(limit.direction)},
-          {"force", toJson3(limit.wrench.head<3>())},
-          {"torque", toJson3(limit.wrench.tail<3>())},
-          {"facet_offset", limit.facet_offset}};
-}
-
-DisturbanceOptions disturbanceOptions(const std::string& cone, double angular_tolerance) {
-  DisturbanceOptions options;
-  if (cone != "polyhedral" && cone != "circular") {
-    throw InputError("unknown cone '" + cone + "' (available: polyhedral, circular)");
-  }
-  options.cone = cone == "circular" ? AdmissibleCone::kCircular : AdmissibleCone::kPolyhedral;
-  options.angular_tolerance = angular_tolerance;
-  validateDisturbanceOptions(options);
-  return options;
-}
-
-FrictionModel graspModel(const GraspSpec& grasp, double friction, int cone_edges) {
-  FrictionModel model;
-  model.friction = grasp.friction.value_or(friction);
-  model.cone_edges = grasp.cone_edges.value_or(cone_edges);
-  validateFrictionModel(model);
-  return model;
-}
-
-/// What `graspq surface` does for one grasp (surface_command.cpp), without the files.
+/// What `graspq surface` does for one grasp (analyzeDisturbanceSurface), without the files.
 PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
                          int cone_edges, const std::string& cone, double angular_tolerance) {
-  const int level = icosphereLevel(direction_count);
-  const DisturbanceOptions options = disturbanceOptions(cone, angular_tolerance);
-  const FrictionModel model = graspModel(grasp, friction, cone_edges);
-  const GraspedObject& object = o.object();
-  const std::vector<SnapRecord> snapped = snapGrasp(grasp, object);
-
+  SurfaceAnalysisOptions options;
+  options.directions = direction_count;
+  options.disturbance.cone = parseAdmissibleCone(cone);
+  options.disturbance.angular_tolerance = angular_tolerance;
+  options.friction.friction = friction;
+  options.friction.cone_edges = cone_edges;
+  const SurfaceAnalysis analysis = analyzeDisturbanceSurface(o.object(), std::move(grasp), options);
   PySurface s;
-  nlohmann::ordered_json& out = s.summary;
-  out["mesh"] = o.source();
-  out["grasp"] = grasp.id;
-  out["friction"] = model.friction;
-  out["cone_edges"] = model.cone_edges;
-  out["cone"] = std::string(toString(options.cone));
-  out["angular_tolerance"] = options.angular_tolerance;
-  if (!snapped.empty()) out["snapped"] = snappedJson(snapped);
-
-  EvaluationOptions evaluation;  // Q1 and Q_OWS by the support method, independently of the full hull
-  evaluation.friction = model;
-  const GraspQuality quality = object.evaluate(grasp.contacts, model, evaluation);
-
-  auto start = Clock::now();
-  const DisturbanceCones& cones = o.disturbanceCones(model, options);
-  const DisturbanceResistance resistance(cones, grasp.contacts);
-  const double setup_ms = millisecondsSince(start);
-  if (!resistance.forceClosure()) {
-    out["status"] = std::string(toString(resistance.status()));
-    out["force_closure"] = false;
-    out["message"] = resistance.message();
-    out["ply"] = nullptr;
-    return s;
-  }
-  start = Clock::now();
-  const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(level));
-  const double surface_ms = millisecondsSince(start);
-  start = Clock::now();
-  const OwsEdgeCheck check = resistance.owsEdgeCheck();
-  const double check_ms = millisecondsSince(start);
-  const LimitingDisturbance limit = resistance.limiting();
-
+  s.summary = surfaceReport(analysis, o.object(), o.source(), std::nullopt);
+  if (!analysis.forceClosure()) return s;
+  const DisturbanceSurface& surface = *analysis.surface;
+  const DisturbanceCones& cones = o.object().disturbanceCones(analysis.model, analysis.options);
   const std::size_t n = surface.values.size();
-  const bool below = check.min_intensity <= check.qows * (1.0 + 1e-12);
-  const bool above = options.cone != AdmissibleCone::kPolyhedral || check.min_intensity >= check.lower_bound * (1.0 - 1e-9);
-  out["status"] = "ok";
-  out["force_closure"] = true;
-  out["directions"] = n;
-  out["icosphere_level"] = level;
-  out["admitted_directions"] = n - surface.unadmitted;
-  out["unadmitted_directions"] = surface.unadmitted;
-  out["unbounded_directions"] = surface.unbounded;
-  out["triangles"] = surface.sphere.triangles.rows();
-  out["triangles_written"] = surface.complete_triangles.size();
-  out["closed"] = surface.closed();
-  out["volume"] = surface.volume;
-  out["min"] = extreme(surface, surface.min_direction, cones);
-  out["max"] = extreme(surface, surface.max_direction, cones);
-  out["q1"] = quality.q1;
-  out["q_ows"] = quality.qows;
-  const int d = cones.coneEdges();
-  out["ows_edge_check"] = {
-      {"directions", check.directions},
-      {"q_ows_own_edges", check.qows},
-      {"min_intensity", check.min_intensity},
-      {"ratio", check.min_intensity / check.qows},
-      {"lower_bound", options.cone == AdmissibleCone::kPolyhedral ? nlohmann::json(check.lower_bound) : nlohmann::json(nullptr)},
-      {"holds", below && above},
-      {"direction", toJson3(cones.edges().row(check.direction).transpose())},
-      {"edge_of_vertex", cones.meshVertex(check.direction / d)},
-      {"limiting_vertex", cones.meshVertex(check.vertex)},
-      {"vertices_searched", check.vertices_searched},
-      {"pairs_evaluated", check.pairs_evaluated},
-  };
-  out["limiting_disturbance"] = limitingJson(limit);
-  out["gws_facets"] = resistance.facetCount();
-  out["ply"] = nullptr;
-  out["time_ms"] = {{"hull_and_bounds", setup_ms}, {"surface", surface_ms}, {"ows_edge_check", check_ms}};
-
   s.force_closure = true;
   s.directions = surface.sphere.directions;
   s.sphere_triangles = surface.sphere.triangles;
@@ -345,11 +233,11 @@ void bindAnalysis(py::module_& m) {
       .def_readonly("candidate", &PlannedRecord::candidate, "the candidate's index (drawn from (seed, index) alone)")
       .def_readonly("grasp", &PlannedRecord::grasp, "the Grasp (id 'candidate-<index>'), to evaluate again")
       .def_readonly("quality", &PlannedRecord::quality, "its Quality by the support method (q1 and qows)")
-      .def("to_dict", [](const PlannedRecord& r) { return toPython(r.record()); },
+      .def("to_dict", [](const PlannedRecord& r) { return toPython(r.record); },
            "The record `graspq plan` writes: the eval record plus 'rank', 'candidate' and 'contacts'.")
       .def("__repr__", [](const PlannedRecord& r) {
         return "PlannedGrasp(rank=" + std::to_string(r.rank) + ", id='" + r.grasp.id + "', q1=" +
-               std::to_string(r.quality.quality.q1) + ", qows=" + std::to_string(r.quality.quality.qows) + ")";
+               std::to_string(r.quality.quality().q1) + ", qows=" + std::to_string(r.quality.quality().qows) + ")";
       });
 
   py::class_<PyPlanResult>(m, "PlanResult", "What a planning run found and did (the counts `graspq plan` prints).")
@@ -368,7 +256,7 @@ void bindAnalysis(py::module_& m) {
       .def_property_readonly("threads", [](const PyPlanResult& r) { return r.result.threads; })
       .def("records", [](const PyPlanResult& r) {
         py::list out;
-        for (const PlannedRecord& record : r.ranking) out.append(toPython(record.record()));
+        for (const PlannedRecord& record : r.ranking) out.append(toPython(record.record));
         return out;
       }, "The ranking as `graspq plan`'s records (dicts), best first.")
       .def("__len__", [](const PyPlanResult& r) { return r.ranking.size(); })
@@ -500,13 +388,17 @@ void bindAnalysis(py::module_& m) {
          int cone_edges) -> py::object {
         GraspSpec spec = graspArgument(grasp, normals, "");
         validateGrasp(spec, "grasp " + spec.id);
-        const FrictionModel model = graspModel(spec, friction, cone_edges);
+        EvaluationOptions defaults;
+        defaults.friction.friction = friction;
+        defaults.friction.cone_edges = cone_edges;
+        const FrictionModel model = resolveGraspOptions(spec, defaults).friction;
+        validateFrictionModel(model);
         nlohmann::ordered_json out;
         {
           py::gil_scoped_release release;
           snapGrasp(spec, o.object());
-          const DisturbanceResistance resistance(o.disturbanceCones(model, DisturbanceOptions{}), spec.contacts);
-          if (resistance.forceClosure()) out = limitingJson(resistance.limiting());
+          const DisturbanceResistance resistance(o.object().disturbanceCones(model, DisturbanceOptions{}), spec.contacts);
+          if (resistance.forceClosure()) out = limitingDisturbanceJson(resistance.limiting());
         }
         return out.is_null() ? py::object(py::none()) : toPython(out);
       },

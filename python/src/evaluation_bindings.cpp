@@ -34,37 +34,10 @@ double microsecondsSince(Clock::time_point start) {
 }
 
 MetricSelection parseMetricNames(const py::handle& metrics) {
-  std::vector<std::string> names;
-  if (py::isinstance<py::str>(metrics)) {
-    std::stringstream stream(metrics.cast<std::string>());
-    std::string name;
-    while (std::getline(stream, name, ',')) names.push_back(name);
-  } else {
-    for (const py::handle item : metrics) names.push_back(py::str(item).cast<std::string>());
-  }
-  MetricSelection selection{false, false, false, false};
-  for (const std::string& name : names) {
-    if (name == "q1") {
-      selection.q1 = true;
-    } else if (name == "qows") {
-      selection.qows = true;
-    } else if (name == "qellipsoid") {
-      selection.qellipsoid = true;
-    } else if (name == "qtws") {
-      selection.qtws = true;
-    } else {
-      throw InputError("unknown metric '" + name + "' in metrics (available: q1, qows, qellipsoid, qtws)");
-    }
-  }
+  if (py::isinstance<py::str>(metrics)) return parseMetricList(metrics.cast<std::string>());
+  MetricSelection selection = MetricSelection::none();
+  for (const py::handle item : metrics) selection.set(parseMetric(py::str(item).cast<std::string>()));
   return selection;
-}
-
-std::string metricNames(const MetricSelection& m) {
-  std::string names;
-  for (const auto& [on, name] : {std::pair{m.q1, "q1"}, {m.qows, "qows"}, {m.qellipsoid, "qellipsoid"}, {m.qtws, "qtws"}}) {
-    if (on) names += (names.empty() ? "" : ",") + std::string(name);
-  }
-  return names;
 }
 
 std::shared_ptr<const WrenchPoints> taskWrenches(const py::handle& value) {
@@ -188,44 +161,23 @@ GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, cons
   return grasp;
 }
 
-std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object) {
-  std::vector<SnapRecord> out;
-  if (grasp.contacts_without_normal.empty()) return out;
-  for (const SnappedContact& s : snapContactsWithoutNormal(grasp, object.surfaceLocator())) {
-    const Contact& c = grasp.contacts[s.contact];
-    out.push_back({s.contact, s.distance, c.position, c.normal});
-  }
-  return out;
-}
-
-nlohmann::ordered_json snappedJson(const std::vector<SnapRecord>& snapped) {
-  nlohmann::ordered_json moved = nlohmann::ordered_json::array();
-  for (const SnapRecord& s : snapped) {
-    moved.push_back({{"contact", s.contact},
-                     {"distance", s.distance},
-                     {"position", {s.position.x(), s.position.y(), s.position.z()}},
-                     {"normal", {s.normal.x(), s.normal.y(), s.normal.z()}}});
-  }
-  return moved;
-}
-
 EvaluationOptions makeEvaluationOptions(const std::string& method, const py::handle& metrics, double friction,
                                         int cone_edges, std::optional<double> torque_scale,
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib) {
   EvaluationOptions options;
-  options.method = method;
+  options.method = parseMethod(method);
   options.task_wrenches = taskWrenches(task_wrenches);
   if (metrics.is_none()) {
-    options.metrics = methodMetrics(method);
+    options.metrics = methodMetrics(options.method);
     options.metrics.qtws = options.metrics.qtws && options.task_wrenches;
   } else {
     options.metrics = parseMetricNames(metrics);
   }
-  if (ows_vertices != "all" && ows_vertices != "hull") {
-    throw InputError("unknown ows_vertices '" + ows_vertices + "' (available: all, hull)");
+  if (options.metrics.qtws && !options.task_wrenches) {
+    throw InputError("metric qtws needs a task wrench space (task_wrenches=)");
   }
-  options.ows_vertices = ows_vertices == "hull" ? OwsVertices::kHull : OwsVertices::kAll;
+  options.ows_vertices = parseOwsVertices(ows_vertices);
   options.memory_budget_bytes = memory_budget_mib << 20;
   options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention)};
   options.torque_scale = torque_scale;
@@ -233,110 +185,27 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
   return options;
 }
 
-PyGraspedObject::PyGraspedObject(TriangleMesh mesh, std::string source, std::string format,
-                                 std::vector<std::string> warnings)
-    : object_(std::make_unique<GraspedObject>(std::move(mesh))),
-      source_(std::move(source)),
-      format_(std::move(format)),
-      warnings_(std::move(warnings)) {
-  // The CLI's warnings about the object (apps/graspq), in the same words.
-  const MeshProperties& p = object_->properties();
-  if (!p.closed) {
-    warnings_.push_back(source_ + ": mesh is open (" + std::to_string(p.boundary_edges) + " boundary and " +
-                        std::to_string(p.nonmanifold_edges) +
-                        " non-manifold edges): centre of mass taken as the area centroid, volume not meaningful");
-  } else if (p.center_is_area_centroid) {
-    warnings_.push_back(source_ + ": closed mesh encloses no volume: centre of mass taken as the area centroid");
-  }
-  const Eigen::Index skipped = object_->mesh().vertices.rows() - static_cast<Eigen::Index>(p.normal_vertices.size());
-  if (skipped > 0) {
-    warnings_.push_back(source_ + ": " + std::to_string(skipped) +
-                        " vertices have a zero normal and are skipped in the object wrench space");
-  }
-}
-
-double PyGraspedObject::torqueScale(const EvaluationOptions& options) const {
-  return options.torque_scale.value_or(object_->properties().rho);
-}
-
-void PyGraspedObject::prepare(const FrictionModel& model, const EvaluationOptions& options) const {
-  // As `graspq eval` does before timing a grasp: the OWS, its index, its ellipsoid, CH(OWS).
-  const MetricSelection& m = options.metrics;
-  if (!m.qows && !m.qellipsoid) return;
-  const ObjectWrenchSpace& ows = object_->objectWrenchSpace(model, torqueScale(options));
-  if (ows.empty()) return;
-  if (options.method == "support" && m.qows) ows.supportIndex();
-  if (m.qellipsoid) ows.enclosingEllipsoid();
-  if (options.method == "paper" && options.ows_vertices == OwsVertices::kHull) ows.hullVertices(options.memory_budget_bytes);
-}
-
-FrictionModel PyGraspedObject::modelFor(const GraspSpec& grasp, const EvaluationOptions& options) {
-  FrictionModel model = options.friction;
-  if (grasp.friction) model.friction = *grasp.friction;
-  if (grasp.cone_edges) model.cone_edges = *grasp.cone_edges;
-  return model;
-}
-
-QualityResult PyGraspedObject::evaluate(const GraspSpec& given, const EvaluationOptions& options) const {
-  const FrictionModel model = modelFor(given, options);
-  prepare(model, options);  // object set-up, not timed
-  GraspSpec grasp = given;
-  QualityResult result;
-  result.snapped = snapGrasp(grasp, *object_);  // not timed either, as in `graspq eval`
-  const Clock::time_point start = Clock::now();
-  result.quality = object_->evaluate(grasp.contacts, model, options);
-  result.time_us = microsecondsSince(start);
-  result.id = grasp.id;
-  result.metrics = options.metrics;
-  result.model = model;
-  return result;
+QualityResult PyGraspedObject::evaluate(const GraspSpec& grasp, const EvaluationOptions& options) const {
+  return {evaluateGrasp(*object_, grasp, options), options.metrics};
 }
 
 std::vector<QualityResult> PyGraspedObject::evaluateBatch(const std::vector<GraspSpec>& grasps,
                                                           const EvaluationOptions& options, int threads) const {
-  // Object set-up for every friction model of the batch, once, before the parallel loop: the
-  // loop then only reads the shared OWS structures.
-  std::set<std::tuple<double, int>> models;
-  for (const GraspSpec& grasp : grasps) {
-    const FrictionModel model = modelFor(grasp, options);
-    if (models.emplace(model.friction, model.cone_edges).second) prepare(model, options);
-  }
-  std::vector<QualityResult> results(grasps.size());
-  std::vector<std::exception_ptr> errors(grasps.size());
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grasps.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        try {
-          results[i] = evaluate(grasps[i], options);
-        } catch (...) {
-          errors[i] = std::current_exception();
-        }
-      }
-    });
-  });
-  for (const std::exception_ptr& error : errors) {  // the first failing grasp in input order
-    if (error) std::rethrow_exception(error);
+  std::vector<QualityResult> results;
+  results.reserve(grasps.size());
+  for (GraspEvaluation& e : evaluateGrasps(*object_, grasps, options, threads)) {
+    if (!e.ok()) throw InputError(e.error);  // the first failing grasp in input order
+    results.push_back({std::move(e), options.metrics});
   }
   return results;
 }
 
-const DisturbanceCones& PyGraspedObject::disturbanceCones(const FrictionModel& model,
-                                                          const DisturbanceOptions& options) const {
-  const ConesKey key{model.friction, model.cone_edges, static_cast<int>(options.cone), options.angular_tolerance};
-  std::lock_guard lock(cones_mutex_);
-  auto& slot = cones_[key];
-  if (!slot) slot = std::make_unique<const DisturbanceCones>(object_->mesh(), object_->properties(), model, options);
-  return *slot;
-}
-
 nlohmann::ordered_json QualityResult::record() const {
-  nlohmann::ordered_json out = qualityRecord(id, quality, metrics, model.value_or(FrictionModel{}), time_us);
-  if (!model) {  // a metric of raw wrench points: no friction model to report
+  nlohmann::ordered_json out = evaluationRecord(evaluation, metrics);
+  if (!has_model) {  // a metric of raw wrench points: no friction model to report
     out.erase("friction");
     out.erase("cone_edges");
   }
-  if (!snapped.empty()) out["snapped"] = snappedJson(snapped);
   return out;
 }
 
@@ -345,9 +214,10 @@ namespace {
 /// A result of the point-set functions (no object, no friction model).
 QualityResult pointSetResult(GraspQuality quality, const MetricSelection& metrics, Clock::time_point start) {
   QualityResult result;
-  result.time_us = microsecondsSince(start);
-  result.quality = std::move(quality);
+  result.evaluation.time_us = microsecondsSince(start);
+  result.evaluation.quality = std::move(quality);
   result.metrics = metrics;
+  result.has_model = false;
   return result;
 }
 
@@ -368,42 +238,53 @@ void bindEvaluation(py::module_& m) {
   mesh_warning.attr("__doc__") = "A mesh was accepted with a caveat (open, no volume, skipped vertices, lenient STL).";
 
   m.def(
-      "methods", [] { return std::vector<std::string>(availableMethods().begin(), availableMethods().end()); },
+      "methods",
+      [] {
+        std::vector<std::string> names;
+        for (const NamedValue<Method>& method : methodNames()) names.emplace_back(method.name);
+        return names;
+      },
       "The method names evaluate() accepts, fastest exact method first.");
   m.def(
-      "method_metrics", [](const std::string& method) { return metricNames(methodMetrics(method)); },
+      "method_metrics",
+      [](const std::string& method) {
+        for (const NamedValue<Method>& known : methodNames()) {
+          if (known.name == method) return metricList(methodMetrics(known.value));
+        }
+        return std::string();
+      },
       py::arg("method"), "The metrics a method can compute, comma-separated ('' for an unknown method).");
 
   py::class_<QualityResult>(m, "Quality",
                             "One evaluated grasp: the fields of a `graspq eval` JSON record. A metric that was "
                             "not selected is None (and absent from to_dict()).")
-      .def_readonly("id", &QualityResult::id)
-      .def_property_readonly("force_closure", [](const QualityResult& r) { return r.quality.force_closure; })
-      .def_property_readonly("q1", [](const QualityResult& r) { return metricValue(r.metrics.q1, r.quality.q1); },
+      .def_property_readonly("id", [](const QualityResult& r) { return r.evaluation.id; })
+      .def_property_readonly("force_closure", [](const QualityResult& r) { return r.quality().force_closure; })
+      .def_property_readonly("q1", [](const QualityResult& r) { return metricValue(r.metrics.q1, r.quality().q1); },
                              "Ferrari-Canny Q1 (torques / torque_scale), 0 unless force closure")
-      .def_property_readonly("qows", [](const QualityResult& r) { return metricValue(r.metrics.qows, r.quality.qows); },
+      .def_property_readonly("qows", [](const QualityResult& r) { return metricValue(r.metrics.qows, r.quality().qows); },
                              "Q_OWS (Eq. 3 of the seed paper), 0 unless force closure")
       .def_property_readonly("qellipsoid",
-                             [](const QualityResult& r) { return metricValue(r.metrics.qellipsoid, r.quality.qellipsoid); },
+                             [](const QualityResult& r) { return metricValue(r.metrics.qellipsoid, r.quality().qellipsoid); },
                              "the ellipsoid approximation of Q_OWS (approximate; <= qows)")
-      .def_property_readonly("qtws", [](const QualityResult& r) { return metricValue(r.metrics.qtws, r.quality.qtws); },
+      .def_property_readonly("qtws", [](const QualityResult& r) { return metricValue(r.metrics.qtws, r.quality().qtws); },
                              "Q_TWS for the task wrenches given")
-      .def_property_readonly("method", [](const QualityResult& r) { return r.quality.method; })
-      .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality.status)); },
+      .def_property_readonly("method", [](const QualityResult& r) { return std::string(toString(r.quality().method)); })
+      .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality().status)); },
                              "'ok', 'not_force_closure', 'degenerate_input' or 'numerical_failure'")
-      .def_readonly("time_us", &QualityResult::time_us, "this grasp's compute time (object set-up excluded)")
-      .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality.facets_built; })
-      .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality.full_hull_facets; })
+      .def_property_readonly("time_us", [](const QualityResult& r) { return r.evaluation.time_us; }, "this grasp's compute time (object set-up excluded)")
+      .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality().facets_built; })
+      .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality().full_hull_facets; })
       .def_property_readonly("friction", [](const QualityResult& r) {
-        return r.model ? std::optional<double>(r.model->friction) : std::nullopt;
+        return r.has_model ? std::optional<double>(r.evaluation.model.friction) : std::nullopt;
       })
       .def_property_readonly("cone_edges", [](const QualityResult& r) {
-        return r.model ? std::optional<int>(r.model->cone_edges) : std::nullopt;
+        return r.has_model ? std::optional<int>(r.evaluation.model.cone_edges) : std::nullopt;
       })
       .def_property_readonly("message", [](const QualityResult& r) {
-        return r.quality.message.empty() ? std::nullopt : std::optional<std::string>(r.quality.message);
+        return r.quality().message.empty() ? std::nullopt : std::optional<std::string>(r.quality().message);
       }, "detail for a status other than 'ok' (None when there is none)")
-      .def_property_readonly("snapped", [](const QualityResult& r) { return toPython(snappedJson(r.snapped)); },
+      .def_property_readonly("snapped", [](const QualityResult& r) { return toPython(snappedJson(r.evaluation.snapped)); },
                              "contacts given without a normal and moved onto the surface: [{'contact', 'distance', "
                              "'position', 'normal'}, ...] (the record's 'snapped'; empty when none)")
       .def("to_dict", [](const QualityResult& r) { return toPython(r.record()); },
@@ -411,13 +292,13 @@ void bindEvaluation(py::module_& m) {
       .def("to_json", [](const QualityResult& r) { return r.record().dump(); },
            "The record as one line of JSON, as `graspq eval` writes it.")
       .def("__repr__", [](const QualityResult& r) {
-        std::string text = "Quality(id='" + r.id + "', force_closure=" + (r.quality.force_closure ? "True" : "False");
-        if (r.metrics.q1) text += ", q1=" + formatValue(r.quality.q1);
-        if (r.metrics.qows) text += ", qows=" + formatValue(r.quality.qows);
-        if (r.metrics.qellipsoid) text += ", qellipsoid=" + formatValue(r.quality.qellipsoid);
-        if (r.metrics.qtws) text += ", qtws=" + formatValue(r.quality.qtws);
-        return text + ", method='" + r.quality.method + "', status='" + std::string(toString(r.quality.status)) +
-               "', facets_built=" + std::to_string(r.quality.facets_built) + ")";
+        std::string text = "Quality(id='" + r.evaluation.id + "', force_closure=" + (r.quality().force_closure ? "True" : "False");
+        if (r.metrics.q1) text += ", q1=" + formatValue(r.quality().q1);
+        if (r.metrics.qows) text += ", qows=" + formatValue(r.quality().qows);
+        if (r.metrics.qellipsoid) text += ", qellipsoid=" + formatValue(r.quality().qellipsoid);
+        if (r.metrics.qtws) text += ", qtws=" + formatValue(r.quality().qtws);
+        return text + ", method='" + std::string(toString(r.quality().method)) + "', status='" + std::string(toString(r.quality().status)) +
+               "', facets_built=" + std::to_string(r.quality().facets_built) + ")";
       });
 
   py::class_<GraspSpec>(m, "Grasp",
@@ -489,12 +370,13 @@ void bindEvaluation(py::module_& m) {
       .def(py::init([](const py::object& source, bool lenient_stl) {
              std::shared_ptr<PyGraspedObject> object;
              if (py::isinstance<TriangleMesh>(source)) {
-               object = std::make_shared<PyGraspedObject>(source.cast<TriangleMesh>(), "mesh", "arrays",
-                                                          std::vector<std::string>{});
+               auto grasped = std::make_unique<const GraspedObject>(source.cast<TriangleMesh>());
+               std::vector<std::string> warnings = objectWarnings(*grasped, "mesh");
+               object = std::make_shared<PyGraspedObject>(std::move(grasped), "mesh", "arrays", std::move(warnings));
              } else {
                const auto path = source.cast<std::filesystem::path>();
-               LoadedMesh loaded = loadMesh(path, MeshLoadOptions{.strict_stl = !lenient_stl});
-               object = std::make_shared<PyGraspedObject>(std::move(loaded.mesh), path.string(), loaded.format,
+               LoadedObject loaded = loadObject(path, MeshLoadOptions{.strict_stl = !lenient_stl});
+               object = std::make_shared<PyGraspedObject>(std::move(loaded.object), loaded.source, loaded.format,
                                                           std::move(loaded.warnings));
              }
              for (const std::string& warning : object->warnings()) {
@@ -620,20 +502,17 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, std::size_t count, int contacts, std::uint64_t seed) {
             if (contacts < 1) throw InputError("contacts must be >= 1, got " + std::to_string(contacts));
             const SurfaceSampler sampler(o.object().mesh(), o.object().properties());
-            std::mt19937_64 random(seed);
             std::vector<GraspSpec> grasps(count);
             for (std::size_t i = 0; i < count; ++i) {
               grasps[i].id = std::to_string(i).insert(0, 1, 's');  // "s" + ...: GCC 12 -Wrestrict false positive
-              for (int c = 0; c < contacts; ++c) {
-                const SurfacePoint p = sampler.sample(random);
-                grasps[i].contacts.push_back(Contact{p.position, p.normal});
-              }
+              grasps[i].contacts = sampleUniformGrasp(sampler, contacts, seed, i);
             }
             return grasps;
           },
           py::arg("count"), py::arg("contacts") = 4, py::arg("seed") = 0,
           "sample_grasps(count, contacts=4, seed=0) -> list[Grasp]\n\n`count` grasps of `contacts` contacts "
-          "each, uniform by area with face normals (ids 's0', 's1', ...); most are not force closure.")
+          "each, uniform by area with face normals (ids 's0', 's1', ...; grasp i drawn from its own generator "
+          "(seed, i), as `graspq compare --sample` and `graspq plan` draw theirs); most are not force closure.")
       .def("__repr__", [](const PyGraspedObject& o) {
         return "GraspedObject('" + o.source() + "', " + std::to_string(o.object().mesh().vertices.rows()) +
                " vertices, rho=" + formatValue(o.object().properties().rho) + ")";
@@ -676,16 +555,17 @@ void bindEvaluation(py::module_& m) {
           const EllipsoidSupport support(e.shape);
           py::gil_scoped_release release;
           const Clock::time_point start = Clock::now();
-          return pointSetResult(supportQuality(g, support), {false, true, false, false}, start);
+          return pointSetResult(supportQuality(g, support, Metric::kQellipsoid),
+                                MetricSelection::only(Metric::kQellipsoid), start);
         }
         const PointSetSupport support(toWrenchPoints(disturbance, "disturbance"));
         py::gil_scoped_release release;
         const Clock::time_point start = Clock::now();
-        return pointSetResult(supportQuality(g, support), {false, true, false, false}, start);
+        return pointSetResult(supportQuality(g, support, Metric::kQows), MetricSelection::only(Metric::kQows), start);
       },
       py::arg("gws"), py::arg("disturbance"),
       "support_quality(gws, disturbance) -> Quality\n\nMethod 'support' for any disturbance set K: the largest t "
-      "with t K inside the GWS, in .qows. K is the convex hull of a point set (M x 6: OWS points, task "
+      "with t K inside the GWS, in .qows for a point set and in .qellipsoid for an Ellipsoid. K is the convex hull of a point set (M x 6: OWS points, task "
       "wrenches) or an Ellipsoid from minimum_volume_enclosing_ellipsoid().");
   m.def(
       "paper_qows",

@@ -32,7 +32,6 @@ def test_input_error_is_a_value_error():
     (["--cone-edges", "2"], dict(cone_edges=2)),
     (["--torque-scale", "0"], dict(torque_scale=0.0)),
     (["--method", "pqh", "--metric", "qows"], dict(method="pqh", metrics="qows")),
-    (["--metric", "qtws"], dict(metrics="qtws")),
 ])
 def test_bad_options_same_message_as_cli(flags, kwargs, cli, ellipsoid):
     expected = cli_error(cli, "eval", "--mesh", ELLIPSOID, "--grasps", ELLIPSOID_GRASPS, *flags)
@@ -42,6 +41,17 @@ def test_bad_options_same_message_as_cli(flags, kwargs, cli, ellipsoid):
     with pytest.raises(graspq.InputError) as error:
         ellipsoid.evaluate_batch([TRIPOD], **kwargs)
     assert str(error.value) == expected
+
+
+def test_messages_name_the_front_ends_own_parameter(cli, ellipsoid):
+    # The library says what is missing; each front end names its own way to give it.
+    assert cli_error(cli, "eval", "--mesh", ELLIPSOID, "--grasps", ELLIPSOID_GRASPS, "--metric", "qtws") == \
+        "metric qtws needs a task wrench space (--tws FILE)"
+    for call in (lambda: ellipsoid.evaluate(*TRIPOD, metrics="qtws"),
+                 lambda: ellipsoid.evaluate_batch([TRIPOD], metrics="qtws")):
+        with pytest.raises(graspq.InputError) as error:
+            call()
+        assert str(error.value) == "metric qtws needs a task wrench space (task_wrenches=)"
 
 
 def test_missing_mesh_same_message_as_cli(cli, tmp_path):

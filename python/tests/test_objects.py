@@ -83,7 +83,7 @@ def test_point_set_metrics_equal_evaluate(ellipsoid):
     assert hull.status == "ok" and len(hull) == brute.full_hull_facets and hull.offsets.min() == brute.q1
     ellipsoid_ = ellipsoid.object_wrench_space().enclosing_ellipsoid()
     assert ellipsoid_.valid and ellipsoid_.status == "converged"
-    approximate = graspq.support_quality(gws, ellipsoid_).qows
+    approximate = graspq.support_quality(gws, ellipsoid_).qellipsoid
     assert approximate == pytest.approx(ellipsoid.evaluate(positions, normals, method="ellipsoid-partial").qellipsoid,
                                         rel=1e-12)
     assert approximate <= brute.qows

@@ -1,56 +1,58 @@
 #include "graspq/grasp/grasped_object.h"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "graspq/metrics/ellipsoid.h"
 #include "graspq/metrics/ows_support.h"
 #include "graspq/metrics/paper_method.h"
 #include "graspq/metrics/support_method.h"
 
 namespace graspq {
+namespace {
 
-std::span<const std::string_view> availableMethods() {
-  static constexpr std::array<std::string_view, 6> kMethods{"support", "pqh", "paper", "brute", "ellipsoid-qhull",
-                                                            "ellipsoid-partial"};
-  return kMethods;
+constexpr std::array<NamedValue<OwsVertices>, 2> kOwsVerticesNames{{
+    {OwsVertices::kAll, "all"},
+    {OwsVertices::kHull, "hull"},
+}};
+
+GraspQuality degenerate(Method method, std::string message) {
+  GraspQuality result;
+  result.method = method;
+  result.status = QualityStatus::kDegenerateInput;
+  result.message = std::move(message);
+  return result;
 }
 
-MetricSelection methodMetrics(std::string_view method) {
-  if (method == "brute" || method == "support") return {.q1 = true, .qows = true, .qellipsoid = false, .qtws = true};
-  if (method == "pqh") return {.q1 = true, .qows = false, .qellipsoid = false, .qtws = false};
-  if (method == "paper") return {.q1 = false, .qows = true, .qellipsoid = false, .qtws = false};
-  if (method == "ellipsoid-qhull") return {.q1 = true, .qows = false, .qellipsoid = true, .qtws = false};
-  if (method == "ellipsoid-partial") return {.q1 = false, .qows = false, .qellipsoid = true, .qtws = false};
-  return {false, false, false, false};
+}  // namespace
+
+std::span<const NamedValue<OwsVertices>> owsVerticesNames() { return kOwsVerticesNames; }
+std::string_view toString(OwsVertices vertices) { return nameOf(owsVerticesNames(), vertices); }
+OwsVertices parseOwsVertices(std::string_view name) { return parseName(owsVerticesNames(), name, "OWS vertex set"); }
+
+EvaluationOptions defaultEvaluationOptions(Method method) {
+  EvaluationOptions options;
+  options.method = method;
+  options.metrics = methodMetrics(method);
+  options.metrics.qtws = false;  // only with task wrenches
+  return options;
 }
 
 void validateEvaluationOptions(const EvaluationOptions& options) {
   validateFrictionModel(options.friction);
-  const auto methods = availableMethods();
-  if (std::find(methods.begin(), methods.end(), options.method) == methods.end()) {
-    std::string known;
-    for (std::string_view m : methods) known += (known.empty() ? "" : ", ") + std::string(m);
-    throw InputError("unknown method '" + options.method + "' (available: " + known + ")");
-  }
   if (options.torque_scale && !(std::isfinite(*options.torque_scale) && *options.torque_scale > 0.0)) {
     throw InputError("torque scale must be finite and > 0");
   }
-  const MetricSelection& m = options.metrics;
-  if (!m.q1 && !m.qows && !m.qellipsoid && !m.qtws) throw InputError("no metric selected");
+  const MetricSelection& asked = options.metrics;
+  if (asked.empty()) throw InputError("no metric selected");
   const MetricSelection can = methodMetrics(options.method);
-  const std::pair<bool, bool> asked[] = {{m.q1, can.q1}, {m.qows, can.qows}, {m.qellipsoid, can.qellipsoid}, {m.qtws, can.qtws}};
-  const char* names[] = {"q1", "qows", "qellipsoid", "qtws"};
-  for (int i = 0; i < 4; ++i) {
-    if (asked[i].first && !asked[i].second) {
-      std::string list;
-      for (int k = 0; k < 4; ++k) {
-        if (asked[k].second) list += (list.empty() ? "" : ", ") + std::string(names[k]);
-      }
-      throw InputError("method '" + options.method + "' does not compute " + names[i] + " (it computes " + list + ")");
+  for (const NamedValue<Metric>& metric : metricNames()) {
+    if (asked.has(metric.value) && !can.has(metric.value)) {
+      throw InputError("method '" + std::string(toString(options.method)) + "' does not compute " +
+                       std::string(metric.name) + " (it computes " + metricList(can, ", ") + ")");
     }
   }
-  if (m.qtws && !options.task_wrenches) throw InputError("metric qtws needs a task wrench space (--tws FILE)");
+  if (asked.qtws && !options.task_wrenches) throw InputError("metric qtws needs a task wrench space");
   if (options.task_wrenches && options.task_wrenches->rows() == 0) throw InputError("the task wrench space is empty");
 }
 
@@ -74,28 +76,46 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
   return *slot;
 }
 
+const DisturbanceCones& GraspedObject::disturbanceCones(const FrictionModel& model,
+                                                        const DisturbanceOptions& options) const {
+  const ConesKey key{model.friction, model.cone_edges, static_cast<int>(model.convention),
+                     static_cast<int>(options.cone), options.angular_tolerance};
+  std::lock_guard lock(cones_mutex_);
+  auto& slot = cones_[key];
+  if (!slot) slot = std::make_unique<const DisturbanceCones>(mesh_, properties_, model, options);
+  return *slot;
+}
+
 const SurfaceLocator& GraspedObject::surfaceLocator() const {
   std::call_once(locator_once_, [this] { locator_ = std::make_unique<const SurfaceLocator>(mesh_, properties_); });
   return *locator_;
 }
 
-GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const FrictionModel& model,
-                                     const EvaluationOptions& options) const {
+void GraspedObject::prepare(const EvaluationOptions& options) const {
+  const MetricSelection& m = options.metrics;
+  if (!m.qows && !m.qellipsoid) return;
+  const ObjectWrenchSpace& ows = objectWrenchSpace(options.friction, torqueScale(options));
+  if (ows.empty()) return;
+  if (options.method == Method::kSupport && m.qows) ows.supportIndex();
+  if (m.qellipsoid) ows.enclosingEllipsoid();
+  if (options.method == Method::kPaper && options.ows_vertices == OwsVertices::kHull) {
+    ows.hullVertices(options.memory_budget_bytes);
+  }
+}
+
+GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const EvaluationOptions& options) const {
   validateEvaluationOptions(options);  // a metric the method cannot compute, qtws without a TWS, ...
-  validateFrictionModel(model);
   if (contacts.empty()) throw InputError("a grasp needs at least 1 contact");
   for (std::size_t i = 0; i < contacts.size(); ++i) validateContact(contacts[i], "contact " + std::to_string(i));
-  const double torque_scale = options.torque_scale.value_or(properties_.rho);
+  const FrictionModel& model = options.friction;
+  const double torque_scale = torqueScale(options);
   const WrenchPoints gws = graspWrenchPoints(contacts, properties_.center_of_mass, model, torque_scale);
   const MetricSelection& metrics = options.metrics;
+  const Method method = options.method;
   const bool needs_ows = metrics.qows || metrics.qellipsoid;
   const ObjectWrenchSpace* ows = needs_ows ? &objectWrenchSpace(model, torque_scale) : nullptr;
   if (ows != nullptr && ows->empty()) {
-    GraspQuality result;
-    result.method = options.method;
-    result.status = QualityStatus::kDegenerateInput;
-    result.message = "the object wrench space is empty (no vertex has a usable normal)";
-    return result;
+    return degenerate(method, "the object wrench space is empty (no vertex has a usable normal)");
   }
   // The task wrenches in the torque scaling of the GWS.
   WrenchPoints tws;
@@ -106,49 +126,56 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Fr
   SupportMethodOptions partial;
   partial.force_closure_tolerance = options.brute.force_closure_tolerance;
   partial.rank_tolerance = options.brute.hull.rank_tolerance;
-  const std::string& method = options.method;
 
   GraspQuality result;
-  if (method == "brute") {
-    static const WrenchPoints kNoPoints(0, 6);
-    result = bruteForceQuality(gws, metrics.qows ? ows->points() : kNoPoints, metrics, options.brute);
-    if (metrics.qtws && result.force_closure) {
-      const GraspQuality t = bruteForceQuality(gws, tws, {.q1 = false, .qows = true}, options.brute);
-      result.qtws = t.qows;
+  switch (method) {
+    case Method::kBrute: {
+      static const WrenchPoints kNoPoints(0, 6);
+      result = bruteForceQuality(gws, metrics.qows ? ows->points() : kNoPoints, metrics, options.brute);
+      if (metrics.qtws && result.force_closure) {
+        result.qtws = bruteForceQuality(gws, tws, MetricSelection::only(Metric::kQows), options.brute).qows;
+      }
+      break;
     }
-  } else if (method == "pqh") {
-    result = partialHullQ1(gws, partial);
-  } else if (method == "support") {
-    std::optional<IndexedPointSupport> ows_support;
-    if (metrics.qows) ows_support.emplace(ows->supportIndex());
-    result = supportMethodQuality(gws, ows_support ? &*ows_support : nullptr, metrics, partial);
-    if (metrics.qtws && result.force_closure) {
-      const PointSetSupport tws_support(tws);
-      const GraspQuality t = supportQuality(gws, tws_support, partial);
-      result.qtws = t.qows;
-      result.facets_built += t.facets_built;
+    case Method::kPqh:
+      result = partialHullQ1(gws, partial);
+      break;
+    case Method::kSupport: {
+      std::optional<IndexedPointSupport> ows_support;
+      if (metrics.qows) ows_support.emplace(ows->supportIndex());
+      result = supportMethodQuality(gws, ows_support ? &*ows_support : nullptr, metrics, partial);
+      if (metrics.qtws && result.force_closure) {
+        const PointSetSupport tws_support(tws);
+        const GraspQuality t = supportQuality(gws, tws_support, Metric::kQtws, partial);
+        result.qtws = t.qtws;
+        result.facets_built += t.facets_built;
+      }
+      break;
     }
-  } else if (method == "paper") {
-    const WrenchPoints& vertices =
-        options.ows_vertices == OwsVertices::kHull ? ows->hullVertexPoints(options.memory_budget_bytes) : ows->points();
-    result = paperQows(gws, vertices, partial);
-  } else if (method == "ellipsoid-qhull" || method == "ellipsoid-partial") {
-    const OriginEllipsoid& ellipsoid = ows->enclosingEllipsoid();
-    if (!ellipsoid.valid()) {
-      result.method = method;
-      result.status = QualityStatus::kDegenerateInput;
-      result.message = "no enclosing ellipsoid of the OWS: " + ellipsoid.message;
-      return result;
+    case Method::kPaper: {
+      if (options.ows_vertices == OwsVertices::kAll) {
+        result = paperQows(gws, ows->points(), partial);
+        break;
+      }
+      const OwsHullVertices& vertices = ows->hullVertices(options.memory_budget_bytes);
+      if (!vertices.ok()) {
+        result.status = QualityStatus::kNumericalFailure;
+        result.message = "CH(OWS) by qhull failed: " + vertices.message;
+        break;
+      }
+      result = paperQows(gws, vertices.points, partial);
+      break;
     }
-    if (method == "ellipsoid-qhull") {
-      const EllipsoidQuality e = ellipsoidQualityFullHull(gws, ellipsoid, options.brute);
-      result = e.quality;
-      result.qellipsoid = e.qellipsoid;
-    } else {
-      const EllipsoidSupport support(ellipsoid.shape);
-      result = supportQuality(gws, support, partial);
-      result.qellipsoid = result.qows;
-      result.qows = 0.0;
+    case Method::kEllipsoidQhull:
+    case Method::kEllipsoidPartial: {
+      const OriginEllipsoid& ellipsoid = ows->enclosingEllipsoid();
+      if (!ellipsoid.valid()) return degenerate(method, "no enclosing ellipsoid of the OWS: " + ellipsoid.message);
+      if (method == Method::kEllipsoidQhull) {
+        result = ellipsoidQualityFullHull(gws, ellipsoid, options.brute);
+      } else {
+        result = supportQuality(gws, EllipsoidSupport(ellipsoid.shape), Metric::kQellipsoid, partial);
+      }
+      break;
     }
   }
   result.method = method;

@@ -11,7 +11,7 @@ nlohmann::ordered_json qualityRecord(const std::string& id, const GraspQuality& 
   if (metrics.qows) record["qows"] = quality.qows;
   if (metrics.qellipsoid) record["qellipsoid"] = quality.qellipsoid;
   if (metrics.qtws) record["qtws"] = quality.qtws;
-  record["method"] = quality.method;
+  record["method"] = std::string(toString(quality.method));
   record["status"] = std::string(toString(quality.status));
   record["time_us"] = time_us;
   record["facets_built"] = quality.facets_built;

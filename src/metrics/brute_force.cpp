@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "graspq/metrics/force_closure.h"
+
 namespace graspq {
 
 Eigen::VectorXd supportFunction(const Eigen::Ref<const WrenchPoints>& points,
@@ -24,43 +26,29 @@ Eigen::VectorXd supportFunction(const Eigen::Ref<const WrenchPoints>& points,
   return support;
 }
 
+double minimumInflation(const Eigen::Ref<const Eigen::VectorXd>& offsets, const Eigen::Ref<const Eigen::VectorXd>& support) {
+  double q = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < support.size(); ++j) {
+    if (support(j) > 0.0) q = std::min(q, offsets(j) / support(j));
+  }
+  return q;
+}
+
 GraspQuality bruteForceQuality(const Eigen::Ref<const WrenchPoints>& gws, const Eigen::Ref<const WrenchPoints>& ows,
                                const MetricSelection& metrics, const BruteForceOptions& options) {
   GraspQuality result;
-  result.method = "brute";
+  result.method = Method::kBrute;
   const ConvexHull hull = convexHull6(gws, options.hull);
-  if (hull.status == ConvexHullStatus::kRankDeficient) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = "GWS has rank " + std::to_string(hull.rank) + " < 6: " + hull.message;
-    return result;
-  }
-  if (hull.status == ConvexHullStatus::kQhullError) {
-    result.status = QualityStatus::kNumericalFailure;
-    result.message = "qhull: " + hull.message;
-    return result;
-  }
-  result.facets_built = hull.facetCount();
-  result.full_hull_facets = hull.facetCount();
-  const double min_offset = hull.offsets.minCoeff();
-  if (!(min_offset > options.force_closure_tolerance)) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = "origin is not strictly inside the GWS (smallest facet offset " + std::to_string(min_offset) + ")";
-    return result;
-  }
-  result.force_closure = true;
-  if (metrics.q1) result.q1 = min_offset;
+  const ClosureVerdict closure = applyFullHullClosure(hull, options.force_closure_tolerance, result);
+  if (!closure.forceClosure()) return result;
+  if (metrics.q1) result.q1 = closure.min_offset;
   if (metrics.qows) {
     if (ows.rows() == 0) {
       result.status = QualityStatus::kDegenerateInput;
       result.message = "the object wrench space is empty (no vertex has a usable normal)";
       return result;
     }
-    const Eigen::VectorXd support = supportFunction(ows, hull.normals);
-    double qows = std::numeric_limits<double>::infinity();
-    for (Eigen::Index j = 0; j < support.size(); ++j) {
-      if (support(j) > 0.0) qows = std::min(qows, hull.offsets(j) / support(j));
-    }
-    result.qows = qows;
+    result.qows = minimumInflation(hull.offsets, supportFunction(ows, hull.normals));
   }
   return result;
 }

@@ -1,5 +1,7 @@
 #include "graspq/metrics/disturbance_surface.h"
 
+#include "graspq/metrics/force_closure.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -216,20 +218,10 @@ DisturbanceResistance::DisturbanceResistance(const DisturbanceCones& cones, std:
   const DisturbanceOptions& options = cones.options();
   const WrenchPoints gws = graspWrenchPoints(contacts, cones.centerOfMass(), cones.model(), cones.torqueScale());
   const ConvexHull hull = convexHull6(gws, options.hull);
-  if (hull.status == ConvexHullStatus::kRankDeficient) {
-    status_ = QualityStatus::kNotForceClosure;
-    message_ = "GWS has rank " + std::to_string(hull.rank) + " < 6: " + hull.message;
-    return;
-  }
-  if (hull.status == ConvexHullStatus::kQhullError) {
-    status_ = QualityStatus::kNumericalFailure;
-    message_ = "qhull: " + hull.message;
-    return;
-  }
-  const double min_offset = hull.offsets.minCoeff();
-  if (!(min_offset > options.force_closure_tolerance)) {
-    status_ = QualityStatus::kNotForceClosure;
-    message_ = "origin is not strictly inside the GWS (smallest facet offset " + std::to_string(min_offset) + ")";
+  const ClosureVerdict closure = fullHullClosure(hull, options.force_closure_tolerance);
+  if (!closure.forceClosure()) {
+    status_ = closure.status;
+    message_ = closure.message;
     return;
   }
   offsets_ = hull.offsets;

@@ -5,6 +5,7 @@
 
 #include "graspq/hull/convex_hull.h"
 #include "graspq/metrics/brute_force.h"
+#include "graspq/metrics/force_closure.h"
 
 namespace graspq {
 namespace {
@@ -91,7 +92,7 @@ void associate(const std::vector<int>& vertices, const std::vector<FacetId>& can
 GraspQuality paperQows(const Eigen::Ref<const WrenchPoints>& gws, const Eigen::Ref<const WrenchPoints>& ows_vertices,
                        const SupportMethodOptions& options) {
   GraspQuality result;
-  result.method = "paper";
+  result.method = Method::kPaper;
   if (ows_vertices.rows() == 0) {
     result.status = QualityStatus::kDegenerateInput;
     result.message = "the object wrench space is empty";
@@ -99,38 +100,28 @@ GraspQuality paperQows(const Eigen::Ref<const WrenchPoints>& gws, const Eigen::R
   }
   thread_local PartialHull engine;
   engine.setOptions(options.hull);
-  PartialHullStatus status = engine.reset(gws);
+  PartialHullStatus status = PartialHullStatus::kOk;
   auto fail = [&](const std::string& stage) {
     // Same fallback as the support method: the exact value from qhull's full hull.
     GraspQuality brute = bruteForceQuality(gws, ows_vertices, {.q1 = false, .qows = true});
-    brute.method = "paper";
+    brute.method = Method::kPaper;
     brute.message = "partial hull " + std::string(toString(engine.status())) + " (" + stage + ": " +
                     engine.message() + "); values from qhull's full hull";
     if (!options.qhull_fallback) {
       brute = GraspQuality{};
-      brute.method = "paper";
+      brute.method = Method::kPaper;
       brute.status = QualityStatus::kNumericalFailure;
       brute.message = "partial hull " + std::string(toString(engine.status())) + " (" + stage + ")";
     }
     return brute;
   };
-  if (status == PartialHullStatus::kRankDeficient) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = "GWS has rank < 6";
-    return result;
-  }
-  if (status != PartialHullStatus::kOk) return fail("initial simplex");
-  status = engine.containOrigin(options.force_closure_tolerance);
+  const ClosureVerdict closure =
+      partialHullClosure(engine, gws, {options.force_closure_tolerance, options.rank_tolerance});
   result.facets_built = engine.facetsBuilt();
-  if (status == PartialHullStatus::kOriginOutside) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = "origin is not strictly inside the GWS";
-    return result;
-  }
-  if (status != PartialHullStatus::kOk) return fail("growing around the origin");
-  if (!(engine.top().key > options.rank_tolerance * gws.norm()) && numericalRank(gws, options.rank_tolerance) < 6) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = "GWS is rank deficient";
+  if (closure.status == QualityStatus::kNumericalFailure) return fail(closure.message);
+  if (!closure.forceClosure()) {
+    result.status = closure.status;
+    result.message = closure.message;
     return result;
   }
   result.force_closure = true;

@@ -5,125 +5,85 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 
 #include "graspq/hull/convex_hull.h"
+#include "graspq/metrics/force_closure.h"
 
 namespace graspq {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-QualityStatus qualityStatusOf(PartialHullStatus status) {
-  switch (status) {
-    case PartialHullStatus::kOk:
-      return QualityStatus::kOk;
-    case PartialHullStatus::kRankDeficient:
-    case PartialHullStatus::kOriginOutside:
-      return QualityStatus::kNotForceClosure;
-    case PartialHullStatus::kIterationLimit:
-    case PartialHullStatus::kFacetLimit:
-    case PartialHullStatus::kNumericalFailure:
-      return QualityStatus::kNumericalFailure;
-  }
-  return QualityStatus::kNumericalFailure;
-}
-
 // Sets a failed result: metrics 0, not force closure, the engine's message.
 void setFailure(GraspQuality& result, const PartialHull& engine, PartialHullStatus status,
                 const std::string& what) {
-  result.status = qualityStatusOf(status);
+  result.status = status == PartialHullStatus::kRankDeficient || status == PartialHullStatus::kOriginOutside
+                      ? QualityStatus::kNotForceClosure
+                      : QualityStatus::kNumericalFailure;
   result.force_closure = false;
-  result.q1 = 0.0;
-  result.qows = 0.0;
+  result.q1 = result.qows = result.qellipsoid = result.qtws = 0.0;
   std::string detail = engine.message();
   result.message = what + ": " + std::string(toString(status)) + (detail.empty() ? "" : " (" + detail + ")");
 }
 
+// Q_K = min over facets with h(n_j) > 0 of o_j / h(n_j) on a full hull (+inf if there is none).
+double inflationOnFullHull(const ConvexHull& hull, const SupportFunction& disturbance) {
+  double q = kInf;
+  for (Eigen::Index j = 0; j < hull.normals.rows(); ++j) {
+    const double h = disturbance(hull.normals.row(j).transpose());
+    if (h > 0.0) q = std::min(q, hull.offsets(j) / h);
+  }
+  return q;
+}
+
 // The result from qhull's full hull, after the engine failed (SupportMethodOptions::qhull_fallback).
 void fallBackToQhull(GraspQuality& result, const Eigen::Ref<const WrenchPoints>& gws, bool want_q1,
-                     const SupportFunction* disturbance, const SupportMethodOptions& options,
-                     const std::string& why) {
+                     const SupportFunction* disturbance, Metric disturbance_metric,
+                     const SupportMethodOptions& options, const std::string& why) {
   ConvexHullOptions hull_options;
   hull_options.rank_tolerance = options.rank_tolerance;
   const ConvexHull hull = convexHull6(gws, hull_options);
   result.force_closure = false;
-  result.q1 = 0.0;
-  result.qows = 0.0;
+  result.q1 = result.qows = result.qellipsoid = result.qtws = 0.0;
   result.facets_built += hull.facetCount();
   result.full_hull_facets = hull.facetCount();
   const std::string prefix = "the partial hull failed (" + why + "); ";
-  if (hull.status == ConvexHullStatus::kRankDeficient) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = prefix + "qhull: GWS rank deficient: " + hull.message;
-    return;
-  }
-  if (hull.status != ConvexHullStatus::kOk || hull.facetCount() == 0) {
-    result.status = QualityStatus::kNumericalFailure;
-    result.message = prefix + "qhull failed too: " + hull.message;
-    return;
-  }
-  const double min_offset = hull.offsets.minCoeff();
-  if (!(min_offset > options.force_closure_tolerance)) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = prefix + "qhull: origin not strictly inside the GWS";
+  const ClosureVerdict closure = fullHullClosure(hull, options.force_closure_tolerance);
+  if (!closure.forceClosure()) {
+    result.status = closure.status;
+    result.message = prefix + closure.message;
     return;
   }
   result.status = QualityStatus::kOk;
   result.force_closure = true;
   result.message = prefix + "values from qhull's full hull";
-  if (want_q1) result.q1 = min_offset;
+  if (want_q1) result.q1 = closure.min_offset;
   if (disturbance != nullptr) {
-    double q = kInf;
-    for (Eigen::Index j = 0; j < hull.normals.rows(); ++j) {
-      const double h = (*disturbance)(hull.normals.row(j).transpose());
-      if (h > 0.0) q = std::min(q, hull.offsets(j) / h);
-    }
+    const double q = inflationOnFullHull(hull, *disturbance);
     if (!(q < kInf)) {
       result.status = QualityStatus::kDegenerateInput;
       result.message = prefix + "the disturbance set has h(n) <= 0 on every GWS facet";
       return;
     }
-    result.qows = q;
+    result.value(disturbance_metric) = q;
   }
 }
 
-// The generic loop of DESIGN.md section 2: grow until the origin is strictly inside, then
+// The generic loop of docs/design.md section 2: grow until the origin is strictly inside, then
 // minimize o/h for the ball (Q1, if wanted) and for K (if given), on one hull.
 GraspQuality evaluateOnEngine(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
-                              bool want_q1, const SupportFunction* disturbance,
-                              const SupportMethodOptions& options, const char* method) {
+                              bool want_q1, const SupportFunction* disturbance, Metric disturbance_metric,
+                              const SupportMethodOptions& options, Method method) {
   GraspQuality result;
   result.method = method;
   engine.setOptions(options.hull);
-  PartialHullStatus status = engine.reset(gws);
+  const ClosureVerdict closure =
+      partialHullClosure(engine, gws, {options.force_closure_tolerance, options.rank_tolerance});
   result.facets_built = engine.facetsBuilt();
-  if (status != PartialHullStatus::kOk) {
-    setFailure(result, engine, status, "GWS");
-    return result;
-  }
-  status = engine.containOrigin(options.force_closure_tolerance);
-  result.facets_built = engine.facetsBuilt();
-  if (status == PartialHullStatus::kOriginOutside) {
-    const MinimizeResult top = engine.top();
-    std::ostringstream os;
-    os << "origin is not strictly inside the GWS (a GWS facet has offset " << top.key << ")";
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = os.str();
-    return result;
-  }
-  if (status != PartialHullStatus::kOk) {
-    setFailure(result, engine, status, "growing the partial hull around the origin");
-    return result;
-  }
-  // Every partial offset > tolerance, so every GWS offset is: force closure, unless `brute`
-  // would call the GWS rank deficient, which needs Q1 <= sigma_6 <= rank_tolerance * |GWS|_F.
-  const MinimizeResult top = engine.top();
-  if (!(top.key > options.rank_tolerance * gws.norm()) &&
-      numericalRank(gws, options.rank_tolerance) < 6) {
-    result.status = QualityStatus::kNotForceClosure;
-    result.message = "GWS is rank deficient (smallest singular value <= rank_tolerance * largest)";
+  if (!closure.forceClosure()) {
+    result.status = closure.status;
+    result.message = closure.message;
     return result;
   }
   result.force_closure = true;
@@ -152,18 +112,18 @@ GraspQuality evaluateOnEngine(PartialHull& engine, const Eigen::Ref<const Wrench
       result.message = "the disturbance set has h(n) <= 0 on every GWS facet: Q_K is unbounded";
       return result;
     }
-    result.qows = r.key;
+    result.value(disturbance_metric) = r.key;
   }
   return result;
 }
 
 GraspQuality evaluate(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws, bool want_q1,
-                      const SupportFunction* disturbance, const SupportMethodOptions& options,
-                      const char* method) {
-  GraspQuality result = evaluateOnEngine(engine, gws, want_q1, disturbance, options, method);
+                      const SupportFunction* disturbance, Metric disturbance_metric,
+                      const SupportMethodOptions& options, Method method) {
+  GraspQuality result = evaluateOnEngine(engine, gws, want_q1, disturbance, disturbance_metric, options, method);
   if (result.status == QualityStatus::kNumericalFailure && options.qhull_fallback) {
     const std::string why = result.message;
-    fallBackToQhull(result, gws, want_q1, disturbance, options, why);
+    fallBackToQhull(result, gws, want_q1, disturbance, disturbance_metric, options, why);
   }
   return result;
 }
@@ -244,17 +204,17 @@ GraspQuality partialHullQ1(const Eigen::Ref<const WrenchPoints>& gws, const Supp
 
 GraspQuality partialHullQ1(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
                            const SupportMethodOptions& options) {
-  return evaluate(engine, gws, true, nullptr, options, "pqh");
+  return evaluate(engine, gws, true, nullptr, Metric::kQows, options, Method::kPqh);
 }
 
-GraspQuality supportQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction& h,
+GraspQuality supportQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction& h, Metric metric,
                             const SupportMethodOptions& options) {
-  return supportQuality(threadEngine(), gws, h, options);
+  return supportQuality(threadEngine(), gws, h, metric, options);
 }
 
 GraspQuality supportQuality(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
-                            const SupportFunction& h, const SupportMethodOptions& options) {
-  return evaluate(engine, gws, false, &h, options, "support");
+                            const SupportFunction& h, Metric metric, const SupportMethodOptions& options) {
+  return evaluate(engine, gws, false, &h, metric, options, Method::kSupport);
 }
 
 GraspQuality supportMethodQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction* ows,
@@ -267,12 +227,12 @@ GraspQuality supportMethodQuality(PartialHull& engine, const Eigen::Ref<const Wr
                                   const SupportMethodOptions& options) {
   if (metrics.qows && ows == nullptr) {
     GraspQuality result;
-    result.method = "support";
+    result.method = Method::kSupport;
     result.status = QualityStatus::kDegenerateInput;
     result.message = "Q_OWS asked for without an object wrench space";
     return result;
   }
-  return evaluate(engine, gws, metrics.q1, metrics.qows ? ows : nullptr, options, "support");
+  return evaluate(engine, gws, metrics.q1, metrics.qows ? ows : nullptr, Metric::kQows, options, Method::kSupport);
 }
 
 }  // namespace graspq

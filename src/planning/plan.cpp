@@ -9,9 +9,13 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+
+#include "graspq/grasp/evaluation.h"
+#include "graspq/grasp/quality_record.h"
 
 namespace graspq {
 namespace {
@@ -92,49 +96,53 @@ bool tooClose(const std::vector<Contact>& contacts, double min_separation) {
 
 }  // namespace
 
+namespace {
+constexpr std::array<NamedValue<ContactSampler>, 2> kSamplerNames{{
+    {ContactSampler::kUniform, "uniform"},
+    {ContactSampler::kAntipodal, "antipodal"},
+}};
+constexpr std::array<NamedValue<RankingMetric>, 2> kRankingMetricNames{{
+    {RankingMetric::kQows, "qows"},
+    {RankingMetric::kQ1, "q1"},
+}};
+}  // namespace
+
 ContactSampler parseContactSampler(std::string_view name) {
-  if (name == "uniform") return ContactSampler::kUniform;
-  if (name == "antipodal") return ContactSampler::kAntipodal;
-  throw InputError("unknown sampler '" + std::string(name) + "' (available: uniform, antipodal)");
+  return parseName(std::span<const NamedValue<ContactSampler>>(kSamplerNames), name, "sampler");
 }
 
 RankingMetric parseRankingMetric(std::string_view name) {
-  if (name == "qows") return RankingMetric::kQows;
-  if (name == "q1") return RankingMetric::kQ1;
-  throw InputError("unknown ranking metric '" + std::string(name) + "' (available: qows, q1)");
+  return parseName(std::span<const NamedValue<RankingMetric>>(kRankingMetricNames), name, "ranking metric");
 }
 
 std::string_view toString(ContactSampler sampler) {
-  return sampler == ContactSampler::kAntipodal ? "antipodal" : "uniform";
+  return nameOf(std::span<const NamedValue<ContactSampler>>(kSamplerNames), sampler);
 }
 
-std::string_view toString(RankingMetric metric) { return metric == RankingMetric::kQ1 ? "q1" : "qows"; }
+std::string_view toString(RankingMetric metric) {
+  return nameOf(std::span<const NamedValue<RankingMetric>>(kRankingMetricNames), metric);
+}
 
 void validatePlanOptions(const PlanOptions& options) {
   if (options.contacts < 1)
-    throw InputError("a grasp needs at least 1 contact, got --contacts " + std::to_string(options.contacts));
-  if (options.samples < 1) throw InputError("--samples must be at least 1");
-  if (options.top < 1) throw InputError("--top must be at least 1");
+    throw InputError("a grasp needs at least 1 contact, got contacts " + std::to_string(options.contacts));
+  if (options.samples < 1) throw InputError("samples must be at least 1");
+  if (options.top < 1) throw InputError("top must be at least 1");
   if (options.threads < 0)
-    throw InputError("--threads must be >= 1 (or 0 for the hardware concurrency), got " +
+    throw InputError("threads must be >= 1 (or 0 for the hardware concurrency), got " +
                      std::to_string(options.threads));
   if (!std::isfinite(options.min_separation) || options.min_separation < 0.0) {
-    throw InputError("--min-separation must be finite and >= 0");
+    throw InputError("min separation must be finite and >= 0");
   }
   if (options.chunk < 1) throw InputError("the planning chunk must be at least 1 candidate");
   if (options.sampler == ContactSampler::kAntipodal && (options.contacts < 2 || options.contacts > 3)) {
-    throw InputError("the antipodal sampler draws 2 or 3 contacts, got --contacts " + std::to_string(options.contacts) +
-                     " (use --sampler uniform)");
+    throw InputError("the antipodal sampler draws 2 or 3 contacts, got contacts " + std::to_string(options.contacts) +
+                     " (use the uniform sampler)");
   }
   validateFrictionModel(options.friction);
 }
 
-std::mt19937_64 candidateGenerator(std::uint64_t seed, std::size_t index) {
-  const std::uint64_t i = index;
-  std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                         static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i >> 32)};
-  return std::mt19937_64(sequence);
-}
+std::mt19937_64 candidateGenerator(std::uint64_t seed, std::size_t index) { return sampleGenerator(seed, index); }
 
 CandidateDrawer::CandidateDrawer(const GraspedObject& object, const PlanOptions& options)
     : object_(object),
@@ -187,7 +195,7 @@ int planThreadCount(const PlanOptions& options) {
 
 EvaluationOptions planEvaluationOptions(const FrictionModel& friction) {
   EvaluationOptions options;
-  options.method = "support";
+  options.method = Method::kSupport;
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
   options.friction = friction;
   return options;
@@ -200,8 +208,7 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
   validateEvaluationOptions(evaluation);
   // Object set-up, built once here and then only read by every thread: the OWS and its support
   // index, and (antipodal) the surface locator inside the drawer.
-  const ObjectWrenchSpace& ows = object.objectWrenchSpace(options.friction, object.properties().rho);
-  if (!ows.empty()) ows.supportIndex();
+  object.prepare(evaluation);
   const CandidateDrawer drawer(object, options);
 
   PlanResult result;
@@ -222,7 +229,7 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
       ++state.candidates;
       if (candidate.rejection == CandidateRejection::kNone) {
         const auto start = std::chrono::steady_clock::now();
-        GraspQuality quality = object.evaluate(candidate.contacts, options.friction, evaluation);
+        GraspQuality quality = object.evaluate(candidate.contacts, evaluation);
         const double time_us =
             std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
         ++state.evaluated;
@@ -266,6 +273,21 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
   result.ranking = best.takeSorted();
   result.stopped = result.candidates < options.samples;
   return result;
+}
+
+nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, const PlanOptions& options) {
+  GraspSpec spec;
+  spec.id = "candidate-" + std::to_string(grasp.candidate);
+  spec.contacts = grasp.contacts;
+  spec.friction = options.friction.friction;
+  spec.cone_edges = options.friction.cone_edges;
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  nlohmann::ordered_json record =
+      qualityRecord(spec.id, grasp.quality, evaluation.metrics, options.friction, grasp.time_us);
+  record["rank"] = rank;
+  record["candidate"] = grasp.candidate;
+  record["contacts"] = nlohmann::ordered_json(graspToJson(spec)["contacts"]);
+  return record;
 }
 
 }  // namespace graspq

@@ -1,10 +1,24 @@
 #include "graspq/wrench/friction_cone.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
 
 namespace graspq {
+
+namespace {
+constexpr std::array<NamedValue<ConeConvention>, 2> kConventionNames{{
+    {ConeConvention::kUnitEdges, "unit-edges"},
+    {ConeConvention::kUnitNormalComponent, "unit-normal"},
+}};
+}  // namespace
+
+std::span<const NamedValue<ConeConvention>> coneConventionNames() { return kConventionNames; }
+std::string_view toString(ConeConvention convention) { return nameOf(coneConventionNames(), convention); }
+ConeConvention parseConeConvention(std::string_view name) {
+  return parseName(coneConventionNames(), name, "cone convention");
+}
 
 void validateFrictionModel(const FrictionModel& model) {
   if (!std::isfinite(model.friction) || model.friction <= 0.0) {

@@ -32,7 +32,7 @@ OwsHullEstimate ObjectWrenchSpace::estimateHull(std::size_t points) {
   return estimate;
 }
 
-const std::vector<int>& ObjectWrenchSpace::hullVertices(std::size_t memory_budget_bytes) const {
+const OwsHullVertices& ObjectWrenchSpace::hullVertices(std::size_t memory_budget_bytes) const {
   std::lock_guard lock(hull_mutex_);
   if (!hull_vertices_) {
     const OwsHullEstimate estimate = estimateHull(static_cast<std::size_t>(points_.rows()));
@@ -41,21 +41,21 @@ const std::vector<int>& ObjectWrenchSpace::hullVertices(std::size_t memory_budge
                        std::to_string(estimate.facets / 1000000.0).substr(0, 5) + " million facets and " +
                        std::to_string(estimate.bytes >> 20) + " MiB, over the memory budget of " +
                        std::to_string(memory_budget_bytes >> 20) +
-                       " MiB; use --ows-vertices all (equally exact) or raise --memory-budget");
+                       " MiB; use all OWS points as vertices (equally exact) or raise the memory budget");
     }
     ConvexHullOptions options;
     options.want_vertices = true;
     const ConvexHull hull = convexHull6(points_, options);
-    if (hull.status != ConvexHullStatus::kOk) throw InputError("CH(OWS) by qhull failed: " + hull.message);
-    hull_vertices_ = std::make_unique<std::vector<int>>(hull.vertices);
-    hull_vertex_points_ = std::make_unique<WrenchPoints>(points_(hull.vertices, Eigen::all));
+    auto vertices = std::make_unique<OwsHullVertices>();
+    vertices->status = hull.status;
+    vertices->message = hull.message;
+    if (hull.status == ConvexHullStatus::kOk) {
+      vertices->indices = hull.vertices;
+      vertices->points = points_(hull.vertices, Eigen::all);
+    }
+    hull_vertices_ = std::move(vertices);
   }
   return *hull_vertices_;
-}
-
-const WrenchPoints& ObjectWrenchSpace::hullVertexPoints(std::size_t memory_budget_bytes) const {
-  hullVertices(memory_budget_bytes);
-  return *hull_vertex_points_;
 }
 
 }  // namespace graspq

@@ -72,6 +72,28 @@ TEST_F(Cli, EvalWritesOneRecordPerGraspInOrder) {
   EXPECT_EQ(q1_records[2]["friction"], 1.0);
 }
 
+TEST_F(Cli, EvalThreadsGiveTheSameRecordsInTheSameOrder) {
+  const std::string files = " --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl");
+  for (const char* method : {"support", "brute", "paper"}) {
+    SCOPED_TRACE(method);
+    const CliRun one = graspq(std::string("eval --method ") + method + files);
+    const CliRun two = graspq(std::string("eval --threads 2 --method ") + method + files);
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    ASSERT_EQ(two.exit_code, 0) << two.err;
+    auto a = jsonLines(one.out), b = jsonLines(two.out);
+    ASSERT_EQ(a.size(), 10u);
+    ASSERT_EQ(b.size(), a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      a[i].erase("time_us");
+      b[i].erase("time_us");
+      EXPECT_EQ(a[i], b[i]) << "record " << i;
+    }
+  }
+  const CliRun bad = graspq("eval --threads 0" + files);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--threads must be >= 1"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, TableFormatIsReadable) {
   const CliRun run = graspq("eval --format table --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl"));
   ASSERT_EQ(run.exit_code, 0) << run.err;

@@ -18,16 +18,17 @@
 
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/mass_properties.h"
+#include "support/cli.h"
 #include "support/paths.h"
 
 namespace graspq {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using testing::CliRun;
+using testing::example;
+using testing::jsonLines;
+
+CliRun graspq(const std::string& arguments) { return testing::runCli(arguments); }
 
 /// A temporary file name of this process (CTest runs tests in parallel processes).
 std::filesystem::path temporary(const std::string& what) {
@@ -41,30 +42,6 @@ std::string readFile(const std::filesystem::path& path) {
   text << std::ifstream(path).rdbuf();
   return text.str();
 }
-
-/// Runs graspq with `arguments` (shell words), capturing stdout and stderr.
-CliRun graspq(const std::string& arguments) {
-  const auto err_path = temporary("stderr");
-  const std::string command = testing::cliPath().string() + " " + arguments + " 2>" + err_path.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("popen failed");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  const std::string err = readFile(err_path);
-  std::filesystem::remove(err_path);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
-}
-
-std::vector<nlohmann::json> jsonLines(const std::string& text) {
-  std::vector<nlohmann::json> records;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) records.push_back(nlohmann::json::parse(line));
-  return records;
-}
-
-std::string example(const std::string& name) { return (testing::sourceDir() / "examples" / name).string(); }
 
 /// The records without time_us (a measured time, the one field that differs from run to run).
 std::string withoutTimes(const std::string& text) {

@@ -18,17 +18,17 @@
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/ranking.h"
+#include "support/cli.h"
 #include "support/paths.h"
 #include "support/shapes.h"
 
 namespace graspq {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using testing::CliRun;
+using testing::example;
+
+CliRun graspq(const std::string& arguments) { return testing::runCli(arguments); }
 
 /// A directory of its own for this process's files (CTest runs tests in parallel processes).
 std::filesystem::path scratch() {
@@ -40,26 +40,7 @@ std::filesystem::path scratch() {
   return dir;
 }
 
-CliRun graspq(const std::string& arguments) {
-  static int calls = 0;
-  const auto err_path = scratch() / ("run-" + std::to_string(++calls) + ".err");
-  const std::string command = testing::cliPath().string() + " " + arguments + " 2>" + err_path.string();
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("popen failed");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  std::stringstream err;
-  {
-    std::ifstream err_file(err_path);
-    err << err_file.rdbuf();
-  }
-  std::filesystem::remove(err_path);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
 
-std::string example(const std::string& name) { return (testing::sourceDir() / "examples" / name).string(); }
 
 std::string writeFile(const std::string& name, const std::string& text) {
   const auto path = scratch() / name;

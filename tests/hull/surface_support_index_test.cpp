@@ -8,6 +8,7 @@
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/wrench/wrench_space.h"
+#include "support/evaluation.h"
 #include "support/paths.h"
 #include "support/shapes.h"
 
@@ -120,11 +121,11 @@ TEST(SurfaceSupportIndex, UnitNormalConventionUsesTheGenericIndexAndStaysExact) 
   for (int trial = 0; trial < 100 && checked < 5; ++trial) {
     const std::vector<Contact> contacts = testing::randomContacts(object.mesh(), 4, random);
     EvaluationOptions options;
-    options.method = "brute";
-    const GraspQuality brute = object.evaluate(contacts, model, options);
+    options.method = Method::kBrute;
+    const GraspQuality brute = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
     if (!brute.force_closure) continue;
-    options.method = "support";
-    const GraspQuality support = object.evaluate(contacts, model, options);
+    options.method = Method::kSupport;
+    const GraspQuality support = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
     ASSERT_EQ(support.status, QualityStatus::kOk) << support.message;
     EXPECT_NEAR(support.qows, brute.qows, 1e-9 * brute.qows);
     EXPECT_NEAR(support.q1, brute.q1, 1e-9 * brute.q1);

@@ -10,6 +10,7 @@
 #include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
+#include "support/evaluation.h"
 #include "support/paths.h"
 #include "support/shapes.h"
 
@@ -46,7 +47,7 @@ TEST(BruteForce, Q1OfTheSymmetricCubeGraspByHand) {
   const GraspedObject cube(testing::box(1, 1, 1, 2));
   ASSERT_NEAR(cube.properties().rho, std::sqrt(3.0), 1e-15);
   for (double mu : {0.1, 0.2, 0.3}) {
-    const GraspQuality q = cube.evaluate(cubeFaceCentres(), {mu, 4}, bothMetrics());
+    const GraspQuality q = cube.evaluate(cubeFaceCentres(), ::graspq::testing::withModel(bothMetrics(), FrictionModel{mu, 4}));
     ASSERT_EQ(q.status, QualityStatus::kOk) << q.message;
     EXPECT_NEAR(q.q1, mu / (3.0 * std::sqrt(1 + mu * mu)), 1e-12) << "mu " << mu;
   }
@@ -79,14 +80,14 @@ TEST(BruteForce, InvariantUnderRigidMotionOfObjectAndContacts) {
   int checked = 0;
   for (int trial = 0; trial < 200 && checked < 8; ++trial) {
     const std::vector<Contact> contacts = testing::randomContacts(mesh, 4, random);
-    const GraspQuality q = object.evaluate(contacts, {0.5, 8}, bothMetrics());
+    const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(bothMetrics(), FrictionModel{0.5, 8}));
     if (!q.force_closure) continue;
     const Eigen::Matrix3d r = rotations[static_cast<std::size_t>(trial) % rotations.size()];
     const Eigen::Vector3d t(1.0, -3.0, 0.5);
     const GraspedObject moved(testing::transformed(mesh, r, t));
     std::vector<Contact> moved_contacts;
     for (const Contact& c : contacts) moved_contacts.push_back({r * c.position + t, r * c.normal});
-    const GraspQuality m = moved.evaluate(moved_contacts, {0.5, 8}, bothMetrics());
+    const GraspQuality m = moved.evaluate(moved_contacts, ::graspq::testing::withModel(bothMetrics(), FrictionModel{0.5, 8}));
     ASSERT_TRUE(m.force_closure);
     EXPECT_LT(relativeDifference(m.q1, q.q1), 1e-9);
     EXPECT_LT(relativeDifference(m.qows, q.qows), 1e-9);
@@ -111,8 +112,8 @@ TEST(BruteForce, GeneralRotationChangesOnlyTheConeDiscretisation) {
     for (const Contact& c : contacts) moved_contacts.push_back({r * c.position + Eigen::Vector3d(0.2, 0.1, -0.4), r * c.normal});
     EvaluationOptions q1_only;
     q1_only.metrics.qows = false;
-    const GraspQuality a4 = object.evaluate(contacts, {0.5, 4}, q1_only), b4 = moved.evaluate(moved_contacts, {0.5, 4}, q1_only);
-    const GraspQuality a64 = object.evaluate(contacts, {0.5, 16}, q1_only), b64 = moved.evaluate(moved_contacts, {0.5, 16}, q1_only);
+    const GraspQuality a4 = object.evaluate(contacts, ::graspq::testing::withModel(q1_only, FrictionModel{0.5, 4})), b4 = moved.evaluate(moved_contacts, ::graspq::testing::withModel(q1_only, FrictionModel{0.5, 4}));
+    const GraspQuality a64 = object.evaluate(contacts, ::graspq::testing::withModel(q1_only, FrictionModel{0.5, 16})), b64 = moved.evaluate(moved_contacts, ::graspq::testing::withModel(q1_only, FrictionModel{0.5, 16}));
     if (!a4.force_closure || !b4.force_closure) continue;
     change_coarse = std::max(change_coarse, relativeDifference(a4.q1, b4.q1));
     change_fine = std::max(change_fine, relativeDifference(a64.q1, b64.q1));
@@ -133,17 +134,17 @@ TEST(BruteForce, QowsInvariantUnderUniformScalingAndTorqueScaling) {
   int checked = 0;
   for (int trial = 0; trial < 300 && checked < 8; ++trial) {
     const std::vector<Contact> contacts = testing::randomContacts(mesh, 4, random);
-    const GraspQuality q = object.evaluate(contacts, {0.5, 8}, bothMetrics());
+    const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(bothMetrics(), FrictionModel{0.5, 8}));
     if (!q.force_closure) continue;
     std::vector<Contact> scaled_contacts = contacts;
     for (Contact& c : scaled_contacts) c.position *= 7.5;
-    const GraspQuality s = scaled.evaluate(scaled_contacts, {0.5, 8}, bothMetrics());
+    const GraspQuality s = scaled.evaluate(scaled_contacts, ::graspq::testing::withModel(bothMetrics(), FrictionModel{0.5, 8}));
     EXPECT_LT(relativeDifference(s.qows, q.qows), 1e-9);
     EXPECT_LT(relativeDifference(s.q1, q.q1), 1e-9) << "torque/rho is scale free too";
     for (double torque_scale : {0.01, 1.0, 250.0}) {
       EvaluationOptions options;
       options.torque_scale = torque_scale;
-      const GraspQuality t = object.evaluate(contacts, {0.5, 8}, options);
+      const GraspQuality t = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
       ASSERT_TRUE(t.force_closure);
       EXPECT_LT(relativeDifference(t.qows, q.qows), 1e-9) << "torque scale " << torque_scale;
     }
@@ -155,9 +156,9 @@ TEST(BruteForce, QowsInvariantUnderUniformScalingAndTorqueScaling) {
 TEST(BruteForce, TorqueScaleChangesQ1) {
   const GraspedObject cube(testing::box(1, 1, 1, 2));
   EvaluationOptions options;
-  const GraspQuality a = cube.evaluate(cubeFaceCentres(), {0.2, 4}, options);
+  const GraspQuality a = cube.evaluate(cubeFaceCentres(), ::graspq::testing::withModel(options, FrictionModel{0.2, 4}));
   options.torque_scale = 1.0;
-  const GraspQuality b = cube.evaluate(cubeFaceCentres(), {0.2, 4}, options);
+  const GraspQuality b = cube.evaluate(cubeFaceCentres(), ::graspq::testing::withModel(options, FrictionModel{0.2, 4}));
   EXPECT_GT(std::abs(a.q1 - b.q1), 1e-3);
   EXPECT_LT(relativeDifference(a.qows, b.qows), 1e-12);
 }
@@ -175,7 +176,7 @@ TEST(BruteForce, DegenerateGraspsAreNotForceClosure) {
   };
   for (const auto& [name, contacts] : cases) {
     SCOPED_TRACE(name);
-    const GraspQuality q = sphere.evaluate(contacts, {0.5, 8}, bothMetrics());
+    const GraspQuality q = sphere.evaluate(contacts, ::graspq::testing::withModel(bothMetrics(), FrictionModel{0.5, 8}));
     EXPECT_FALSE(q.force_closure);
     EXPECT_EQ(q.status, QualityStatus::kNotForceClosure) << q.message;
     EXPECT_EQ(q.q1, 0.0);
@@ -227,7 +228,7 @@ TEST(Reference, MatchesIndependentImplementation) {
       FrictionModel model;
       if (line.grasp->friction) model.friction = *line.grasp->friction;
       if (line.grasp->cone_edges) model.cone_edges = *line.grasp->cone_edges;
-      const GraspQuality q = object.evaluate(line.grasp->contacts, model, bothMetrics());
+      const GraspQuality q = object.evaluate(line.grasp->contacts, ::graspq::testing::withModel(bothMetrics(), model));
       EXPECT_EQ(q.force_closure, expected["force_closure"].get<bool>()) << line.id;
       EXPECT_LE(relativeDifference(q.q1, expected["q1"]), 1e-9) << line.id << " q1 " << q.q1;
       EXPECT_LE(relativeDifference(q.qows, expected["qows"]), 1e-9) << line.id << " qows " << q.qows;

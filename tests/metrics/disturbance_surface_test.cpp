@@ -16,6 +16,7 @@
 #include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
+#include "support/evaluation.h"
 #include "support/lp_ray.h"
 #include "support/paths.h"
 #include "support/shapes.h"
@@ -27,7 +28,7 @@ double relativeDifference(double a, double b) { return std::abs(a - b) / std::ma
 
 EvaluationOptions bruteOptions() {
   EvaluationOptions options;
-  options.method = "brute";
+  options.method = Method::kBrute;
   return options;
 }
 
@@ -36,7 +37,7 @@ std::vector<Contact> forceClosureGrasp(const GraspedObject& object, const Fricti
                                        std::mt19937_64& random) {
   for (int attempt = 0; attempt < 1000; ++attempt) {
     std::vector<Contact> contacts = testing::randomContacts(object.mesh(), n, random);
-    const GraspQuality q = object.evaluate(contacts, model, bruteOptions());
+    const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model));
     if (q.force_closure && q.q1 > 1e-6) return contacts;
   }
   ADD_FAILURE() << "no force-closure grasp in 1000 attempts";
@@ -385,7 +386,7 @@ void expectOwsEdgeStatements(const GraspedObject& object, const std::vector<Cont
   const DisturbanceCones cones(object.mesh(), object.properties(), model, options);
   const DisturbanceResistance resistance(cones, contacts);
   ASSERT_EQ(resistance.status(), QualityStatus::kOk) << resistance.message();
-  const GraspQuality brute = object.evaluate(contacts, model, bruteOptions());
+  const GraspQuality brute = object.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model));
   ASSERT_TRUE(brute.force_closure);
   const OwsEdgeCheck check = resistance.owsEdgeCheck();
   ASSERT_EQ(check.directions, static_cast<std::size_t>(cones.vertexCount() * model.cone_edges));
@@ -458,7 +459,7 @@ TEST(OwsEdgeCheck, EqualsQowsWhenTheConesAreDisjoint) {
   int grasps = 0;
   for (int attempt = 0; attempt < 400 && grasps < 3; ++attempt) {
     const std::vector<Contact> contacts = testing::randomContacts(icosahedron.mesh(), 5, random);
-    if (!icosahedron.evaluate(contacts, model, bruteOptions()).force_closure) continue;
+    if (!icosahedron.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model)).force_closure) continue;
     ++grasps;
     for (AdmissibleCone cone : {AdmissibleCone::kPolyhedral, AdmissibleCone::kCircular}) {
       double ratio = 0.0;
@@ -477,7 +478,7 @@ TEST(DisturbanceSurface, PolyhedralIntensityIsAtLeastQowsCosAlphaEverywhere) {
   const DisturbanceCones cones(blob.mesh(), blob.properties(), model);
   const DisturbanceResistance resistance(cones, contacts);
   ASSERT_EQ(resistance.status(), QualityStatus::kOk);
-  const double qows = blob.evaluate(contacts, model, bruteOptions()).qows;
+  const double qows = blob.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model)).qows;
   const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(3));
   const double cos_alpha = 1.0 / std::sqrt(1.25);
   std::vector<int> admitting;
@@ -549,7 +550,7 @@ TEST(DisturbanceResistance, LimitingDisturbanceLiesOnItsFacet) {
   const DisturbanceCones cones(blob.mesh(), blob.properties(), model);
   const DisturbanceResistance resistance(cones, contacts);
   const LimitingDisturbance limit = resistance.limiting();
-  const GraspQuality brute = blob.evaluate(contacts, model, bruteOptions());
+  const GraspQuality brute = blob.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model));
   EXPECT_LT(relativeDifference(limit.qows, brute.qows), 1e-9);
   const MeshProperties& p = blob.properties();
   EXPECT_EQ(limit.position, blob.mesh().vertices.row(limit.mesh_vertex).transpose());
@@ -586,7 +587,7 @@ TEST(OwsEdgeCheck, StatementsHoldOnRealMeshes) {
       if (done == c.count) break;
       ASSERT_TRUE(line.grasp) << line.error;
       FrictionModel model{line.grasp->friction.value_or(0.5), line.grasp->cone_edges.value_or(8)};
-      if (!object.evaluate(line.grasp->contacts, model, bruteOptions()).force_closure) continue;
+      if (!object.evaluate(line.grasp->contacts, ::graspq::testing::withModel(bruteOptions(), model)).force_closure) continue;
       ++done;
       for (AdmissibleCone cone : {AdmissibleCone::kPolyhedral, AdmissibleCone::kCircular}) {
         SCOPED_TRACE(std::string(c.mesh) + " " + line.id + " " + std::string(toString(cone)));

@@ -372,19 +372,19 @@ TEST(EllipsoidQuality, NeverExceedsQowsOnRandomGrasps) {
       const std::vector<Contact> contacts = testing::randomContacts(object_spec.mesh, 4, random);
       const WrenchPoints gws = graspWrenchPoints(contacts, object.properties().center_of_mass, model, scale);
       const GraspQuality brute = bruteForceQuality(gws, ows, {});
-      const EllipsoidQuality q = ellipsoidQualityFullHull(gws, e);
-      EXPECT_EQ(q.quality.method, "ellipsoid-qhull");
-      ASSERT_EQ(q.quality.status, brute.status) << q.quality.message;
-      ASSERT_EQ(q.quality.force_closure, brute.force_closure);
-      EXPECT_EQ(q.quality.full_hull_facets, brute.full_hull_facets);
+      const GraspQuality q = ellipsoidQualityFullHull(gws, e);
+      EXPECT_EQ(q.method, Method::kEllipsoidQhull);
+      ASSERT_EQ(q.status, brute.status) << q.message;
+      ASSERT_EQ(q.force_closure, brute.force_closure);
+      EXPECT_EQ(q.full_hull_facets, brute.full_hull_facets);
       if (!brute.force_closure) {
         EXPECT_EQ(q.qellipsoid, 0.0);
-        EXPECT_EQ(q.quality.q1, 0.0);
+        EXPECT_EQ(q.q1, 0.0);
         continue;
       }
       ++here;
       ++force_closure;
-      EXPECT_EQ(q.quality.q1, brute.q1);
+      EXPECT_EQ(q.q1, brute.q1);
       EXPECT_GT(q.qellipsoid, 0.0);
       EXPECT_LE(q.qellipsoid, brute.qows * (1.0 + 1e-12)) << "trial " << trial;
       const GraspQuality symmetric_q = bruteForceQuality(gws, symmetric, {false, true});
@@ -426,10 +426,10 @@ TEST(EllipsoidQuality, InvariantUnderTorqueScale) {
     for (int trial = 0; trial < 200 && here < 5; ++trial) {
       const std::vector<Contact> contacts = testing::randomContacts(mesh, 4, grasps);
       const Eigen::Vector3d& c = object.properties().center_of_mass;
-      const EllipsoidQuality a = ellipsoidQualityFullHull(graspWrenchPoints(contacts, c, model, rho), e);
-      if (!a.quality.force_closure) continue;
-      const EllipsoidQuality b = ellipsoidQualityFullHull(graspWrenchPoints(contacts, c, model, torque_scale), f);
-      ASSERT_TRUE(b.quality.force_closure);
+      const GraspQuality a = ellipsoidQualityFullHull(graspWrenchPoints(contacts, c, model, rho), e);
+      if (!a.force_closure) continue;
+      const GraspQuality b = ellipsoidQualityFullHull(graspWrenchPoints(contacts, c, model, torque_scale), f);
+      ASSERT_TRUE(b.force_closure);
       EXPECT_NEAR(b.qellipsoid, a.qellipsoid, 1e-6 * a.qellipsoid) << "torque scale " << torque_scale;
       ++here;
       ++checked;
@@ -448,28 +448,28 @@ TEST(EllipsoidQuality, NotForceClosureAndDegenerateEllipsoid) {
   const Eigen::Vector3d& c = object.properties().center_of_mass;
   {
     const std::vector<Contact> two{{x, x}, {-x, -x}};  // rank < 6
-    const EllipsoidQuality q = ellipsoidQualityFullHull(graspWrenchPoints(two, c, model, rho), e);
-    EXPECT_EQ(q.quality.status, QualityStatus::kNotForceClosure);
-    EXPECT_FALSE(q.quality.force_closure);
+    const GraspQuality q = ellipsoidQualityFullHull(graspWrenchPoints(two, c, model, rho), e);
+    EXPECT_EQ(q.status, QualityStatus::kNotForceClosure);
+    EXPECT_FALSE(q.force_closure);
     EXPECT_EQ(q.qellipsoid, 0.0);
-    EXPECT_NE(q.quality.message.find("rank"), std::string::npos) << q.quality.message;
+    EXPECT_NE(q.message.find("rank"), std::string::npos) << q.message;
   }
   {
     // Every edge force f has f . (1,1,1) < 0 (mu = 0.5): the plane of that pure force separates
     // the origin from the GWS, which has rank 6.
     const Eigen::Vector3d d = Eigen::Vector3d::Ones().normalized();
     const std::vector<Contact> one_side{{x, x}, {y, y}, {z, z}, {d, d}};
-    const EllipsoidQuality q = ellipsoidQualityFullHull(graspWrenchPoints(one_side, c, model, rho), e);
-    EXPECT_EQ(q.quality.status, QualityStatus::kNotForceClosure) << q.quality.message;
+    const GraspQuality q = ellipsoidQualityFullHull(graspWrenchPoints(one_side, c, model, rho), e);
+    EXPECT_EQ(q.status, QualityStatus::kNotForceClosure) << q.message;
     EXPECT_EQ(q.qellipsoid, 0.0);
   }
   {
     OriginEllipsoid flat;  // default: rank deficient
     const std::vector<Contact> three{{x, x}, {-x, -x}, {z, z}};
-    const EllipsoidQuality q = ellipsoidQualityFullHull(graspWrenchPoints(three, c, model, rho), flat);
-    EXPECT_EQ(q.quality.status, QualityStatus::kDegenerateInput);
-    EXPECT_EQ(q.quality.method, "ellipsoid-qhull");
-    EXPECT_FALSE(q.quality.message.empty());
+    const GraspQuality q = ellipsoidQualityFullHull(graspWrenchPoints(three, c, model, rho), flat);
+    EXPECT_EQ(q.status, QualityStatus::kDegenerateInput);
+    EXPECT_EQ(q.method, Method::kEllipsoidQhull);
+    EXPECT_FALSE(q.message.empty());
   }
 }
 
@@ -490,14 +490,14 @@ TEST(EllipsoidQuality, IterationLimitEllipsoidIsStillConservative) {
   int checked = 0;
   for (int trial = 0; trial < 300 && checked < 5; ++trial) {
     const WrenchPoints gws = graspWrenchPoints(testing::randomContacts(mesh, 4, random), object.properties().center_of_mass, model, rho);
-    const EllipsoidQuality q = ellipsoidQualityFullHull(gws, rough);
-    if (!q.quality.force_closure) continue;
-    EXPECT_EQ(q.quality.status, QualityStatus::kOk);
-    EXPECT_FALSE(q.quality.message.empty());
+    const GraspQuality q = ellipsoidQualityFullHull(gws, rough);
+    if (!q.force_closure) continue;
+    EXPECT_EQ(q.status, QualityStatus::kOk);
+    EXPECT_FALSE(q.message.empty());
     const GraspQuality brute = bruteForceQuality(gws, ows, {});
     EXPECT_LE(q.qellipsoid, brute.qows * (1.0 + 1e-12));
     EXPECT_GT(q.qellipsoid, 0.0);
-    EXPECT_TRUE(ellipsoidQualityFullHull(gws, best).quality.message.empty());
+    EXPECT_TRUE(ellipsoidQualityFullHull(gws, best).message.empty());
     ++checked;
   }
   EXPECT_EQ(checked, 5);

@@ -8,6 +8,7 @@
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/surface_sampling.h"
+#include "support/evaluation.h"
 #include "support/grasp_sweep.h"
 #include "support/paths.h"
 #include "support/shapes.h"
@@ -40,8 +41,8 @@ Sweep sweep(const GraspedObject& object, int count, std::uint64_t seed, const st
                                          : static_cast<testing::Degeneracy>(1 + random() % 5);
     const std::vector<Contact> contacts = testing::sweepGrasp(sampler, n, degeneracy, random);
     EvaluationOptions options;
-    options.method = "brute";
-    const GraspQuality reference = object.evaluate(contacts, model, options);
+    options.method = Method::kBrute;
+    const GraspQuality reference = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
     ++result.grasps;
     if (reference.force_closure) {
       ++result.force_closure;
@@ -51,12 +52,12 @@ Sweep sweep(const GraspedObject& object, int count, std::uint64_t seed, const st
       SCOPED_TRACE(method + " grasp " + std::to_string(g) + " (" + std::string(testing::toString(degeneracy)) +
                    ") n=" + std::to_string(n) + " d=" +
                    std::to_string(model.cone_edges) + " mu=" + std::to_string(model.friction));
-      options.method = method;
-      options.metrics = methodMetrics(method);
+      options.method = parseMethod(method);
+      options.metrics = methodMetrics(parseMethod(method));
       options.metrics.qtws = false;
-      const GraspQuality q = object.evaluate(contacts, model, options);
+      const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
       EXPECT_EQ(q.force_closure, reference.force_closure) << q.message << " / " << reference.message;
-      EXPECT_EQ(q.method, method);
+      EXPECT_EQ(toString(q.method), method);
       if (q.force_closure != reference.force_closure) continue;
       if (!reference.force_closure) {
         EXPECT_EQ(q.q1, 0.0);
@@ -110,13 +111,13 @@ TEST(MethodsAgreement, PaperWithHullVerticesOnASmallMesh) {
   for (int trial = 0; trial < 100 && checked < 10; ++trial) {
     const std::vector<Contact> contacts = testing::randomContacts(object.mesh(), 4, random);
     EvaluationOptions options;
-    options.method = "brute";
-    const GraspQuality reference = object.evaluate(contacts, {0.5, 8}, options);
+    options.method = Method::kBrute;
+    const GraspQuality reference = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
     if (!reference.force_closure) continue;
-    options.method = "paper";
-    options.metrics = methodMetrics("paper");
+    options.method = Method::kPaper;
+    options.metrics = methodMetrics(Method::kPaper);
     options.ows_vertices = OwsVertices::kHull;
-    const GraspQuality q = object.evaluate(contacts, {0.5, 8}, options);
+    const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
     EXPECT_LE(relativeDifference(q.qows, reference.qows), 1e-9);
     ++checked;
   }
@@ -124,9 +125,30 @@ TEST(MethodsAgreement, PaperWithHullVerticesOnASmallMesh) {
   const GraspedObject fresh(testing::icosphere(1));
   const ObjectWrenchSpace& ows = fresh.objectWrenchSpace({0.5, 8}, fresh.properties().rho);
   EXPECT_THROW(ows.hullVertices(1), InputError) << "refused over the memory budget";
-  const std::size_t vertices = ows.hullVertices(std::size_t{1} << 30).size();
+  const OwsHullVertices& hull = ows.hullVertices(std::size_t{1} << 30);
+  ASSERT_TRUE(hull.ok()) << hull.message;
+  const std::size_t vertices = hull.indices.size();
   EXPECT_GT(vertices, 0u);
   EXPECT_LE(vertices, 336u);
+  EXPECT_EQ(hull.points.rows(), static_cast<Eigen::Index>(vertices));
+}
+
+TEST(MethodsAgreement, OwsHullFailureIsAStatusWithQhullsMessage) {
+  // Points in a 5-dimensional subspace: qhull cannot build CH(OWS). That is a numerical outcome
+  // of the set, reported (and kept) as a status, not thrown as an input error.
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> normal;
+  WrenchPoints flat(40, 6);
+  for (Eigen::Index i = 0; i < flat.rows(); ++i) {
+    for (int k = 0; k < 5; ++k) flat(i, k) = normal(random);
+    flat(i, 5) = 0.0;
+  }
+  const ObjectWrenchSpace ows(flat);
+  const OwsHullVertices& hull = ows.hullVertices(std::size_t{1} << 30);
+  EXPECT_FALSE(hull.ok());
+  EXPECT_FALSE(hull.message.empty());
+  EXPECT_TRUE(hull.indices.empty());
+  EXPECT_EQ(&ows.hullVertices(std::size_t{1} << 30), &hull) << "the failure is kept, not recomputed";
 }
 
 TEST(MethodsAgreement, EllipsoidAndTaskWrenchSpaceMethods) {
@@ -142,19 +164,19 @@ TEST(MethodsAgreement, EllipsoidAndTaskWrenchSpaceMethods) {
     const std::vector<Contact> contacts = testing::randomContacts(object.mesh(), 4, random);
     EvaluationOptions options;
     options.task_wrenches = tws;
-    options.method = "brute";
+    options.method = Method::kBrute;
     options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = true};
-    const GraspQuality brute = object.evaluate(contacts, {0.5, 8}, options);
+    const GraspQuality brute = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
     if (!brute.force_closure) continue;
-    options.method = "support";
-    const GraspQuality support = object.evaluate(contacts, {0.5, 8}, options);
+    options.method = Method::kSupport;
+    const GraspQuality support = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
     EXPECT_LE(relativeDifference(support.qtws, brute.qtws), 1e-9);
     EXPECT_GT(brute.qtws, 0.0);
     options.metrics = {.q1 = false, .qows = false, .qellipsoid = true, .qtws = false};
-    options.method = "ellipsoid-qhull";
-    const GraspQuality full = object.evaluate(contacts, {0.5, 8}, options);
-    options.method = "ellipsoid-partial";
-    const GraspQuality partial = object.evaluate(contacts, {0.5, 8}, options);
+    options.method = Method::kEllipsoidQhull;
+    const GraspQuality full = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
+    options.method = Method::kEllipsoidPartial;
+    const GraspQuality partial = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
     ASSERT_TRUE(full.force_closure && partial.force_closure);
     EXPECT_LE(relativeDifference(full.qellipsoid, partial.qellipsoid), 1e-9);
     EXPECT_GT(full.qellipsoid, 0.0);
@@ -166,7 +188,7 @@ TEST(MethodsAgreement, EllipsoidAndTaskWrenchSpaceMethods) {
 
 TEST(MethodsAgreement, OptionsAreValidated) {
   EvaluationOptions options;
-  options.method = "pqh";
+  options.method = Method::kPqh;
   options.metrics = {.q1 = true, .qows = true};
   try {
     validateEvaluationOptions(options);
@@ -174,7 +196,7 @@ TEST(MethodsAgreement, OptionsAreValidated) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "method 'pqh' does not compute qows (it computes q1)");
   }
-  options.method = "support";
+  options.method = Method::kSupport;
   options.metrics = {.q1 = false, .qows = false, .qellipsoid = false, .qtws = true};
   EXPECT_THROW(validateEvaluationOptions(options), InputError);  // qtws without --tws
 }

@@ -138,16 +138,16 @@ TEST(SupportMethod, AgreesWithBruteForceOnRandomGrasps) {
     const auto t2 = std::chrono::steady_clock::now();
     seconds_brute += std::chrono::duration<double>(t1 - t0).count();
     seconds_pqh += std::chrono::duration<double>(t2 - t1).count();
-    const GraspQuality with_ball = supportQuality(engine, gws, ball, options);
-    const GraspQuality with_ows = supportQuality(engine, gws, ows_support, options);
+    const GraspQuality with_ball = supportQuality(engine, gws, ball, Metric::kQows, options);
+    const GraspQuality with_ows = supportQuality(engine, gws, ows_support, Metric::kQows, options);
     const GraspQuality combined =
         supportMethodQuality(engine, gws, &ows_support, MetricSelection{true, true}, options);
     const Eigen::Matrix<double, 6, 6> shape = randomShape(random);
-    const GraspQuality with_ellipsoid = supportQuality(engine, gws, EllipsoidSupport(shape), options);
+    const GraspQuality with_ellipsoid = supportQuality(engine, gws, EllipsoidSupport(shape), Metric::kQellipsoid, options);
     ASSERT_NE(brute.status, QualityStatus::kNumericalFailure) << what << ": " << brute.message;
 
-    EXPECT_EQ(pqh.method, "pqh");
-    EXPECT_EQ(with_ows.method, "support");
+    EXPECT_EQ(pqh.method, Method::kPqh);
+    EXPECT_EQ(with_ows.method, Method::kSupport);
     bool failed = false;
     for (const GraspQuality* r : {&pqh, &with_ball, &with_ows, &combined, &with_ellipsoid}) {
       if (r->status == QualityStatus::kNumericalFailure) {
@@ -157,11 +157,12 @@ TEST(SupportMethod, AgreesWithBruteForceOnRandomGrasps) {
       if (r->force_closure) {
         EXPECT_GE(r->facets_built, 7u) << what;  // 0 when rank < 6 (no simplex)
       }
-      EXPECT_EQ(r->force_closure, brute.force_closure) << what << " (" << r->method << "): " << r->message;
+      EXPECT_EQ(r->force_closure, brute.force_closure) << what << " (" << toString(r->method) << "): " << r->message;
       if (!r->force_closure) {
         EXPECT_EQ(r->status, QualityStatus::kNotForceClosure) << what;
         EXPECT_EQ(r->q1, 0.0);
         EXPECT_EQ(r->qows, 0.0);
+        EXPECT_EQ(r->qellipsoid, 0.0);
       }
     }
     if (failed) {
@@ -179,12 +180,12 @@ TEST(SupportMethod, AgreesWithBruteForceOnRandomGrasps) {
     EXPECT_TRUE(relativelyEqual(combined.q1, brute.q1, 1e-9)) << what;
     EXPECT_TRUE(relativelyEqual(combined.qows, brute.qows, 1e-9)) << what;
     const double ellipsoid = ellipsoidReference(convexHull6(gws), shape);
-    EXPECT_TRUE(relativelyEqual(with_ellipsoid.qows, ellipsoid, 1e-9)) << what << ": " << with_ellipsoid.qows << " vs " << ellipsoid;
+    EXPECT_TRUE(relativelyEqual(with_ellipsoid.qellipsoid, ellipsoid, 1e-9)) << what << ": " << with_ellipsoid.qellipsoid << " vs " << ellipsoid;
     q1_agree += relativelyEqual(pqh.q1, brute.q1, 1e-9);
     ball_agree += relativelyEqual(with_ball.qows, brute.q1, 1e-9);
     qows_agree += relativelyEqual(with_ows.qows, brute.qows, 1e-9);
     combined_agree += relativelyEqual(combined.q1, brute.q1, 1e-9) && relativelyEqual(combined.qows, brute.qows, 1e-9);
-    ellipsoid_agree += relativelyEqual(with_ellipsoid.qows, ellipsoid, 1e-9);
+    ellipsoid_agree += relativelyEqual(with_ellipsoid.qellipsoid, ellipsoid, 1e-9);
     built_q1.push_back(static_cast<double>(pqh.facets_built));
     built_qows.push_back(static_cast<double>(with_ows.facets_built));
     built_ellipsoid.push_back(static_cast<double>(with_ellipsoid.facets_built));
@@ -254,7 +255,7 @@ void expectAgreementOnDegenerateGrasp(const WrenchPoints& gws, const std::string
       EXPECT_EQ(r->q1, 0.0);
       EXPECT_EQ(r->qows, 0.0);
     } else if (r->status == QualityStatus::kOk) {
-      EXPECT_TRUE(relativelyEqual(r->q1, brute.q1, 1e-9)) << r->method << ": " << r->q1 << " vs " << brute.q1;
+      EXPECT_TRUE(relativelyEqual(r->q1, brute.q1, 1e-9)) << toString(r->method) << ": " << r->q1 << " vs " << brute.q1;
     }
   }
   if (brute.force_closure && support.status == QualityStatus::kOk) {
@@ -463,7 +464,7 @@ TEST(SupportMethod, ReportsMethodEffortAndStatuses) {
     r = partialHullQ1(gws);
   } while (!r.force_closure);
   EXPECT_EQ(r.status, QualityStatus::kOk);
-  EXPECT_EQ(r.method, "pqh");
+  EXPECT_EQ(r.method, Method::kPqh);
   EXPECT_GE(r.facets_built, 7u);
   EXPECT_EQ(r.full_hull_facets, 0u);
   EXPECT_GT(r.q1, 0.0);
@@ -473,7 +474,7 @@ TEST(SupportMethod, ReportsMethodEffortAndStatuses) {
   // Only Q1 through the combined entry point.
   const GraspQuality only_q1 = supportMethodQuality(gws, nullptr, MetricSelection{true, false});
   EXPECT_EQ(only_q1.status, QualityStatus::kOk);
-  EXPECT_EQ(only_q1.method, "support");
+  EXPECT_EQ(only_q1.method, Method::kSupport);
   EXPECT_DOUBLE_EQ(only_q1.q1, r.q1);
   // A disturbance set on the far side of every facet normal (h <= 0 everywhere is impossible for
   // a full-dimensional GWS around the origin, but a single point v gives h(n) = v.n <= 0 on half
@@ -481,7 +482,7 @@ TEST(SupportMethod, ReportsMethodEffortAndStatuses) {
   WrenchPoints single(1, 6);
   single.row(0) = gws.colwise().mean();
   const PointSetSupport one(single);
-  const GraspQuality q = supportQuality(gws, one);
+  const GraspQuality q = supportQuality(gws, one, Metric::kQows);
   ASSERT_EQ(q.status, QualityStatus::kOk) << q.message;
   const ConvexHull hull = convexHull6(gws);
   double expected = std::numeric_limits<double>::infinity();
@@ -510,12 +511,12 @@ TEST(SupportMethod, QowsIsInvariantUnderTorqueScaling) {
   for (int trial = 0; trial < 100 && checked < 5; ++trial) {
     const WrenchPoints gws = randomGws(4, 8, 0.5, 0.0, random);
     const PointSetSupport h(ows);
-    const GraspQuality a = supportQuality(gws, h);
+    const GraspQuality a = supportQuality(gws, h, Metric::kQows);
     if (!a.force_closure) continue;
     WrenchPoints gws2 = gws, ows2 = ows;
     gws2.rightCols(3) *= 3.0;
     ows2.rightCols(3) *= 3.0;
-    const GraspQuality b = supportQuality(gws2, PointSetSupport(ows2));
+    const GraspQuality b = supportQuality(gws2, PointSetSupport(ows2), Metric::kQows);
     ASSERT_TRUE(b.force_closure);
     EXPECT_TRUE(relativelyEqual(a.qows, b.qows, 1e-9)) << a.qows << " vs " << b.qows;
     ++checked;

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "graspq/mesh/load_mesh.h"
+#include "support/evaluation.h"
 #include "support/paths.h"
 #include "support/shapes.h"
 
@@ -35,7 +36,7 @@ std::vector<std::pair<double, std::size_t>> referenceTop(const GraspedObject& ob
   for (std::size_t i = 0; i < o.samples; ++i) {
     const Candidate c = drawer.draw(i);
     if (c.rejection != CandidateRejection::kNone) continue;
-    const GraspQuality q = object.evaluate(c.contacts, o.friction, evaluation);
+    const GraspQuality q = object.evaluate(c.contacts, ::graspq::testing::withModel(evaluation, o.friction));
     if (q.status == QualityStatus::kOk) all.emplace_back(valueOf(q, o.metric), i);
   }
   std::sort(all.begin(), all.end(),
@@ -162,7 +163,7 @@ TEST(Plan, RankingIsTheTopKOfEveryCandidateEvaluatedInOrder) {
       EXPECT_EQ(result.ranking[r].candidate, expected[r].second) << "rank " << r;
       EXPECT_EQ(valueOf(result.ranking[r].quality, metric), expected[r].first);
       EXPECT_TRUE(result.ranking[r].quality.force_closure);
-      EXPECT_EQ(result.ranking[r].quality.method, "support");
+      EXPECT_EQ(result.ranking[r].quality.method, Method::kSupport);
     }
     EXPECT_EQ(result.candidates, 400u);
     EXPECT_EQ(result.evaluated, 400u);

@@ -17,6 +17,7 @@
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/surface_sampling.h"
+#include "support/evaluation.h"
 #include "support/grasp_sweep.h"
 
 using namespace graspq;
@@ -75,17 +76,17 @@ int main(int argc, char** argv) {
       ++degenerate[degeneracy];
       object.objectWrenchSpace(model, object.properties().rho).supportIndex();  // set-up, not timed
       EvaluationOptions options;
-      options.method = "brute";
-      options.metrics = methodMetrics("brute");
+      options.method = Method::kBrute;
+      options.metrics = methodMetrics(Method::kBrute);
       options.metrics.qtws = false;
-      const GraspQuality reference = object.evaluate(contacts, model, options);
+      const GraspQuality reference = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
       for (const std::string& method : methods) {
-        options.method = method;
-        options.metrics = methodMetrics(method);  // pqh computes only q1, paper only qows
+        options.method = parseMethod(method);
+        options.metrics = methodMetrics(parseMethod(method));  // pqh computes only q1, paper only qows
         options.metrics.qtws = false;
         MethodStats& s = stats[method];
         const auto t0 = std::chrono::steady_clock::now();
-        const GraspQuality q = object.evaluate(contacts, model, options);
+        const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
         s.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ++s.grasps;
         if (q.status == QualityStatus::kNumericalFailure) ++s.failures;

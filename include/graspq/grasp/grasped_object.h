@@ -1,6 +1,7 @@
 /// @file
-/// @brief An object to grasp: its mesh, its DESIGN.md mass properties and its object wrench
-/// spaces, built once and shared by every grasp (and every thread).
+/// @brief An object to grasp: its mesh, its mass properties (docs/design.md section 1) and the
+/// structures built on it (object wrench spaces, their indices, disturbance cones, the surface
+/// locator), each built once and shared by every grasp and every thread.
 #pragma once
 
 #include <map>
@@ -13,7 +14,9 @@
 #include "graspq/mesh/closest_point.h"
 #include "graspq/mesh/mass_properties.h"
 #include "graspq/metrics/brute_force.h"
+#include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/grasp_quality.h"
+#include "graspq/names.h"
 #include "graspq/wrench/object_wrench_space.h"
 #include "graspq/wrench/wrench_space.h"
 
@@ -25,11 +28,19 @@ enum class OwsVertices {
   kHull,  ///< V(CH(OWS)) by qhull, as in the paper (refused beyond memory_budget_bytes)
 };
 
+/// "all", "hull".
+std::span<const NamedValue<OwsVertices>> owsVerticesNames();
+std::string_view toString(OwsVertices vertices);
+/// @throws InputError naming the known values.
+OwsVertices parseOwsVertices(std::string_view name);
+
 /// How grasps are evaluated.
 struct EvaluationOptions {
-  FrictionModel friction;             ///< default friction model (a grasp may override mu and d)
-  MetricSelection metrics;            ///< which metrics (see methodMetrics())
-  std::string method = "support";     ///< see availableMethods()
+  Method method = Method::kSupport;  ///< see methodNames()
+  MetricSelection metrics;           ///< which metrics (a subset of methodMetrics(method))
+  /// The friction model of the grasp (mu, d, convention). A grasp file's own "friction" and
+  /// "cone_edges" are applied by resolveGraspOptions() (grasp/evaluation.h).
+  FrictionModel friction;
   /// Torques are divided by this for Q1 (and, harmlessly, for every other metric, which is
   /// invariant). Default: the object's rho.
   std::optional<double> torque_scale;
@@ -38,27 +49,30 @@ struct EvaluationOptions {
   std::shared_ptr<const WrenchPoints> task_wrenches;
   OwsVertices ows_vertices = OwsVertices::kAll;
   std::size_t memory_budget_bytes = std::size_t{8} << 30;  ///< for CH(OWS) with kHull
-  BruteForceOptions brute;            ///< tolerances of the reference method (shared by all)
+  BruteForceOptions brute;  ///< tolerances of the reference method (shared by all)
 };
 
-/// The method names `evaluate` accepts, fastest exact method first.
-std::span<const std::string_view> availableMethods();
+/// The options of `method` with every metric it computes (qtws only with task wrenches).
+EvaluationOptions defaultEvaluationOptions(Method method = Method::kSupport);
 
-/// The metrics a method can compute.
-MetricSelection methodMetrics(std::string_view method);
-
-/// @throws InputError for an unknown method, a metric the method does not compute, qtws without
-/// task wrenches, a bad friction model or a torque scale <= 0.
+/// @throws InputError for a metric the method does not compute, no metric, qtws without task
+/// wrenches, an empty task wrench space, a bad friction model or a torque scale <= 0. The
+/// messages name the parameters ("task wrenches"), not the flags of a front end.
 void validateEvaluationOptions(const EvaluationOptions& options);
 
-/// An object with everything grasp evaluation needs from it. Thread-safe: OWS sets are built on
-/// first use under a lock and then only read.
+/// An object with everything grasp evaluation needs from it. Thread-safe: every structure is
+/// built on first use under a lock and then only read.
 class GraspedObject {
  public:
   explicit GraspedObject(TriangleMesh mesh);
 
   const TriangleMesh& mesh() const { return mesh_; }
   const MeshProperties& properties() const { return properties_; }
+
+  /// The torque scale of `options`: its own, or rho.
+  double torqueScale(const EvaluationOptions& options) const {
+    return options.torque_scale.value_or(properties_.rho);
+  }
 
   /// The OWS for a friction model with torques divided by `torque_scale`; built once per
   /// (mu, d, convention, torque_scale) and cached.
@@ -68,13 +82,20 @@ class GraspedObject {
     return objectWrenchSpace(model, torque_scale).points();
   }
 
+  /// The per-vertex friction cones of the disturbance-surface computations, built once per
+  /// (mu, d, cone, angular tolerance) and cached.
+  const DisturbanceCones& disturbanceCones(const FrictionModel& model, const DisturbanceOptions& options) const;
+
   /// Closest points and ray casts on the surface (an AABB tree), built on first use, once.
   const SurfaceLocator& surfaceLocator() const;
 
-  /// Quality of a grasp with `contacts` under `model` (the grasp's own mu and d), by the method of
-  /// `options`. Numerical outcomes are statuses; invalid contacts throw InputError.
-  GraspQuality evaluate(std::span<const Contact> contacts, const FrictionModel& model,
-                        const EvaluationOptions& options) const;
+  /// Builds what `options` needs from the object (the OWS, its support index, its ellipsoid,
+  /// CH(OWS)), so that evaluate() then times only the grasp. Idempotent and thread-safe.
+  void prepare(const EvaluationOptions& options) const;
+
+  /// Quality of a grasp with `contacts` by the method, metrics and friction model of `options`.
+  /// Numerical outcomes are statuses; invalid contacts or options throw InputError.
+  GraspQuality evaluate(std::span<const Contact> contacts, const EvaluationOptions& options) const;
 
  private:
   TriangleMesh mesh_;
@@ -82,6 +103,9 @@ class GraspedObject {
   using OwsKey = std::tuple<double, int, int, double>;
   mutable std::mutex ows_mutex_;
   mutable std::map<OwsKey, std::unique_ptr<ObjectWrenchSpace>> ows_;
+  using ConesKey = std::tuple<double, int, int, int, double>;
+  mutable std::mutex cones_mutex_;
+  mutable std::map<ConesKey, std::unique_ptr<const DisturbanceCones>> cones_;
   mutable std::once_flag locator_once_;
   mutable std::unique_ptr<const SurfaceLocator> locator_;
 };

@@ -22,6 +22,10 @@ struct BruteForceOptions {
 Eigen::VectorXd supportFunction(const Eigen::Ref<const WrenchPoints>& points,
                                 const Eigen::Ref<const WrenchPoints>& normals);
 
+/// Q_K = min over facets j with support(j) > 0 of offsets(j) / support(j): the largest inflation
+/// of a disturbance set K (support(j) = h_K(n_j)) inside a hull; +inf if no facet has h_K > 0.
+double minimumInflation(const Eigen::Ref<const Eigen::VectorXd>& offsets, const Eigen::Ref<const Eigen::VectorXd>& support);
+
 /// Q1 and Q_OWS of a grasp from its full hull.
 /// @param gws  GWS points with torques divided by the torque scale (rho for the Q1 convention)
 /// @param ows  OWS points with the same torque scaling (may be empty when Q_OWS is not asked for)

@@ -21,11 +21,7 @@
 ///  - K = an origin-centred ellipsoid {x : x^T A x <= 1}: h(n) = sqrt(n^T A^-1 n) (Borst,
 ///    Fischer and Hirzinger, ICRA 2004).
 ///
-/// Force closure follows the rule of `brute` (bruteForceQuality): the origin is strictly inside
-/// the GWS, i.e. every facet offset > force_closure_tolerance. The partial hull is grown first
-/// until every one of its offsets exceeds the tolerance (then every GWS offset does, since
-/// P is inside the GWS), or until a facet of the full GWS with offset <= tolerance is found (then
-/// the grasp is not force closure). Every result carries a status, "pqh" or "support" as its
+/// Force closure follows the rule of every method (partialHullClosure, metrics/force_closure.h). Every result carries a status, "pqh" or "support" as its
 /// method, and facets_built (facets the engine created, including the 7 of the initial simplex);
 /// full_hull_facets is 0 (the full hull is never built).
 #pragma once
@@ -146,14 +142,15 @@ GraspQuality partialHullQ1(const Eigen::Ref<const WrenchPoints>& gws,
 GraspQuality partialHullQ1(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
                            const SupportMethodOptions& options = {});
 
-/// Q_K for the disturbance set K of support function `h` (method "support"). The value is
-/// returned in `qows` (K stands for the disturbances; for K = the OWS points it is Q_OWS);
-/// q1 is not computed (0). Status kDegenerateInput if h <= 0 on every facet normal tried
-/// (K has no point on the positive side of any GWS facet: Q_K is unbounded).
-GraspQuality supportQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction& h,
+/// Q_K for the disturbance set K of support function `h` (method "support"), returned in the
+/// field of `metric`, the metric K stands for: kQows for the OWS points, kQellipsoid for the OWS's
+/// ellipsoid, kQtws for a task wrench space. q1 is not computed (0). Status kDegenerateInput if
+/// h <= 0 on every facet normal tried (K has no point on the positive side of any GWS facet: Q_K
+/// is unbounded).
+GraspQuality supportQuality(const Eigen::Ref<const WrenchPoints>& gws, const SupportFunction& h, Metric metric,
                             const SupportMethodOptions& options = {});
 GraspQuality supportQuality(PartialHull& engine, const Eigen::Ref<const WrenchPoints>& gws,
-                            const SupportFunction& h, const SupportMethodOptions& options = {});
+                            const SupportFunction& h, Metric metric, const SupportMethodOptions& options = {});
 
 /// Q1 and Q_OWS of a grasp on one partial hull (method "support"), the partial-hull
 /// counterpart of bruteForceQuality(): Q1 first (K = unit ball), then the same hull keeps

@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "graspq/grasp/grasped_object.h"
 
 namespace graspq {
@@ -72,8 +74,9 @@ struct Candidate {
   CandidateRejection rejection = CandidateRejection::kNone;
 };
 
-/// The generator of candidate `index`: std::mt19937_64 seeded by std::seed_seq over the 32-bit
-/// halves of (seed, index). Independent of every other candidate and of the thread.
+/// The generator of candidate `index`: sampleGenerator(seed, index) (grasp/evaluation.h), the
+/// one seeding scheme of every sampled grasp. Independent of every other candidate and of the
+/// thread.
 std::mt19937_64 candidateGenerator(std::uint64_t seed, std::size_t index);
 
 /// Draws candidate grasps; a pure function of (options, index). Thread-safe (const).
@@ -142,5 +145,9 @@ EvaluationOptions planEvaluationOptions(const FrictionModel& friction);
 /// @throws InputError for invalid options.
 PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, const std::atomic<bool>* stop = nullptr,
                       PlanProgress* progress = nullptr);
+
+/// The `graspq eval` record of a planned grasp, plus its rank, candidate index and the grasp itself
+/// in the grasp file format (id "candidate-<index>"), so that the line can be fed back to eval.
+nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, const PlanOptions& options);
 
 }  // namespace graspq

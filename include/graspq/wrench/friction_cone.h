@@ -3,7 +3,10 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <span>
+#include <string_view>
 
+#include "graspq/names.h"
 #include "graspq/types.h"
 
 namespace graspq {
@@ -16,6 +19,12 @@ enum class ConeConvention {
   /// f_j = u + mu (cos th_j t1 + sin th_j t2): unit normal component, as GraspIt! and Dex-Net.
   kUnitNormalComponent,
 };
+
+/// "unit-edges", "unit-normal".
+std::span<const NamedValue<ConeConvention>> coneConventionNames();
+std::string_view toString(ConeConvention convention);
+/// @throws InputError naming the known conventions.
+ConeConvention parseConeConvention(std::string_view name);
 
 /// The friction model of a contact: Coulomb coefficient and cone discretisation.
 struct FrictionModel {

@@ -5,14 +5,27 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
+#include "graspq/hull/convex_hull.h"
 #include "graspq/hull/support_index.h"
 #include "graspq/hull/surface_support_index.h"
-#include "graspq/metrics/ellipsoid.h"
+#include "graspq/wrench/enclosing_ellipsoid.h"
 #include "graspq/types.h"
 
 namespace graspq {
+
+/// V(CH(OWS)), the vertices of the OWS points' convex hull, or why qhull could not compute it.
+struct OwsHullVertices {
+  /// kOk, or kQhullError / kRankDeficient with qhull's message: a numerical outcome, reported by
+  /// the method that needs the vertices as its status.
+  ConvexHullStatus status = ConvexHullStatus::kOk;
+  std::string message;
+  std::vector<int> indices;  ///< point indices, sorted
+  WrenchPoints points;       ///< those points
+  bool ok() const { return status == ConvexHullStatus::kOk; }
+};
 
 /// What building CH(OWS) would cost, estimated before trying (the paper's `hull` vertex set).
 struct OwsHullEstimate {
@@ -48,17 +61,16 @@ class ObjectWrenchSpace {
   /// call by Khachiyan/Wolfe-Atwood.
   const OriginEllipsoid& enclosingEllipsoid() const;
 
-  /// qhull's memory for CH(OWS), estimated from DESIGN.md's measurements (2.8 million facets for
-  /// 22,200 points of elephant.off, 4.4 million for 18,696 of mushroom.off: up to ~250 facets a
-  /// point in 6-D) at ~600 bytes a facet (qhull's facet, its vertex and neighbour sets, ridges).
+  /// qhull's memory for CH(OWS), estimated from measurements (docs/design.md section 2: 2.8
+  /// million facets for 22,200 points of elephant.off, 4.4 million for 18,696 of mushroom.off, up
+  /// to ~250 facets a point in 6-D) at ~600 bytes a facet (qhull's facet, its vertex and
+  /// neighbour sets, ridges).
   static OwsHullEstimate estimateHull(std::size_t points);
 
-  /// V(CH(OWS)) as point indices (sorted), built on first call by qhull.
-  /// @throws InputError when estimateHull() exceeds `memory_budget_bytes` (the message prints the
-  /// estimate), or when qhull fails.
-  const std::vector<int>& hullVertices(std::size_t memory_budget_bytes) const;
-  /// The points of hullVertices(), as a point set.
-  const WrenchPoints& hullVertexPoints(std::size_t memory_budget_bytes) const;
+  /// V(CH(OWS)), built on first call by qhull (a qhull failure is kept and returned as such).
+  /// @throws InputError when estimateHull() exceeds `memory_budget_bytes`: the request is
+  /// refused before qhull runs, and the message prints the estimate.
+  const OwsHullVertices& hullVertices(std::size_t memory_budget_bytes) const;
 
  private:
   WrenchPoints points_;
@@ -69,8 +81,7 @@ class ObjectWrenchSpace {
   mutable std::once_flag ellipsoid_once_;
   mutable std::unique_ptr<OriginEllipsoid> ellipsoid_;
   mutable std::mutex hull_mutex_;
-  mutable std::unique_ptr<std::vector<int>> hull_vertices_;
-  mutable std::unique_ptr<WrenchPoints> hull_vertex_points_;
+  mutable std::unique_ptr<OwsHullVertices> hull_vertices_;
 };
 
 }  // namespace graspq

@@ -1,0 +1,115 @@
+/// @file
+/// @brief The evaluation layer under the command line and the Python bindings: preparing an
+/// object (its warnings returned as data), resolving a grasp's parameters against defaults,
+/// evaluating one grasp or a batch in parallel, the one seeding scheme of sampled grasps, and the
+/// records. `graspq eval`, `plan`, `bench`, `compare`, `surface` and graspq.GraspedObject are thin
+/// layers over these functions, so that each computes what the others compute, in the same words.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "graspq/grasp/grasp_file.h"
+#include "graspq/grasp/grasped_object.h"
+#include "graspq/mesh/load_mesh.h"
+#include "graspq/mesh/surface_sampling.h"
+
+namespace graspq {
+
+// ---- objects --------------------------------------------------------------------------------
+
+/// An object loaded from a file, with everything its user should be told about it.
+struct LoadedObject {
+  std::unique_ptr<const GraspedObject> object;
+  std::string source;                 ///< the path as given
+  std::string format;                 ///< LoadedMesh::format
+  std::vector<std::string> warnings;  ///< the loader's, then objectWarnings()
+};
+
+/// The warnings about an object that every front end reports: an open mesh (centre of mass taken
+/// as the area centroid), a closed mesh without volume, vertices without a usable normal (left
+/// out of the OWS). Each names `source`.
+std::vector<std::string> objectWarnings(const GraspedObject& object, const std::string& source);
+
+/// Loads a mesh file into an object. @throws InputError naming the file (loadMesh()).
+LoadedObject loadObject(const std::filesystem::path& path, const MeshLoadOptions& options = {});
+
+// ---- grasps ---------------------------------------------------------------------------------
+
+/// The evaluation options of one grasp: `defaults` with the grasp's own "friction" and
+/// "cone_edges" (the only parameters a grasp line may set).
+EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOptions& defaults);
+
+/// A contact given without a normal and moved onto the surface (snapContactsWithoutNormal()).
+struct SnapRecord {
+  std::size_t contact = 0;   ///< index in the grasp's contacts
+  double distance = 0.0;     ///< how far it moved
+  Eigen::Vector3d position;  ///< where it went
+  Eigen::Vector3d normal;    ///< that triangle's outward unit normal
+};
+
+/// Snaps the grasp's contacts without a normal (the surface locator is built on first use) and
+/// returns what moved; a grasp whose normals are all given is left unchanged.
+std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object);
+
+/// One evaluated grasp.
+struct GraspEvaluation {
+  std::string id;
+  GraspQuality quality;
+  FrictionModel model;             ///< the grasp's resolved friction model
+  double time_us = 0.0;            ///< the metrics' own compute time (object set-up excluded)
+  std::vector<SnapRecord> snapped;  ///< contacts moved onto the surface before evaluation
+  std::vector<Contact> contacts;   ///< the contacts as evaluated (after snapping)
+  /// Set by evaluateGrasps() when the grasp itself was invalid ("grasp <id>: <the InputError's
+  /// message>"): the record is then an error record and `quality` is meaningless.
+  std::string error;
+  bool ok() const { return error.empty(); }
+};
+
+/// One grasp: resolves its options, snaps contacts without a normal, prepares the object (not
+/// timed), evaluates and times. @throws InputError for invalid contacts or options.
+GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults);
+
+/// Many grasps in parallel (TBB, `threads` workers; 0: every core). Results are in input order
+/// and, but for time_us, identical for any thread count. The object set-up of every friction
+/// model of the batch is built first, so the parallel loop only reads shared structures. An
+/// invalid grasp gets its `error` and stops nothing else.
+/// @throws InputError for invalid options (before any grasp is evaluated).
+std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::span<const GraspSpec> grasps,
+                                            const EvaluationOptions& defaults, int threads = 0);
+
+// ---- sampled grasps -------------------------------------------------------------------------
+
+/// The generator of sample `index` under `seed`: std::mt19937_64 seeded by std::seed_seq over the
+/// 32-bit halves of (seed, index). Every sampled grasp of graspq (plan's candidates, bench's and
+/// compare's grasps, Python's sample_grasps) is drawn from its own generator, so what is drawn
+/// depends on (seed, index) alone, not on threads or on other samples.
+std::mt19937_64 sampleGenerator(std::uint64_t seed, std::size_t index);
+
+/// `contacts` points uniform by area on the surface, each with its face's outward normal, drawn
+/// from sampleGenerator(seed, index).
+std::vector<Contact> sampleUniformGrasp(const SurfaceSampler& sampler, int contacts, std::uint64_t seed,
+                                        std::size_t index);
+
+// ---- records --------------------------------------------------------------------------------
+
+/// The "snapped" array of a record: [{"contact", "distance", "position", "normal"}].
+nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped);
+
+/// The `graspq eval` record of an evaluation (qualityRecord() plus "snapped"), or its error
+/// record when the grasp was invalid.
+nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const MetricSelection& metrics);
+
+/// {"id", "status": "error", "message"}: the record of a grasp that could not be read or used.
+nlohmann::ordered_json errorRecord(const std::string& id, const std::string& message);
+
+/// A 3-vector as a JSON array.
+nlohmann::ordered_json toJson(const Eigen::Vector3d& v);
+
+}  // namespace graspq
