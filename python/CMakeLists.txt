@@ -8,12 +8,17 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
 endif()
 
 set(GRASPQ_PYTHON_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# Where the extension module is written: python/graspq by default (so that PYTHONPATH=python or
+# the graspq.pth of scripts/setup.sh imports it); `pip install .` (setup.py) points it at its own
+# build folder instead, leaving the checkout alone.
+set(GRASPQ_PYTHON_OUTPUT_DIR ${GRASPQ_PYTHON_DIR}/graspq CACHE PATH "Where graspq._graspq is built")
 
 file(GLOB GRASPQ_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # NO_EXTRAS: no LTO and no stripping (the cores are shared; the module links the static library).
 pybind11_add_module(graspq_python MODULE NO_EXTRAS ${GRASPQ_PYTHON_SOURCES})
-set_target_properties(graspq_python PROPERTIES OUTPUT_NAME _graspq LIBRARY_OUTPUT_DIRECTORY ${GRASPQ_PYTHON_DIR}/graspq)
-target_link_libraries(graspq_python PRIVATE graspq::graspq TBB::tbb nlohmann_json::nlohmann_json)
+set_target_properties(graspq_python PROPERTIES OUTPUT_NAME _graspq LIBRARY_OUTPUT_DIRECTORY ${GRASPQ_PYTHON_OUTPUT_DIR})
+target_link_libraries(graspq_python PRIVATE graspq::graspq TBB::tbb nlohmann_json::nlohmann_json
+  $<BUILD_INTERFACE:graspq_build_flags>)
 target_compile_definitions(graspq_python PRIVATE GRASPQ_VERSION="${PROJECT_VERSION}")
 
 if(GRASPQ_BUILD_TESTS)
@@ -22,5 +27,5 @@ if(GRASPQ_BUILD_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/tests -q -rs -p no:cacheprovider
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_tests PROPERTIES TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${GRASPQ_PYTHON_DIR};MPLBACKEND=Agg;GRASPQ_SOURCE_DIR=${PROJECT_SOURCE_DIR};GRASPQ_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;GRASPQ_CLI=$<$<TARGET_EXISTS:graspq_cli>:$<TARGET_FILE:graspq_cli>>")
+    "PYTHONPATH=${GRASPQ_PYTHON_DIR};MPLBACKEND=Agg;GRASPQ_SOURCE_DIR=${PROJECT_SOURCE_DIR};GRASPQ_CLI=$<$<TARGET_EXISTS:graspq_cli>:$<TARGET_FILE:graspq_cli>>")
 endif()

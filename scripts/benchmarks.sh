@@ -9,7 +9,7 @@ grasps=100; small=50
 if [ "${1:-}" = "--quick" ]; then grasps=10; small=5; fi
 scripts/setup.sh >/dev/null
 graspq=build/apps/graspq/graspq
-meshes=../shared/meshes
+meshes=data/meshes
 out=build/benchmarks
 rm -rf "$out"; mkdir -p "$out" docs/figures
 run() {  # name, then graspq bench arguments; a run that finds no grasp is recorded, not fatal
@@ -23,7 +23,7 @@ run() {  # name, then graspq bench arguments; a run that finds no grasp is recor
   cat "$out/$name.txt" >&2 || true
 }
 
-# 1. The seed paper's Fig. 5 on three meshes (the third has over 10,000 vertices).
+# 1. Fig. 5 of Liu and Carpin (CASE 2015) on three meshes (the third has over 10,000 vertices).
 for mesh in elephant.off bunny.off bunny-70k.stl; do
   stem="${mesh%.*}"
   run "fig5-$stem" --mesh "$meshes/$mesh" --lenient-stl --grasps "$grasps" --contacts 4 --friction 0.5 --cone-edges 8 \

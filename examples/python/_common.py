@@ -1,12 +1,12 @@
-"""What the examples share: where the repository, ../shared, the graspq executable and the
-figures are, and a readable error when graspq is not importable."""
+"""What the examples share: where the repository, its meshes (data/meshes), the graspq executable
+and the figures are, and a readable error when graspq is not importable."""
 import os
 import pathlib
 import shutil
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SHARED = ROOT.parent / "shared"
+MESHES = ROOT / "data" / "meshes"
 FIGURES = ROOT / "docs" / "figures"
 
 try:
@@ -17,12 +17,11 @@ except ImportError as error:  # not set up: say how
 
 
 def default_mesh(name="elephant.off"):
-    """A mesh of ../shared/meshes, or the bundled ellipsoid when ../shared is not there."""
-    path = SHARED / "meshes" / name
-    if path.exists():
-        return path
-    print(f"note: {path} not found; using the bundled examples/ellipsoid.off", file=sys.stderr)
-    return ROOT / "examples" / "ellipsoid.off"
+    """A mesh of data/meshes (data/README.md says where each comes from)."""
+    path = MESHES / name
+    if not path.exists():
+        sys.exit(f"{path} not found: the examples use the meshes committed in data/meshes")
+    return path
 
 
 def vertical_axis(mesh):

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The seed paper's Fig. 6: Q1 and Q_OWS rank grasps differently. Samples 4-contact grasps on one
+"""Fig. 6 of Liu and Carpin, "A fast algorithm for grasp quality evaluation using the object wrench
+space", IEEE CASE 2015: Q1 and Q_OWS rank grasps differently. Samples 4-contact grasps on one
 object, keeps the force-closure ones, compares the two rankings (Kendall's tau-b) and draws the
 pair the two metrics disagree on most, each with the disturbance that limits it: every unit
 disturbance force pushing anywhere on the surface is resisted up to intensity Q_OWS, and the
@@ -24,7 +25,7 @@ from graspq import plots
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mesh", default=None, help="default: ../shared/meshes/elephant.off")
+    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
     parser.add_argument("--samples", type=int, default=400)
     parser.add_argument("--contacts", type=int, default=4)
     parser.add_argument("--seed", type=int, default=1)

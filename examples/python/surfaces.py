@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The seed paper's Figs. 7 and 8: the disturbance-force surfaces of two grasps side by side. For
+"""Figs. 7 and 8 of Liu and Carpin, "A fast algorithm for grasp quality evaluation using the object
+wrench space", IEEE CASE 2015: the disturbance-force surfaces of two grasps side by side. For
 every force direction u (an icosphere of directions), I(u) is the largest intensity t such that the
 force t u, pushing at any mesh vertex whose friction cone contains u, is resisted by the grasp; the
 surface I(u) u encloses a larger volume for a more robust grasp. The two grasps are the best
@@ -39,7 +40,7 @@ def surfaces_with_cli(mesh, grasps, directions):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mesh", default=None, help="default: ../shared/meshes/elephant.off")
+    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
     parser.add_argument("--samples", type=int, default=2000, help="candidates of graspq plan")
     parser.add_argument("--directions", type=int, default=2562)
     parser.add_argument("--seed", type=int, default=1)

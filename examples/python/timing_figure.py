@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The seed paper's Fig. 5: time per grasp of brute force, the ellipsoid approximation through
+"""Fig. 5 of Liu and Carpin, "A fast algorithm for grasp quality evaluation using the object wrench
+space", IEEE CASE 2015: time per grasp of brute force, the ellipsoid approximation through
 qhull and through the partial hull, the paper's Algorithm 1 and graspq's support method, over 100
 force-closure grasps of one object (object set-up excluded).
 
@@ -75,7 +76,7 @@ def time_with_bench(mesh, count, contacts, seed, csv_path):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mesh", default=None, help="default: ../shared/meshes/elephant.off")
+    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
     parser.add_argument("--grasps", type=int, default=100)
     parser.add_argument("--contacts", type=int, default=4)
     parser.add_argument("--seed", type=int, default=1)

@@ -1,6 +1,8 @@
-"""Shared fixtures of the graspq Python tests. CTest runs them with PYTHONPATH at the build tree's
-package and GRASPQ_CLI, GRASPQ_SOURCE_DIR and GRASPQ_SHARED_DIR set (python/CMakeLists.txt); by
-hand: PYTHONPATH=build/python GRASPQ_CLI=build/apps/graspq/graspq /usr/bin/python3 -m pytest python/tests
+"""Fixtures of the graspq Python tests. CTest runs them with PYTHONPATH at the package python/graspq
+(its compiled module is built into it) and GRASPQ_CLI and GRASPQ_SOURCE_DIR set
+(python/CMakeLists.txt); by hand: PYTHONPATH=python GRASPQ_CLI=build/apps/graspq/graspq
+/usr/bin/python3 -m pytest python/tests. The meshes, bad inputs and reference values are the
+checkout's data/ (data/README.md).
 """
 import json
 import os
@@ -12,7 +14,7 @@ import pytest
 import graspq
 
 SOURCE_DIR = pathlib.Path(os.environ.get("GRASPQ_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
-SHARED_DIR = pathlib.Path(os.environ.get("GRASPQ_SHARED_DIR", SOURCE_DIR.parent / "shared"))
+DATA_DIR = SOURCE_DIR / "data"
 ELLIPSOID = SOURCE_DIR / "examples" / "ellipsoid.off"
 ELLIPSOID_GRASPS = SOURCE_DIR / "examples" / "ellipsoid.grasps.jsonl"
 
@@ -56,11 +58,9 @@ def cli_eval(cli):
 
 
 @pytest.fixture(scope="session")
-def shared_dir():
-    if not (SHARED_DIR / "meshes").is_dir():
-        pytest.skip(f"../shared not found at {SHARED_DIR}: skipping a test that needs the shared meshes or "
-                    "reference values")
-    return SHARED_DIR
+def data_dir():
+    """data/ of the checkout: meshes/, bad-inputs/ and reference/."""
+    return DATA_DIR
 
 
 @pytest.fixture(scope="session")

@@ -100,10 +100,10 @@ REFERENCES = ["elephant-fc", "elephant-n4", "bunny-mixed"]
 
 
 @pytest.mark.parametrize("name", REFERENCES)
-def test_reference_grasps_equal_cli_and_reference_values(name, shared_dir, cli_eval):
-    mesh = shared_dir / "meshes" / (name.split("-")[0] + ".off")
-    grasps_path = shared_dir / "reference" / f"{name}.grasps.jsonl"
-    reference = [json.loads(line) for line in (shared_dir / "reference" / f"{name}.expected.jsonl").read_text().splitlines()
+def test_reference_grasps_equal_cli_and_reference_values(name, data_dir, cli_eval):
+    mesh = data_dir / "meshes" / (name.split("-")[0] + ".off")
+    grasps_path = data_dir / "reference" / f"{name}.grasps.jsonl"
+    reference = [json.loads(line) for line in (data_dir / "reference" / f"{name}.expected.jsonl").read_text().splitlines()
                  if line.strip()]
     obj = graspq.GraspedObject(mesh)
     grasps = graspq.read_grasps(grasps_path)
@@ -116,9 +116,9 @@ def test_reference_grasps_equal_cli_and_reference_values(name, shared_dir, cli_e
             assert getattr(q, metric) == pytest.approx(r[metric], rel=1e-9, abs=1e-15), (q.id, metric)
 
 
-def test_reference_grasps_every_exact_method_agrees(shared_dir):
-    obj = graspq.GraspedObject(shared_dir / "meshes" / "elephant.off")
-    grasps = graspq.read_grasps(shared_dir / "reference" / "elephant-fc.grasps.jsonl")[:10]
+def test_reference_grasps_every_exact_method_agrees(data_dir):
+    obj = graspq.GraspedObject(data_dir / "meshes" / "elephant.off")
+    grasps = graspq.read_grasps(data_dir / "reference" / "elephant-fc.grasps.jsonl")[:10]
     brute = obj.evaluate_batch(grasps, method="brute")
     for method, metric in [("support", "q1"), ("support", "qows"), ("pqh", "q1"), ("paper", "qows")]:
         for q, b in zip(obj.evaluate_batch(grasps, method=method), brute):

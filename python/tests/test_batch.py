@@ -24,9 +24,9 @@ def test_threads_1_and_2_give_equal_results(method, ellipsoid):
     assert sum(q.force_closure for q in one) > 5  # the comparison covers force-closure grasps
 
 
-def test_threads_equal_on_reference_grasps(shared_dir):
-    obj = graspq.GraspedObject(shared_dir / "meshes" / "bunny.off")
-    grasps = graspq.read_grasps(shared_dir / "reference" / "bunny-mixed.grasps.jsonl")
+def test_threads_equal_on_reference_grasps(data_dir):
+    obj = graspq.GraspedObject(data_dir / "meshes" / "bunny.off")
+    grasps = graspq.read_grasps(data_dir / "reference" / "bunny-mixed.grasps.jsonl")
     assert records(obj.evaluate_batch(grasps, threads=1)) == records(obj.evaluate_batch(grasps, threads=2))
 
 

@@ -64,8 +64,8 @@ def test_malformed_mesh_same_message_as_cli(cli, tmp_path):
     assert str(error.value) == expected
 
 
-def test_bad_stl_files_same_message_as_cli(cli, shared_dir):
-    files = sorted((shared_dir / "bad-inputs").glob("*.stl"))
+def test_bad_stl_files_same_message_as_cli(cli, data_dir):
+    files = sorted((data_dir / "bad-inputs").glob("*.stl"))
     assert files
     for path in files:
         result = cli("info", "--mesh", path, check=False)

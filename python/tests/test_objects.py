@@ -23,8 +23,8 @@ def test_properties_equal_cli_info(ellipsoid, cli):
     assert ellipsoid.ows_points().shape == (info["ows_points"], 6)
 
 
-def test_open_mesh_warns_like_cli(shared_dir, cli):
-    mesh = shared_dir / "meshes" / "mesh_with_border.off"
+def test_open_mesh_warns_like_cli(data_dir, cli):
+    mesh = data_dir / "meshes" / "mesh_with_border.off"
     expected = [line[len("graspq: warning: "):] for line in cli("info", "--mesh", mesh).stderr.splitlines()
                 if line.startswith("graspq: warning: ")]
     with pytest.warns(graspq.MeshWarning) as caught:

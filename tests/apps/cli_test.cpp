@@ -124,9 +124,8 @@ TEST_F(Cli, BadArgumentsAndFilesGiveOneLineErrors) {
   }
 }
 
-TEST_F(Cli, EverySharedBadInputIsRefusedOrWarned) {
-  GRASPQ_REQUIRE_SHARED();
-  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "bad-inputs")) {
+TEST_F(Cli, EveryBadInputFileIsRefusedOrWarned) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataDir() / "bad-inputs")) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     const CliRun run = graspq("info --mesh " + entry.path().string());
@@ -141,10 +140,9 @@ TEST_F(Cli, EverySharedBadInputIsRefusedOrWarned) {
   }
 }
 
-TEST_F(Cli, InfoAndEvalWorkOnEverySharedMesh) {
-  GRASPQ_REQUIRE_SHARED();
+TEST_F(Cli, InfoAndEvalWorkOnEveryDataMesh) {
   const auto grasps = std::filesystem::temp_directory_path() / ("graspq-cli-shared-" + std::to_string(getpid()) + ".jsonl");
-  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "meshes")) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataDir() / "meshes")) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     const CliRun info = graspq("info --mesh " + entry.path().string());

@@ -128,10 +128,9 @@ class PlanCli : public ::testing::Test {
   }
 };
 
-TEST_F(PlanCli, EverySharedMeshGivesForceClosureGraspsThatEvalReproduces) {
-  GRASPQ_REQUIRE_SHARED();
+TEST_F(PlanCli, EveryDataMeshGivesForceClosureGraspsThatEvalReproduces) {
   std::size_t meshes = 0, impossible = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "meshes")) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataDir() / "meshes")) {
     const std::string mesh = entry.path().string();
     const bool no_closure = forceClosureImpossible(entry.path(), 0.5);
     impossible += no_closure;

@@ -64,11 +64,10 @@ TEST(SurfaceSupportIndex, ExactOnGeneratedShapes) {
   expectExactAgainstScan(GraspedObject(testing::icosphere(2, 0.01)), {0.2, 16}, 200, 3);  // tiny object
 }
 
-TEST(SurfaceSupportIndex, ExactOnSharedMeshes) {
-  GRASPQ_REQUIRE_SHARED();
+TEST(SurfaceSupportIndex, ExactOnDataMeshes) {
   for (const char* name : {"elephant.off", "gearwheel.stl", "mesh_with_border.off"}) {
     SCOPED_TRACE(name);
-    expectExactAgainstScan(GraspedObject(loadMesh(testing::sharedDir() / "meshes" / name).mesh), {0.5, 8}, 100, 4);
+    expectExactAgainstScan(GraspedObject(loadMesh(testing::dataDir() / "meshes" / name).mesh), {0.5, 8}, 100, 4);
   }
 }
 

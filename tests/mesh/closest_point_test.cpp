@@ -138,9 +138,8 @@ TEST(SurfaceLocator, ClosestPointMatchesBruteForceOnGeneratedShapes) {
       testing::transformed(testing::box(1.0, 2.0, 3.0, 2), rotation, Eigen::Vector3d(10.0, -5.0, 2.0)), 1000, 4);
 }
 
-TEST(SurfaceLocator, ClosestPointMatchesBruteForceOnEverySharedMesh) {
-  GRASPQ_REQUIRE_SHARED();
-  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "meshes")) {
+TEST(SurfaceLocator, ClosestPointMatchesBruteForceOnEveryDataMesh) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataDir() / "meshes")) {
     SCOPED_TRACE(entry.path().string());
     const TriangleMesh mesh = loadMesh(entry.path()).mesh;
     // A scan of bunny-70k costs 70k triangles per query: fewer queries there.
@@ -212,8 +211,7 @@ TEST(SurfaceLocator, RayFromInsideTheBoxLeavesThroughTheFaceAhead) {
 }
 
 TEST(SurfaceLocator, ZeroAreaTrianglesAreLeftOut) {
-  GRASPQ_REQUIRE_SHARED();
-  const TriangleMesh mesh = loadMesh(testing::sharedDir() / "meshes" / "degtri_sliding.off").mesh;
+  const TriangleMesh mesh = loadMesh(testing::dataDir() / "meshes" / "degtri_sliding.off").mesh;
   const MeshProperties properties = computeMeshProperties(mesh);
   ASSERT_GT(properties.degenerate_triangles, 0u);
   const SurfaceLocator locator(mesh, properties);

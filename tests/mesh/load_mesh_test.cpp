@@ -192,10 +192,9 @@ TEST_F(AssimpReader, ReadsObjAndPlyPolygons) {
   EXPECT_NE(errorOf([&] { loadMesh(write("empty.ply", "")); }).find("file is empty"), std::string::npos);
 }
 
-// Every file of ../shared/bad-inputs is refused with a message that names the file and says what
+// Every file of data/bad-inputs is refused with a message that names the file and says what
 // is wrong; the two that are valid STL of an open surface load, and say they are open.
 TEST(BadInputs, EveryFileGetsAClearErrorOrAnOpenMeshWarning) {
-  GRASPQ_REQUIRE_SHARED();
   const std::map<std::string, std::string> expected = {
       {"empty.stl", "file is empty"},
       {"fourVertices.ascii.stl", "facet 1 has more than 3 vertices"},
@@ -212,7 +211,7 @@ TEST(BadInputs, EveryFileGetsAClearErrorOrAnOpenMeshWarning) {
   };
   const std::set<std::string> open_surfaces = {"missingFace.ascii.stl", "singleFace.ascii.stl"};
   int seen = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "bad-inputs")) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataDir() / "bad-inputs")) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     ++seen;
@@ -230,12 +229,11 @@ TEST(BadInputs, EveryFileGetsAClearErrorOrAnOpenMeshWarning) {
   EXPECT_EQ(seen, 14);
 }
 
-TEST(SharedMeshes, AllLoadWithExpectedCounts) {
-  GRASPQ_REQUIRE_SHARED();
-  const LoadedMesh bunny = loadMesh(testing::sharedDir() / "meshes" / "bunny-70k.stl");
+TEST(DataMeshes, AllLoadWithExpectedCounts) {
+  const LoadedMesh bunny = loadMesh(testing::dataDir() / "meshes" / "bunny-70k.stl");
   EXPECT_EQ(bunny.mesh.triangles.rows(), 69451);
   EXPECT_EQ(bunny.mesh.vertices.rows(), 34834);
-  const LoadedMesh elephant = loadMesh(testing::sharedDir() / "meshes" / "elephant.off");
+  const LoadedMesh elephant = loadMesh(testing::dataDir() / "meshes" / "elephant.off");
   EXPECT_EQ(elephant.mesh.vertices.rows(), 2775);
   EXPECT_EQ(elephant.mesh.triangles.rows(), 5558);
 }

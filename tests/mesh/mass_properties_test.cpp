@@ -85,13 +85,12 @@ TEST(MassProperties, RigidMotionMovesCentreAndKeepsRho) {
   EXPECT_NEAR(q.volume, p.volume, 1e-12);
 }
 
-// DESIGN.md names the open meshes of ../shared/meshes; everything else there is closed.
-TEST(MassProperties, SharedMeshesClosedness) {
-  GRASPQ_REQUIRE_SHARED();
+// The open meshes of data/meshes (data/README.md); everything else there is closed.
+TEST(MassProperties, DataMeshesClosedness) {
   const std::set<std::string> open = {"mesh_with_border.off", "mushroom.off", "pig.off", "cylinder.off",
                                       "degtri_sliding.off", "bunny-70k.stl"};
   int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(testing::sharedDir() / "meshes")) {
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataDir() / "meshes")) {
     const std::string name = entry.path().filename().string();
     SCOPED_TRACE(name);
     const LoadedMesh loaded = loadMesh(entry.path());

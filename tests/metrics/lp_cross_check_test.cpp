@@ -310,7 +310,7 @@ TEST(LpCrossCheck, ForceClosureAgreesWithLpCriteria) {
     const double positive = positiveCombinationMarginLP(c.gws);
     if (c.brute.status == QualityStatus::kNumericalFailure) {
       // qhull failed on this input; the LP still decides it. Reported, not asserted: the reference
-      // says so instead of returning a wrong value (DESIGN.md section 3).
+      // says so instead of returning a wrong value (docs/design.md section 3).
       ++numerical_failures;
       std::cout << "[ LpCrossCheck ] brute failed on " << c.label << " (" << c.brute.message << "); LP axis margin "
                 << margin << ", positive-combination margin " << positive << ", rank " << rank << "\n";
@@ -397,11 +397,11 @@ TEST(LpCrossCheck, RefinementsAgreeWithinTheirAccuracy) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Real meshes from ../shared: a random sample of OWS points plus the point attaining Q_OWS.
+// Real meshes from data/meshes: a random sample of OWS points plus the point attaining Q_OWS.
 
-void checkSharedMesh(const std::string& name, std::uint64_t seed) {
+void checkRealMesh(const std::string& name, std::uint64_t seed) {
   SCOPED_TRACE(name);
-  const LoadedMesh loaded = loadMesh(sharedDir() / "meshes" / name);
+  const LoadedMesh loaded = loadMesh(dataDir() / "meshes" / name);
   const GraspedObject object(loaded.mesh);
   FrictionModel model;  // mu = 0.5, d = 8
   const double rho = object.properties().rho;
@@ -461,14 +461,12 @@ void checkSharedMesh(const std::string& name, std::uint64_t seed) {
             << " sampled + the minimizer each; max relative difference " << worst << "\n";
 }
 
-TEST(LpCrossCheck, SharedSphereMesh) {
-  GRASPQ_REQUIRE_SHARED();
-  checkSharedMesh("sphere.off", 5);
+TEST(LpCrossCheck, SphereMesh) {
+  checkRealMesh("sphere.off", 5);
 }
 
-TEST(LpCrossCheck, SharedHelmetMesh) {
-  GRASPQ_REQUIRE_SHARED();
-  checkSharedMesh("helmet.off", 6);
+TEST(LpCrossCheck, HelmetMesh) {
+  checkRealMesh("helmet.off", 6);
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ Sweep sweep(const GraspedObject& object, int count, std::uint64_t seed, const st
     const int n = 2 + static_cast<int>(random() % static_cast<unsigned>(max_contacts - 1));
     FrictionModel model{frictions[random() % 3], edges[random() % 4]};
     if (n > 4 && model.cone_edges == 16) model.cone_edges = 8;  // keeps brute's full hull small
-    // One grasp in four is made degenerate in one of the ways issue 3 names.
+    // One grasp in four is made degenerate in one of the ways of support/grasp_sweep.h.
     const auto degeneracy = random() % 4 ? testing::Degeneracy::kNone
                                          : static_cast<testing::Degeneracy>(1 + random() % 5);
     const std::vector<Contact> contacts = testing::sweepGrasp(sampler, n, degeneracy, random);
@@ -90,13 +90,12 @@ TEST(MethodsAgreement, GeneratedShapes) {
   EXPECT_GE(force_closure, 60) << "too few force-closure grasps to mean anything";
 }
 
-TEST(MethodsAgreement, SharedMeshes) {
-  GRASPQ_REQUIRE_SHARED();
+TEST(MethodsAgreement, DataMeshes) {
   int force_closure = 0;
   std::uint64_t seed = 10;
   for (const char* name : {"elephant.off", "bunny.off", "mushroom.off", "knot1.off", "gearwheel.stl"}) {
     SCOPED_TRACE(name);
-    const GraspedObject object(loadMesh(testing::sharedDir() / "meshes" / name).mesh);
+    const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / name).mesh);
     force_closure += sweep(object, 60, seed++, kExactMethods).force_closure;
   }
   EXPECT_GE(force_closure, 60);

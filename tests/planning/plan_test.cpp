@@ -271,9 +271,8 @@ TEST(Plan, StopRequestEndsTheRunWithTheRankingSoFar) {
   }
 }
 
-TEST(Plan, SharedMeshesGiveForceClosureGraspsWithBothSamplers) {
-  GRASPQ_REQUIRE_SHARED();
-  const GraspedObject object(loadMesh(testing::sharedDir() / "meshes" / "elephant.off").mesh);
+TEST(Plan, DataMeshesGiveForceClosureGraspsWithBothSamplers) {
+  const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / "elephant.off").mesh);
   PlanOptions o = options(3, 60, 5, 2);
   o.sampler = ContactSampler::kAntipodal;
   const PlanResult antipodal = planGrasps(object, o);

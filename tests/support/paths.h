@@ -1,25 +1,13 @@
-// Where the tests find the project's files, ../shared and the graspq executable.
+// Where the tests find the project's files, its data/ folder and the graspq executable.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
-#include <string>
 
 namespace graspq::testing {
 
 inline std::filesystem::path sourceDir() { return GRASPQ_SOURCE_DIR; }
-inline std::filesystem::path sharedDir() { return GRASPQ_SHARED_DIR; }
-inline bool haveShared() { return std::filesystem::is_directory(sharedDir() / "meshes"); }
+/// data/ of the checkout: the meshes, bad inputs and reference values (data/README.md).
+inline std::filesystem::path dataDir() { return sourceDir() / "data"; }
 inline std::filesystem::path cliPath() { return GRASPQ_CLI_PATH; }
 
 }  // namespace graspq::testing
-
-/// Skips the current test, visibly, when ../shared is not beside the checkout.
-#define GRASPQ_REQUIRE_SHARED()                                                                  \
-  do {                                                                                           \
-    if (!::graspq::testing::haveShared()) {                                                      \
-      GTEST_SKIP() << "../shared not found at " << ::graspq::testing::sharedDir()                \
-                   << ": skipping a test that needs the shared meshes or reference values";      \
-    }                                                                                            \
-  } while (false)
