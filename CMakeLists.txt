@@ -1,23 +1,35 @@
 cmake_minimum_required(VERSION 3.22)
+# The one version of graspq: it reaches `graspq --version` (GRASPQ_VERSION), the CMake package
+# (graspqConfigVersion.cmake), graspq.__version__ (the extension module) and the Python
+# distribution (setup.py reads it from this line).
 project(graspq VERSION 0.1.0 LANGUAGES CXX)
 
 option(GRASPQ_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(GRASPQ_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(GRASPQ_BUILD_APPS "Build the graspq command-line tool" ON)
 option(GRASPQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRASPQ_INSTALL "Generate the install rules and the CMake package graspq::" ON)
+# For builds of the Python module alone (setup.py, tests/packaging/pip_install_test.sh): link the
+# libgraspq of an installed CMake package (CMAKE_PREFIX_PATH) instead of compiling src/ again.
+option(GRASPQ_USE_INSTALLED_LIBRARY "Use an installed graspq package instead of building src/" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+# Compile flags are scoped to graspq's own targets (a project that adds graspq as a subdirectory
+# keeps its own flags): each target links graspq_build_flags PRIVATE, through $<BUILD_INTERFACE>
+# so that nothing of it reaches the installed package.
+add_library(graspq_build_flags INTERFACE)
+target_compile_options(graspq_build_flags INTERFACE -Wall -Wextra -Wpedantic)
 if(GRASPQ_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  target_compile_options(graspq_build_flags INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(graspq_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -27,7 +39,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
 
-add_subdirectory(src)
+if(GRASPQ_USE_INSTALLED_LIBRARY)
+  find_package(graspq ${PROJECT_VERSION} EXACT CONFIG REQUIRED)
+  set(GRASPQ_INSTALL OFF)
+else()
+  add_subdirectory(src)
+endif()
 if(GRASPQ_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps/graspq)
@@ -37,10 +54,9 @@ if(GRASPQ_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
-if(GRASPQ_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(benchmarks)
-endif()
+# Benchmarks are not a build option: `graspq bench` runs every method side by side on the same
+# grasps, checks that they agree and reports time per grasp; scripts/benchmarks.sh runs it on
+# data/meshes and writes docs/benchmarks.md.
 # Python bindings (python/, docs/python.md): ON by default when Python >= 3.11 with its development
 # files and pybind11 are found (Debian: python3-dev, pybind11-dev), OFF with the sanitizers (an
 # ASan module cannot be imported into a plain interpreter). Debian's /usr/bin/python3 (which has
@@ -59,4 +75,30 @@ else()
 endif()
 if(GRASPQ_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+
+# The CMake package (README.md, "Install"): cmake --install BUILD --prefix P installs the static
+# library, its headers, the graspq executable and P/lib/cmake/graspq, so that a consumer writes
+#   find_package(graspq REQUIRED)  target_link_libraries(app PRIVATE graspq::graspq)
+if(GRASPQ_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(GRASPQ_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspq)
+  set(GRASPQ_INSTALLED_TARGETS graspq)
+  if(TARGET graspq_cli)
+    list(APPEND GRASPQ_INSTALLED_TARGETS graspq_cli)
+  endif()
+  install(TARGETS ${GRASPQ_INSTALLED_TARGETS} EXPORT graspqTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/graspq DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT graspqTargets NAMESPACE graspq:: DESTINATION ${GRASPQ_INSTALL_CMAKEDIR})
+  configure_package_config_file(cmake/graspqConfig.cmake.in ${PROJECT_BINARY_DIR}/graspqConfig.cmake
+    INSTALL_DESTINATION ${GRASPQ_INSTALL_CMAKEDIR})
+  # 0.x: a consumer asking for 0.1 gets any 0.1.z, not 0.2.
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/graspqConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/graspqConfig.cmake ${PROJECT_BINARY_DIR}/graspqConfigVersion.cmake
+    DESTINATION ${GRASPQ_INSTALL_CMAKEDIR})
 endif()

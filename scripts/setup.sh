@@ -1,20 +1,17 @@
 #!/usr/bin/env bash
 # Installs what graspq needs from Debian (only the packages that are missing), then configures and
-# builds it. Usage: scripts/setup.sh [--build-dir DIR] [--sanitize] [--benchmarks]
+# builds it. Usage: scripts/setup.sh [--build-dir DIR] [--sanitize]
 #   --build-dir DIR  where to build (default: build, or build-asan with --sanitize)
 #   --sanitize       AddressSanitizer + UndefinedBehaviorSanitizer test build (RelWithDebInfo)
-#   --benchmarks     also build the Google Benchmark programs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 build_dir=""
 sanitize=OFF
-benchmarks=OFF
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
     --sanitize) sanitize=ON; shift ;;
-    --benchmarks) benchmarks=ON; shift ;;
     *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -23,8 +20,9 @@ if [ -z "$build_dir" ]; then
 fi
 
 packages=(cmake g++ make pkg-config libeigen3-dev libqhull-dev libassimp-dev libcli11-dev
-          nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libglpk-dev libcgal-dev
-          python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest)
+          nlohmann-json3-dev libtbb-dev libgtest-dev libglpk-dev libcgal-dev
+          python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
+          python3-venv python3-pip python3-setuptools python3-wheel python3-build)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -41,8 +39,7 @@ fi
 
 build_type=Release
 [ "$sanitize" = ON ] && build_type=RelWithDebInfo  # optimised: Eigen at -O0 is too slow for the suite
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" \
-  -DGRASPQ_BUILD_BENCHMARKS="$benchmarks" >/dev/null
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DGRASPQ_SANITIZE="$sanitize" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
 # Python: let Debian's python3 import the package python/graspq (its compiled module was just built
 # into it; docs/python.md) through a graspq.pth in its site-packages (or the user's).

@@ -17,10 +17,9 @@ endif()
 add_executable(graspq_tests ${GRASPQ_TEST_SOURCES} ${GRASPQ_TEST_SUPPORT})
 target_include_directories(graspq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspq_tests PRIVATE graspq::graspq Qhull::qhullcpp Qhull::qhull_r
-  ${GLPK_TARGET} GTest::gtest GTest::gtest_main)
+  ${GLPK_TARGET} GTest::gtest GTest::gtest_main $<BUILD_INTERFACE:graspq_build_flags>)
 target_compile_definitions(graspq_tests PRIVATE
   GRASPQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GRASPQ_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   GRASPQ_CLI_PATH="$<$<TARGET_EXISTS:graspq_cli>:$<TARGET_FILE:graspq_cli>>")
 include(GoogleTest)
 gtest_discover_tests(graspq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -29,5 +28,30 @@ gtest_discover_tests(graspq_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 if(TARGET CLI11::CLI11)
   add_executable(graspq_soak soak/soak_main.cpp support/grasp_sweep.cpp)
   target_include_directories(graspq_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(graspq_soak PRIVATE graspq::graspq CLI11::CLI11)
+  target_link_libraries(graspq_soak PRIVATE graspq::graspq CLI11::CLI11 $<BUILD_INTERFACE:graspq_build_flags>)
+endif()
+
+# The CMake package (tests/packaging/): install this build into a scratch prefix, build a consumer
+# project with find_package(graspq) against it and run it. Not with the sanitizers: an
+# ASan-instrumented libgraspq.a does not link into a plain program.
+if(GRASPQ_INSTALL AND NOT GRASPQ_SANITIZE)
+  add_test(NAME cmake_package COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging -DGENERATOR=${CMAKE_GENERATOR}
+    -DBUILD_TYPE=$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},Release> -DVERSION=${PROJECT_VERSION}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer_test.cmake)
+  set_tests_properties(cmake_package PROPERTIES TIMEOUT 600)
+endif()
+
+# pip (tests/packaging/pip_install_test.sh): `pip install --no-build-isolation --no-index` into a
+# venv of Debian's python3, then `import graspq` from another folder prints the project's version.
+# The library is linked from this build's install (only the extension module is compiled), which
+# keeps the test to about a minute; GRASPQ_PIP_TEST_FULL_BUILD=ON compiles everything as a user's
+# `pip install .` does.
+option(GRASPQ_PIP_TEST_FULL_BUILD "pip_install test: compile the library again instead of linking this build's" OFF)
+if(GRASPQ_INSTALL AND GRASPQ_BUILD_PYTHON AND EXISTS /usr/bin/python3)
+  add_test(NAME pip_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/pip_install_test.sh
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip-install ${PROJECT_VERSION}
+    $<$<NOT:$<BOOL:${GRASPQ_PIP_TEST_FULL_BUILD}>>:${PROJECT_BINARY_DIR}>)
+  set_tests_properties(pip_install PROPERTIES TIMEOUT 1500)
 endif()

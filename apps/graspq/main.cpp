@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   using namespace graspq::cli;
   CLI::App app{"graspq: exact grasp quality (Ferrari-Canny Q1, object-wrench-space Q_OWS)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "graspq 0.1.0");
+  app.set_version_flag("--version", "graspq " GRASPQ_VERSION);
 
   auto add_mesh = [](CLI::App* command, MeshArguments& mesh) {
     command->add_option("--mesh,-m", mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
