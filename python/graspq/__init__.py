@@ -21,6 +21,9 @@ grasp_wrench_points, convex_hull, support_function, brute_force_quality, partial
 support_quality, paper_qows, minimum_volume_enclosing_ellipsoid, kendall_tau, descending_ranks,
 most_discordant_pairs, icosphere_directions, methods, method_metrics; InputError (a ValueError)
 and MeshWarning. Plots: graspq.plots (matplotlib).
+
+``graspq.__version__`` is the project's one version (``project(VERSION)`` in CMakeLists.txt),
+compiled into the extension module; ``graspq --version`` and the pip distribution report the same.
 """
 from __future__ import annotations
 
@@ -34,9 +37,11 @@ except ImportError as error:
     raise ImportError(
         f"graspq: the compiled module graspq._graspq could not be imported from {os.path.dirname(__file__)} "
         f"({error}); build it with scripts/setup.sh (CMake option GRASPQ_BUILD_PYTHON, Debian's "
-        "python3-dev and pybind11-dev) and import it with Debian's /usr/bin/python3") from error
+        "python3-dev and pybind11-dev) or install it with pip (docs/python.md), and import it with "
+        "Debian's /usr/bin/python3") from error
 from ._graspq import *  # noqa: F401,F403  (the bound library)
-from ._graspq import GraspedObject, InputError, __version__  # noqa: F401  (for readers and linters)
+from ._graspq import GraspedObject, InputError  # noqa: F401  (for readers and linters)
+from ._graspq import __version__  # noqa: F401  (GRASPQ_VERSION, from CMake's project(VERSION))
 
 __all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "__version__"]
 
@@ -101,7 +106,7 @@ def q_ows(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: 
       positions, normals: contact positions and outward unit surface normals, N x 3 each.
       friction: Coulomb coefficient mu > 0 (0.5); cone_edges: friction cone edges d >= 3 (8).
       cone_convention: 'unit-edges' (unit forces, the paper) or 'unit-normal' (GraspIt!/Dex-Net).
-      method: 'support' (exact, fastest), 'paper' (Algorithm 1 of the seed paper) or 'brute'
+      method: 'support' (exact, fastest), 'paper' (Algorithm 1 of Liu and Carpin, CASE 2015) or 'brute'
           (the full hull by qhull); all exact.
 
     Raises InputError (a ValueError) for invalid input, with the library's message. For the
