@@ -127,7 +127,7 @@ if loads:
 md.append("")
 
 # --- Fig. 5
-md.append("## The seed paper's Fig. 5: time per grasp, every method\n")
+md.append("## Fig. 5 of Liu and Carpin (CASE 2015): time per grasp, every method\n")
 md.append("100 force-closure grasps of 4 contacts sampled uniformly by area (face normals), mu = 0.5, d = 8. "
           "`brute`, `paper` and `support` compute Q_OWS; `ellipsoid-*` the ellipsoid approximation of Borst "
           "et al.; `qhull-q1`, `pqh` Q1.\n")
@@ -260,7 +260,7 @@ if plan_rates:
     md.append("\nCommands: " + "; ".join(f"`{command(f'plan-{t}')}`" for t in sorted(plan_rates)) + "\n")
 
 # --- targets
-md.append("## Targets of issue 4\n")
+md.append("## Speed targets\n")
 md.append("| target | measured | met |")
 md.append("|---|---|---|")
 

@@ -1,4 +1,5 @@
-"""Figures of the seed paper with matplotlib (Agg; no pyplot state is touched).
+"""Figures of Liu and Carpin, "A fast algorithm for grasp quality evaluation using the object wrench
+space", IEEE CASE 2015, with matplotlib (Agg; no pyplot state is touched).
 
 - fig5 / timing_figure: time per grasp against grasp index, one line per method, log scale, from the
   CSV of ``graspq bench --csv`` (header ``grasp,method,time_us,facets_built,force_closure,q1,qows,

@@ -21,8 +21,8 @@ EvaluationOptions bothMetrics() { return EvaluationOptions{}; }
 /// Relative difference, with an absolute floor for values that are 0.
 double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
 
-/// Six contacts at the face centres of the cube [-1,1]^3, d = 4: the cone edges of DESIGN.md's
-/// tangent basis are aligned with the axes (see the test below).
+/// Six contacts at the face centres of the cube [-1,1]^3, d = 4: with the tangent basis of
+/// docs/design.md section 1 the cone edges are aligned with the axes (see the test below).
 std::vector<Contact> cubeFaceCentres() {
   std::vector<Contact> contacts;
   for (int axis = 0; axis < 3; ++axis) {
@@ -35,9 +35,9 @@ std::vector<Contact> cubeFaceCentres() {
   return contacts;
 }
 
-// Q1 by hand. For the six face-centre contacts of the cube [-1,1]^3 with d = 4, DESIGN.md's tangent
-// basis puts every edge in a coordinate plane: contact n = +-e_k has edges (-n +- mu e_l)/s,
-// l != k, s = sqrt(1 + mu^2). Torques are p x f / rho with p = n, rho = sqrt(3), so each edge's
+// Q1 by hand. For the six face-centre contacts of the cube [-1,1]^3 with d = 4, the tangent basis
+// of docs/design.md section 1 puts every edge in a coordinate plane: contact n = +-e_k has edges
+// (-n +- mu e_l)/s, l != k, s = sqrt(1 + mu^2). Torques are p x f / rho with p = n, rho = sqrt(3), so each edge's
 // torque is +-r e_m with r = mu / (s sqrt 3): the torque parts of the 24 wrenches are the 6
 // vertices of an octahedron of radius r, each taken by 4 edges whose forces sum to 0. The pure
 // torque w = [0; (1,1,1)/sqrt 3] therefore has support h(w) = r / sqrt 3 = mu / (3 s), and for small
@@ -66,8 +66,8 @@ std::vector<Eigen::Matrix3d> cubeRotations() {
   return rotations;
 }
 
-// DESIGN.md's tangent basis is tied to the coordinate axes, so the discretised cone turns with the
-// frame only under the rotations of the cube (which map axes to axes); for those, and for every
+// The tangent basis of docs/design.md section 1 is tied to the coordinate axes, so the discretised
+// cone turns with the frame only under the rotations of the cube (which map axes to axes); for those, and for every
 // translation, both metrics are unchanged to rounding (d even: a sign flip of t1 maps the edge set
 // onto itself).
 TEST(BruteForce, InvariantUnderRigidMotionOfObjectAndContacts) {
@@ -203,10 +203,10 @@ TEST(BruteForce, QowsIsTheMinimumOverFacetsOfOffsetOverSupport) {
   EXPECT_NEAR(q.qows, 2.0 / 3.0, 1e-14);
 }
 
-// The values of an independent implementation of DESIGN.md's conventions, to 1e-9 relative.
+// The values of an independent implementation of the conventions of docs/design.md section 1
+// (data/reference, data/README.md), to 1e-9 relative.
 TEST(Reference, MatchesIndependentImplementation) {
-  GRASPQ_REQUIRE_SHARED();
-  const std::filesystem::path reference = testing::sharedDir() / "reference";
+  const std::filesystem::path reference = testing::dataDir() / "reference";
   int compared = 0, files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(reference)) {
     const std::string name = entry.path().filename().string();
@@ -215,7 +215,7 @@ TEST(Reference, MatchesIndependentImplementation) {
     const std::string stem = name.substr(0, name.size() - std::string(".grasps.jsonl").size());
     const std::string mesh_name = stem.substr(0, stem.find('-')) + ".off";
     SCOPED_TRACE(name + " on " + mesh_name);
-    const GraspedObject object(loadMesh(testing::sharedDir() / "meshes" / mesh_name).mesh);
+    const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / mesh_name).mesh);
     const std::vector<GraspLine> lines = readGraspFile(entry.path());
     std::ifstream expected_file(reference / (stem + ".expected.jsonl"));
     for (const GraspLine& line : lines) {

@@ -1,4 +1,5 @@
-// The disturbance-force surface (Figs. 7 and 8 of the seed paper) and the Q_OWS check at the OWS
+// The disturbance-force surface (Figs. 7 and 8 of Liu and Carpin, "A fast algorithm for grasp
+// quality evaluation using the object wrench space", IEEE CASE 2015) and the Q_OWS check at the OWS
 // edge directions: I(u) against ray-shooting LPs (GLPK), mirror symmetry, the exact statements
 // of include/graspq/metrics/disturbance_surface.h against the reference method `brute`.
 #include "graspq/metrics/disturbance_surface.h"
@@ -309,8 +310,8 @@ Asymmetry asymmetry(const DisturbanceSurface& surface, const Eigen::Vector3d& mi
 /// Six contacts on the box [-a,a] x [-b,b] x [-c,c], in pairs p, -p (outward normals n, -n): the
 /// grasp is symmetric under the point reflection x -> -x, which maps the box's triangulation
 /// (every square split along the same diagonal) and the icosphere onto themselves. With d even,
-/// DESIGN.md's cone edges of mirrored contacts are the mirrored edges (the tangent basis only
-/// depends on the |u_k|), and a reflected force at the reflected point has the same torque.
+/// the cone edges (docs/design.md section 1) of mirrored contacts are the mirrored edges (the
+/// tangent basis only depends on the |u_k|), and a reflected force at the reflected point has the same torque.
 std::vector<Contact> centrallySymmetricBoxGrasp(double a, double b, double c) {
   const std::vector<Contact> half = {
       {{a, 0.3 * b, 0.2 * c}, {1, 0, 0}}, {{0.4 * a, -b, -0.5 * c}, {0, -1, 0}}, {{0.2 * a, 0.1 * b, c}, {0, 0, 1}}};
@@ -571,7 +572,6 @@ TEST(DisturbanceResistance, LimitingDisturbanceLiesOnItsFacet) {
 
 // Real meshes: the statements against `brute` on the reference grasps.
 TEST(OwsEdgeCheck, StatementsHoldOnRealMeshes) {
-  GRASPQ_REQUIRE_SHARED();
   struct Case {
     const char* mesh;
     const char* grasps;
@@ -579,8 +579,8 @@ TEST(OwsEdgeCheck, StatementsHoldOnRealMeshes) {
   };
   for (const Case& c :
        {Case{"elephant.off", "elephant-fc.grasps.jsonl", 3}, Case{"bunny.off", "bunny-mixed.grasps.jsonl", 3}}) {
-    const GraspedObject object(loadMesh(testing::sharedDir() / "meshes" / c.mesh).mesh);
-    const std::vector<GraspLine> lines = readGraspFile(testing::sharedDir() / "reference" / c.grasps);
+    const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / c.mesh).mesh);
+    const std::vector<GraspLine> lines = readGraspFile(testing::dataDir() / "reference" / c.grasps);
     int done = 0;
     for (const GraspLine& line : lines) {
       if (done == c.count) break;

@@ -1,5 +1,5 @@
 // graspq_soak: every exact method against `brute` on many seeded random grasps across real meshes
-// (the exactness sweep of issue 3). Not part of the test suite (a fast slice of it is:
+// (the exactness sweep: every exact method against brute force on random and degenerate grasps). Not part of the test suite (a fast slice of it is:
 // tests/metrics/methods_agreement_test.cpp); run it by hand, its last numbers go to the notes.
 //
 //   graspq_soak [--grasps N] [--seed S] [--meshes DIR] [--methods pqh,support,...] [mesh files...]
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     for (std::size_t g = 0; g < share; ++g, ++done) {
       const int n = 2 + static_cast<int>(random() % 5);
       const FrictionModel model{frictions[random() % 3], edges[random() % 4]};
-      // One grasp in four is made degenerate in one of the ways issue 3 names.
+      // One grasp in four is made degenerate in one of the ways of support/grasp_sweep.h.
       const auto degeneracy = random() % 4 ? testing::Degeneracy::kNone
                                            : static_cast<testing::Degeneracy>(1 + random() % 5);
       const std::vector<Contact> contacts = testing::sweepGrasp(sampler, n, degeneracy, random);

@@ -11,7 +11,7 @@
 
 namespace graspq::testing {
 
-/// The degenerate shapes issue 3 names; kNone is a plain random grasp.
+/// The degenerate grasp shapes the exactness sweep tries; kNone is a plain random grasp.
 enum class Degeneracy { kNone, kTwoContacts, kCoplanar, kRepeated, kParallelNormals, kOnePoint };
 
 std::string_view toString(Degeneracy degeneracy);

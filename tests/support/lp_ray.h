@@ -14,7 +14,7 @@
 // r(v) <= max_i (n . g_i) / (n . v), and the optimal n is the normal of the facet the ray leaves
 // through. No hull is built, so r(v) is independent of qhull. When the origin is strictly inside
 // conv(G) (force closure), r(v) = min over facets j with n_j . v > 0 of o_j / (n_j . v) > 0, hence
-// (DESIGN.md section 1, Eq. 3 of the seed paper)
+// (docs/design.md section 1; Eq. (3) of Liu and Carpin, CASE 2015)
 //
 //   Q_OWS = min over OWS points v of r(v)   and   r(v) >= Q_OWS for every OWS point v,
 //

@@ -1,4 +1,5 @@
-// Meshes generated in code, so that the core suite needs nothing from ../shared.
+// Meshes generated in code: shapes whose properties are known in closed form (the real meshes are
+// in data/meshes).
 #pragma once
 
 #include <random>
