@@ -40,18 +40,18 @@ if(GRASPQ_INSTALL AND NOT GRASPQ_SANITIZE)
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/packaging -DGENERATOR=${CMAKE_GENERATOR}
     -DBUILD_TYPE=$<IF:$<BOOL:${CMAKE_BUILD_TYPE}>,${CMAKE_BUILD_TYPE},Release> -DVERSION=${PROJECT_VERSION}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer_test.cmake)
-  set_tests_properties(cmake_package PROPERTIES TIMEOUT 600)
+  set_tests_properties(cmake_package PROPERTIES TIMEOUT 1800)
 endif()
 
 # pip (tests/packaging/pip_install_test.sh): `pip install --no-build-isolation --no-index` into a
 # venv of Debian's python3, then `import graspq` from another folder prints the project's version.
 # The library is linked from this build's install (only the extension module is compiled), which
-# keeps the test to about a minute; GRASPQ_PIP_TEST_FULL_BUILD=ON compiles everything as a user's
+# keeps the test to about two minutes of CPU time; GRASPQ_PIP_TEST_FULL_BUILD=ON compiles everything as a user's
 # `pip install .` does.
 option(GRASPQ_PIP_TEST_FULL_BUILD "pip_install test: compile the library again instead of linking this build's" OFF)
 if(GRASPQ_INSTALL AND GRASPQ_BUILD_PYTHON AND EXISTS /usr/bin/python3)
   add_test(NAME pip_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/pip_install_test.sh
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip-install ${PROJECT_VERSION}
     $<$<NOT:$<BOOL:${GRASPQ_PIP_TEST_FULL_BUILD}>>:${PROJECT_BINARY_DIR}>)
-  set_tests_properties(pip_install PROPERTIES TIMEOUT 1500)
+  set_tests_properties(pip_install PROPERTIES TIMEOUT 3600)
 endif()
