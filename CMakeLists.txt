@@ -49,11 +49,6 @@ if(GRASPQ_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps/graspq)
 endif()
-if(GRASPQ_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
-  add_subdirectory(tests)
-endif()
 # Benchmarks are not a build option: `graspq bench` runs every method side by side on the same
 # grasps, checks that they agree and reports time per grasp; scripts/benchmarks.sh runs it on
 # data/meshes and writes docs/benchmarks.md.
@@ -63,6 +58,9 @@ endif()
 # python3-numpy and python3-matplotlib) is preferred over any other python3 on PATH.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+if(GRASPQ_BUILD_TESTS)
+  enable_testing()
 endif()
 find_package(Python 3.11 COMPONENTS Interpreter Development.Module)
 if(Python_FOUND)
@@ -75,6 +73,11 @@ else()
 endif()
 if(GRASPQ_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+# After python/: tests/ registers the pip test only when GRASPQ_BUILD_PYTHON is known to be ON.
+if(GRASPQ_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
 endif()
 
 # The CMake package (README.md, "Install"): cmake --install BUILD --prefix P installs the static
