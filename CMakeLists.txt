@@ -60,3 +60,5 @@ endif()
 if(GRASPQ_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+# The viewer (graspq view, graspq.view): three.js from npm bundled into graspq (web/).
+add_subdirectory(web)

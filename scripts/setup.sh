@@ -24,11 +24,13 @@ fi
 
 packages=(cmake g++ make pkg-config libeigen3-dev libqhull-dev libassimp-dev libcli11-dev
           nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libglpk-dev libcgal-dev
-          python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest)
+          python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
+          nodejs chromium chromium-driver)  # the viewer: node and npm build its page, chromium tests it
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+command -v npm >/dev/null || missing+=(npm)  # any npm will do (Debian's, or a newer one already installed)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}" >&2
   if [ "$(id -u)" -eq 0 ]; then sudo=(); elif command -v sudo >/dev/null; then sudo=(sudo); else

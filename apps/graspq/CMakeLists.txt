@@ -3,4 +3,5 @@ file(GLOB GRASPQ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_executable(graspq_cli ${GRASPQ_CLI_SOURCES})
 set_target_properties(graspq_cli PROPERTIES OUTPUT_NAME graspq)
 target_link_libraries(graspq_cli PRIVATE graspq::graspq CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(graspq_cli PRIVATE graspq_viewer)  # graspq view (web/CMakeLists.txt)
 target_compile_definitions(graspq_cli PRIVATE GRASPQ_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")

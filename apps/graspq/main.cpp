@@ -7,6 +7,7 @@
 #include "compare_command.h"
 #include "plan_command.h"
 #include "surface_command.h"
+#include "view_command.h"
 #include "graspq/types.h"
 
 int main(int argc, char** argv) {
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
   CLI::App* surface_command = addSurfaceCommand(app, surface);
   CompareArguments compare;
   CLI::App* compare_command = addCompareCommand(app, compare);
+  ViewArguments view;
+  CLI::App* view_command = addViewCommand(app, view);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
     if (bench_command->parsed()) return runBench(bench);
     if (surface_command->parsed()) return runSurface(surface);
     if (compare_command->parsed()) return runCompare(compare);
+    if (view_command->parsed()) return runView(view);
   } catch (const graspq::InputError& error) {
     std::cerr << "graspq: error: " << error.what() << "\n";
     return 1;
