@@ -37,8 +37,9 @@ except ImportError as error:
         "python3-dev and pybind11-dev) and import it with Debian's /usr/bin/python3") from error
 from ._graspq import *  # noqa: F401,F403  (the bound library)
 from ._graspq import GraspedObject, InputError, __version__  # noqa: F401  (for readers and linters)
+from .viewer import View, view  # noqa: F401  (graspq view: the HTML page, docs/viewer.md)
 
-__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "__version__"]
+__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "view", "View", "__version__"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 

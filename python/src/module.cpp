@@ -7,6 +7,8 @@
 #define GRASPQ_VERSION "unknown"
 #endif
 
+namespace graspq::python { void bindView(py::module_& module); }  // view_bindings.cpp
+
 PYBIND11_MODULE(_graspq, module) {
   namespace py = pybind11;
   module.doc() =
@@ -25,4 +27,5 @@ PYBIND11_MODULE(_graspq, module) {
   graspq::python::bindWrench(module);
   graspq::python::bindEvaluation(module);
   graspq::python::bindAnalysis(module);  // after bindEvaluation: it adds methods to GraspedObject
+  graspq::python::bindView(module);
 }

@@ -1,0 +1,117 @@
+"""graspq.view: the page of ``graspq view`` from Python, shown inline in Jupyter (docs/viewer.md)."""
+from __future__ import annotations
+
+import html
+import json
+import os
+import warnings as _warnings
+from typing import Any, Iterable, List, Optional, Union
+
+from . import _graspq
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class View:
+    """A written viewer page: ``html`` (the page), ``path`` (where it was written, or None) and
+    ``warnings`` (grasps without a result, results without a grasp, skipped lines). In Jupyter it
+    shows inline (an iframe whose srcdoc is the page)."""
+
+    def __init__(self, page: str, path: Optional[str], warnings: List[str]) -> None:
+        self.html = page
+        self.path = path
+        self.warnings = warnings
+
+    def save(self, path: PathLike) -> str:
+        """Writes the page to ``path`` and returns the path."""
+        path = os.fspath(path)
+        with open(path, "w", encoding="utf-8") as out:
+            out.write(self.html)
+        self.path = path
+        return path
+
+    def _repr_html_(self) -> str:
+        return ('<iframe style="width: 100%; height: 640px; border: 1px solid #ccd;" sandbox="allow-scripts allow-downloads" '
+                f'srcdoc="{html.escape(self.html, quote=True)}"></iframe>')
+
+    def __repr__(self) -> str:
+        where = f" at {self.path}" if self.path else ""
+        return f"<graspq.View{where}: {len(self.html)} bytes, {len(self.warnings)} warnings>"
+
+
+def _is_path(value: Any) -> bool:
+    return isinstance(value, (str, os.PathLike))
+
+
+def _grasp_json(grasp: Any) -> str:
+    if isinstance(grasp, _graspq.Grasp):
+        return grasp.to_json()
+    if isinstance(grasp, dict):
+        return json.dumps(grasp)
+    if isinstance(grasp, str):
+        return grasp
+    raise _graspq.InputError(f"view: a grasp is a graspq.Grasp, a dict or a JSON string, not {type(grasp).__name__}")
+
+
+def _result_json(result: Any) -> str:
+    if isinstance(result, _graspq.Quality):
+        return result.to_json()
+    if isinstance(result, dict):
+        return json.dumps(result)
+    if isinstance(result, str):
+        return result
+    raise _graspq.InputError(f"view: a result is a graspq.Quality, a dict or a JSON string, not {type(result).__name__}")
+
+
+def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: Union[PathLike, Iterable[Any]],
+         results: Union[None, PathLike, Iterable[Any]] = None, surface: Optional[PathLike] = None,
+         path: Optional[PathLike] = None, *, title: str = "", friction: float = 0.5, cone_edges: int = 8) -> View:
+    """The page of ``graspq view``: one self-contained HTML file (three.js bundled in, no network)
+    with the mesh, each grasp's contacts, normals and friction cones, a sortable table of the
+    grasps and their metrics (click a row to show that grasp), the disturbance-force surface with
+    its colour bar, orbit controls and a Save PNG button.
+
+    Arguments:
+      obj: a GraspedObject, a Mesh, or a mesh file.
+      grasps: a grasp file (JSON Lines; malformed lines are skipped with a warning, as graspq view
+          does), or a list of Grasp objects, dicts of the grasp format or JSON strings.
+      results: graspq eval records matched to the grasps by id: a JSON Lines file, or a list of
+          Quality objects (GraspedObject.evaluate), dicts or JSON strings. None: no metrics.
+      surface: a PLY written by ``graspq surface`` (or graspq.DisturbanceSurface's PLY).
+      path: write the page there too. title: the page's title (default: the mesh's file name).
+      friction, cone_edges: the cones drawn for grasps that do not give their own.
+
+    Returns a View (``.html``, ``.path``, ``.warnings``) that Jupyter shows inline. Raises
+    InputError for invalid input, or when graspq was built without the viewer (no npm).
+    """
+    from . import load_object  # the package's cached loader (a Mesh becomes a GraspedObject)
+
+    if isinstance(obj, _graspq.Mesh):
+        obj = _graspq.GraspedObject(obj)
+    obj = load_object(obj)
+    grasp_file, grasp_lines = "", []
+    if _is_path(grasps):
+        grasp_file = os.fspath(grasps)
+    else:
+        grasp_lines = [_grasp_json(g) for g in grasps]
+    result_lines, results_name = [], ""
+    if results is not None:
+        if _is_path(results):
+            results_name = os.path.basename(os.fspath(results))
+            try:
+                with open(os.fspath(results), encoding="utf-8") as lines:
+                    result_lines = [line for line in lines if line.strip()]
+            except OSError as error:
+                raise _graspq.InputError(f"{os.fspath(results)}: cannot open results file ({error.strerror})") from None
+        else:
+            result_lines = [_result_json(r) for r in results]
+            results_name = "results"
+    page, warnings = _graspq._view_page(obj, grasp_lines, grasp_file=grasp_file, result_lines=result_lines,
+                                        results_name=results_name, surface=os.fspath(surface) if surface else "",
+                                        title=title, friction=friction, cone_edges=cone_edges)
+    result = View(page.decode("utf-8", errors="replace"), None, list(warnings))
+    for warning in result.warnings:
+        _warnings.warn(warning, stacklevel=2)
+    if path is not None:
+        result.save(path)
+    return result
