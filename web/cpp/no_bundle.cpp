@@ -1,6 +1,6 @@
 // Built instead of the generated page script when graspq is configured without the viewer
 // (GRASPQ_BUILD_VIEWER OFF, or no npm): `graspq view` and graspq.view() then fail with a message.
-#include "view_page.h"
+#include <cstddef>
 
 namespace graspq::view::detail {
 
