@@ -66,6 +66,11 @@ if(TARGET graspq_python)
   target_link_libraries(graspq_python PRIVATE graspq_viewer)
 endif()
 
+# tests/apps/view_page_test.cpp calls the page writer directly.
+if(TARGET graspq_tests)
+  target_link_libraries(graspq_tests PRIVATE graspq_viewer)
+endif()
+
 # The page in a real browser (tests/viewer/view_browser_test.cjs): Debian's chromium, headless,
 # driven by playwright-core from the npm packages above. It fails when /usr/bin/chromium is missing
 # (scripts/setup.sh installs it). The page and a screenshot are kept in ${web_binary}/browser-test.
