@@ -80,6 +80,10 @@ if(GRASPQ_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The viewer (graspq view, graspq.view): three.js from npm bundled into graspq (web/); after tests/,
+# whose suite links its page writer.
+add_subdirectory(web)
+
 # The CMake package (README.md, "Install"): cmake --install BUILD --prefix P installs the static
 # library, its headers, the graspq executable and P/lib/cmake/graspq, so that a consumer writes
 #   find_package(graspq REQUIRED)  target_link_libraries(app PRIVATE graspq::graspq)

@@ -5,4 +5,5 @@ add_executable(graspq_cli ${GRASPQ_CLI_SOURCES})
 set_target_properties(graspq_cli PROPERTIES OUTPUT_NAME graspq EXPORT_NAME cli)
 target_link_libraries(graspq_cli PRIVATE graspq::graspq CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
   $<BUILD_INTERFACE:graspq_build_flags>)
+target_link_libraries(graspq_cli PRIVATE graspq_viewer)  # graspq view (web/CMakeLists.txt)
 target_compile_definitions(graspq_cli PRIVATE GRASPQ_VERSION="${PROJECT_VERSION}")
