@@ -26,6 +26,7 @@
 #include "graspq/hull/convex_hull.h"
 #include "graspq/hull/surface_support_index.h"
 #include "graspq/mesh/surface_sampling.h"
+#include "graspq/metrics/support_method.h"
 #include "graspq/wrench/wrench_space.h"
 
 namespace graspq::cli {
@@ -220,6 +221,7 @@ BoundedRun runBounded(const std::function<std::string()>& work, double timeout_s
 struct Cell {
   double time_us = 0.0;
   GraspQuality quality;
+  SupportStats stats;  // counters of the partial-hull methods (SupportStatsScope)
 };
 
 std::string fixed(double value, int digits) {
@@ -345,9 +347,11 @@ int runBench(const BenchArguments& a) {
         EvaluationOptions options;
         options.method = methods[j].method;
         options.metrics = selectionOf(methods[j].metric);
+        SupportStats stats;
+        const SupportStatsScope scope(stats);
         const auto t0 = Clock::now();
         GraspQuality q = object.evaluate(grasps[g], model, options);
-        cells[g * width + j] = {std::chrono::duration<double, std::micro>(Clock::now() - t0).count(), std::move(q)};
+        cells[g * width + j] = {std::chrono::duration<double, std::micro>(Clock::now() - t0).count(), std::move(q), stats};
       }
       const std::size_t finished = ++done;
       std::lock_guard lock(progress_mutex);
@@ -448,6 +452,30 @@ int runBench(const BenchArguments& a) {
   printTable(rows);
   std::cout << "throughput: " << fixed(static_cast<double>(count) * static_cast<double>(width) / wall_s, 1)
             << " evaluations/s (" << fixed(static_cast<double>(count) / wall_s, 2) << " grasps/s with every method)\n";
+  // Per partial-hull method: support queries per grasp, index nodes per query (medians), and the
+  // worst grasp-by-grasp time ratio against brute over the force-closure grasps.
+  for (std::size_t j = 0; j < width; ++j) {
+    std::vector<double> exact, bounds, nodes, slowest;
+    for (std::size_t g = 0; g < count; ++g) {
+      const Cell& c = cells[g * width + j];
+      if (c.stats.evaluations == 0) continue;
+      const double queries = static_cast<double>(c.stats.exact_queries + c.stats.bound_queries);
+      exact.push_back(static_cast<double>(c.stats.exact_queries));
+      bounds.push_back(static_cast<double>(c.stats.bound_queries));
+      if (queries > 0) nodes.push_back(static_cast<double>(c.stats.nodes_visited) / queries);
+      if (brute >= 0 && c.quality.force_closure) slowest.push_back(c.time_us / cells[g * width + static_cast<std::size_t>(brute)].time_us);
+    }
+    if (exact.empty()) continue;
+    const double worst_ratio = slowest.empty() ? NAN : *std::max_element(slowest.begin(), slowest.end());
+    std::cout << methods[j].label << ": per grasp (medians) " << fixed(quantile(exact, 0.5), 0) << " exact and "
+              << fixed(quantile(bounds, 0.5), 0) << " bound support queries, " << fixed(nodes.empty() ? NAN : quantile(nodes, 0.5), 1)
+              << " index nodes per query; worst grasp " << (slowest.empty() ? "-" : fixed(1.0 / worst_ratio, 2) + "x brute") << "\n";
+    per_method[methods[j].label]["median_exact_queries"] = quantile(exact, 0.5);
+    per_method[methods[j].label]["median_bound_queries"] = quantile(bounds, 0.5);
+    if (!nodes.empty()) per_method[methods[j].label]["median_nodes_per_query"] = quantile(nodes, 0.5);
+    if (!slowest.empty()) per_method[methods[j].label]["worst_speedup_vs_brute"] = 1.0 / worst_ratio;
+  }
+  report["methods"] = per_method;
   if (disagree) std::cout << "WARNING: exact methods disagree beyond 1e-9 (max_rel_diff)\n";
 
   if (!a.json.empty()) {

@@ -97,6 +97,15 @@ int SurfaceSupportIndex::build(std::vector<int>& vertices, int begin, int end, c
     node.cos_beta = std::max(-1.0, node.cos_beta - 1e-12);
   }
   node.sin_beta = std::sqrt(std::max(0.0, 1.0 - node.cos_beta * node.cos_beta));
+  node.lo.setConstant(std::numeric_limits<double>::infinity());
+  node.hi.setConstant(-std::numeric_limits<double>::infinity());
+  for (int i = begin; i < end; ++i) {
+    const int k = vertices[static_cast<std::size_t>(i)];
+    for (int j = 0; j < d_; ++j) {
+      node.lo = node.lo.cwiseMin(points.row(k * d_ + j).transpose());
+      node.hi = node.hi.cwiseMax(points.row(k * d_ + j).transpose());
+    }
+  }
 
   if (end - begin > options_.leaf_vertices) {
     // Split at the median of the widest coordinate of (arm, scale * mean edge direction): patches
@@ -130,63 +139,131 @@ int SurfaceSupportIndex::build(std::vector<int>& vertices, int begin, int end, c
   return index;
 }
 
-double SurfaceSupportIndex::bound(const Node& node, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                  double b_norm) const {
-  const Eigen::Vector3d g0 = a + b.cross(node.centre);
-  const double g_norm = g0.norm();
-  const double g_axis = node.axis.dot(g0);
-  // |g0| cos(max(0, theta0 - beta)) without trigonometry.
-  const double cone = g_axis >= g_norm * node.cos_beta
-                          ? g_norm
-                          : g_axis * node.cos_beta + std::sqrt(std::max(0.0, g_norm * g_norm - g_axis * g_axis)) * node.sin_beta;
-  const double value = cone + b_norm * node.radius;
-  // Rounding: the exact scan computes 6-D dot products; a relative slack keeps this an upper
-  // bound of those computed values too.
-  return value + 1e-12 * (g_norm + b_norm * (node.radius + node.centre.norm()) + a.norm());
+double SurfaceSupportIndex::scan(const Node& node, const Wrench& n, int& position) const {
+  const Eigen::Index begin = static_cast<Eigen::Index>(node.begin) * d_;
+  const Eigen::Index count = static_cast<Eigen::Index>(node.end - node.begin) * d_;
+  const double* __restrict x0 = points_.row(0).data() + begin;
+  const double* __restrict x1 = points_.row(1).data() + begin;
+  const double* __restrict x2 = points_.row(2).data() + begin;
+  const double* __restrict x3 = points_.row(3).data() + begin;
+  const double* __restrict x4 = points_.row(4).data() + begin;
+  const double* __restrict x5 = points_.row(5).data() + begin;
+  const double n0 = n(0), n1 = n(1), n2 = n(2), n3 = n(3), n4 = n(4), n5 = n(5);
+  // Blocks of dot products on the stack (no allocation; the loop vectorizes), then their maximum.
+  constexpr Eigen::Index kBlock = 64;
+  alignas(16) double dots[kBlock];
+  double best = -std::numeric_limits<double>::infinity();
+  position = -1;
+  for (Eigen::Index start = 0; start < count; start += kBlock) {
+    const Eigen::Index m = std::min(kBlock, count - start);
+    double* __restrict out = dots;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Eigen::Index p = start + i;
+      out[i] = n0 * x0[p] + n1 * x1[p] + n2 * x2[p] + n3 * x3[p] + n4 * x4[p] + n5 * x5[p];
+    }
+    double m0 = dots[0], m1 = dots[0];
+    Eigen::Index i = 1;
+    for (; i + 1 < m; i += 2) {
+      m0 = std::max(m0, dots[i]);
+      m1 = std::max(m1, dots[i + 1]);
+    }
+    if (i < m) m0 = std::max(m0, dots[i]);
+    const double block_best = std::max(m0, m1);
+    if (block_best > best) {
+      best = block_best;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        if (dots[k] == block_best) {
+          position = static_cast<int>(begin + start + k);
+          break;
+        }
+      }
+    }
+  }
+  return best;
 }
 
 SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
-    result.lower = points_.col(position_[static_cast<std::size_t>(hint)]).dot(n);
+    const Eigen::Index p = position_[static_cast<std::size_t>(hint)];
+    result.lower = n(0) * points_(0, p) + n(1) * points_(1, p) + n(2) * points_(2, p) + n(3) * points_(3, p) +
+                   n(4) * points_(4, p) + n(5) * points_(5, p);
     result.argmax = hint;
   }
   const Eigen::Vector3d a = n.head<3>(), b = n.tail<3>();
   const double b_norm = b.norm();
+  // Rounding: the leaf scan computes 6-D dot products, so a relative slack keeps each bound an
+  // upper bound of those computed values too. It is computed once per query from the root, whose
+  // terms bound every node's: a node's arms lie in the root's ball (centre c, radius R), so its
+  // centre (the middle of their bounding box) is within sqrt(3) R < 2 R of c and its radius below
+  // 3 R; hence |g0| <= |a| + |b| (|c| + 2 R), and its box lies in the root's box.
+  const Node& root = nodes_[0];
+  const double c_norm = root.centre.norm(), r_root = root.radius;
+  const double slack = 1e-12 * (2.0 * a.norm() + b_norm * (2.0 * c_norm + 7.0 * r_root) +
+                                n.cwiseAbs().dot(root.hi.cwiseAbs().cwiseMax(root.lo.cwiseAbs())));
+  // The node's bound: the smaller of the surface bound (header) and the box bound, both upper
+  // bounds of n . w for every point w below the node, plus the rounding slack.
+  const auto node_bound = [&](const Node& node) {
+    const Eigen::Vector3d g0 = a + b.cross(node.centre);
+    const double g_norm = g0.norm();
+    const double g_axis = node.axis.dot(g0);
+    // |g0| cos(max(0, theta0 - beta)) without trigonometry.
+    const double cone = g_axis >= g_norm * node.cos_beta
+                            ? g_norm
+                            : g_axis * node.cos_beta + std::sqrt(std::max(0.0, g_norm * g_norm - g_axis * g_axis)) * node.sin_beta;
+    // The box: sum_k max(n_k lo_k, n_k hi_k) >= n . w for every w in it.
+    const double box = n.cwiseProduct(node.lo).cwiseMax(n.cwiseProduct(node.hi)).sum();
+    return std::min(cone + b_norm * node.radius, box) + slack;
+  };
+  // Best-first: `current` is the node with the largest bound; the heap holds the others. Going
+  // straight to the better child when it still has the largest bound saves a push and a pop.
   using Entry = std::pair<double, int>;  // (bound, node), a max-heap on bound
   thread_local std::vector<Entry> frontier;
   frontier.clear();
-  frontier.emplace_back(bound(nodes_[0], a, b, b_norm), 0);
-  while (!frontier.empty()) {
-    const auto [top, index] = frontier.front();
-    if (top <= result.lower) {  // nothing left can beat the best point: exact
-      result.upper = result.lower;
-      return result;
+  double current_bound = node_bound(root);
+  int current = 0;
+  for (;;) {
+    if (current < 0) {
+      if (frontier.empty()) break;
+      std::pop_heap(frontier.begin(), frontier.end());
+      current_bound = frontier.back().first;
+      current = frontier.back().second;
+      frontier.pop_back();
     }
+    if (current_bound <= result.lower) break;  // nothing left can beat the best point: exact
     if (node_budget > 0 && result.nodes_visited >= node_budget) {
-      result.upper = std::max(top, result.lower);
+      result.upper = std::max(current_bound, result.lower);
       return result;
     }
-    std::pop_heap(frontier.begin(), frontier.end());
-    frontier.pop_back();
     ++result.nodes_visited;
-    const Node& node = nodes_[static_cast<std::size_t>(index)];
+    const Node& node = nodes_[static_cast<std::size_t>(current)];
+    current = -1;
     if (node.left < 0) {
-      const auto block = points_.middleCols(node.begin * d_, (node.end - node.begin) * d_);
-      Eigen::Index best = 0;
-      const double value = (n.transpose() * block).maxCoeff(&best);
-      result.points_scanned += static_cast<std::size_t>(block.cols());
+      int best = -1;
+      const double value = scan(node, n, best);
+      result.points_scanned += static_cast<std::size_t>((node.end - node.begin) * d_);
       if (value > result.lower) {
         result.lower = value;
-        result.argmax = order_[static_cast<std::size_t>(node.begin * d_ + best)];
+        result.argmax = order_[static_cast<std::size_t>(best)];
       }
-    } else {
-      for (int child : {node.left, node.right}) {
-        const double child_bound = bound(nodes_[static_cast<std::size_t>(child)], a, b, b_norm);
-        if (child_bound > result.lower) {
-          frontier.emplace_back(child_bound, child);
-          std::push_heap(frontier.begin(), frontier.end());
-        }
+      continue;
+    }
+    const double left_bound = node_bound(nodes_[static_cast<std::size_t>(node.left)]);
+    const double right_bound = node_bound(nodes_[static_cast<std::size_t>(node.right)]);
+    const bool left_first = left_bound >= right_bound;
+    const double near_bound = left_first ? left_bound : right_bound, far_bound = left_first ? right_bound : left_bound;
+    const int near = left_first ? node.left : node.right, far = left_first ? node.right : node.left;
+    if (far_bound > result.lower) {
+      frontier.emplace_back(far_bound, far);
+      std::push_heap(frontier.begin(), frontier.end());
+    }
+    if (near_bound > result.lower) {
+      if (frontier.empty() || near_bound >= frontier.front().first) {
+        current = near;
+        current_bound = near_bound;
+      } else {
+        frontier.emplace_back(near_bound, near);
+        std::push_heap(frontier.begin(), frontier.end());
       }
     }
   }

@@ -161,6 +161,11 @@ GraspQuality evaluate(PartialHull& engine, const Eigen::Ref<const WrenchPoints>&
                       const SupportFunction* disturbance, const SupportMethodOptions& options,
                       const char* method) {
   GraspQuality result = evaluateOnEngine(engine, gws, want_q1, disturbance, options, method);
+  if (SupportStats* stats = SupportStatsScope::active()) {
+    ++stats->evaluations;
+    stats->facets_built += engine.facetsBuilt();
+    stats->expansions += engine.iterations();
+  }
   if (result.status == QualityStatus::kNumericalFailure && options.qhull_fallback) {
     const std::string why = result.message;
     fallBackToQhull(result, gws, want_q1, disturbance, options, why);
@@ -168,12 +173,29 @@ GraspQuality evaluate(PartialHull& engine, const Eigen::Ref<const WrenchPoints>&
   return result;
 }
 
+thread_local SupportStats* active_stats = nullptr;
+
 PartialHull& threadEngine() {
   thread_local PartialHull engine;
   return engine;
 }
 
 }  // namespace
+
+SupportStats& SupportStats::operator+=(const SupportStats& o) {
+  evaluations += o.evaluations;
+  exact_queries += o.exact_queries;
+  bound_queries += o.bound_queries;
+  nodes_visited += o.nodes_visited;
+  points_scanned += o.points_scanned;
+  facets_built += o.facets_built;
+  expansions += o.expansions;
+  return *this;
+}
+
+SupportStatsScope::SupportStatsScope(SupportStats& stats) : previous_(active_stats) { active_stats = &stats; }
+SupportStatsScope::~SupportStatsScope() { active_stats = previous_; }
+SupportStats* SupportStatsScope::active() { return active_stats; }
 
 BallSupport::BallSupport(double radius) : radius_(radius) {
   if (!(radius > 0.0) || !std::isfinite(radius)) {
@@ -189,6 +211,7 @@ PointSetSupport::PointSetSupport(const Eigen::Ref<const WrenchPoints>& points) :
 }
 
 double PointSetSupport::operator()(const Wrench& direction) const {
+  if (SupportStats* stats = active_stats) stats->points_scanned += static_cast<std::size_t>(points_.rows());
   // Blocks of rows: the product of a column-major block and n vectorizes over the points.
   constexpr Eigen::Index kBlock = 256;
   Eigen::Matrix<double, kBlock, 1> dots;
@@ -229,11 +252,13 @@ double EllipsoidSupport::operator()(const Wrench& direction) const {
 }
 
 double SupportKey::operator()(const HullFacet& facet) const {
+  if (SupportStats* stats = active_stats) ++stats->exact_queries;
   const double h = support_(facet.normal);
   return h > 0.0 ? facet.offset / h : kInf;
 }
 
 double SupportKey::bound(const HullFacet& facet, int level) const {
+  if (SupportStats* stats = active_stats) ++stats->bound_queries;
   const double h = support_.upperBound(facet.normal, level);
   return h > 0.0 ? facet.offset / h : kInf;
 }

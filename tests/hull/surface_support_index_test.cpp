@@ -72,6 +72,49 @@ TEST(SurfaceSupportIndex, ExactOnSharedMeshes) {
   }
 }
 
+// Groups of d edges that share an arm, with arms repeated across groups and normals unrelated to
+// the arms (a "face" OWS, or a round object whose points nearly all tie): exact for every leaf size,
+// bounded searches bound from above.
+TEST(SurfaceSupportIndex, ExactWithRepeatedArmsAndAnyNormals) {
+  std::mt19937_64 random(13);
+  std::normal_distribution<double> normal;
+  auto unit = [&] { return Eigen::Vector3d(normal(random), normal(random), normal(random)).normalized(); };
+  const int d = 6, groups = 400;
+  WrenchPoints ows(groups * d, 6);
+  Points3 arms(groups, 3);
+  for (int k = 0; k < groups; ++k) {
+    const Eigen::Vector3d r = k % 4 == 3 ? Eigen::Vector3d(arms.row(static_cast<Eigen::Index>(random() % static_cast<unsigned>(k))).transpose())
+                                         : Eigen::Vector3d(0.8 * unit());
+    arms.row(k) = r.transpose();
+    const Eigen::Vector3d u = k % 2 ? Eigen::Vector3d(-r.normalized()) : unit();
+    const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+    for (int j = 0; j < d; ++j) {
+      const double th = 2.0 * M_PI * j / d;
+      const Eigen::Vector3d f = (u + 0.5 * (std::cos(th) * t1 + std::sin(th) * t2)).normalized();
+      ows.row(k * d + j) << f.transpose(), r.cross(f).transpose();
+    }
+  }
+  WrenchPoints directions(300, 6);
+  for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+    Wrench n = randomDirection(random);
+    if (j % 3 == 1) n.tail<3>() *= 1e-3;
+    if (j % 3 == 2) n.head<3>() *= 1e-3;
+    directions.row(j) = n.normalized().transpose();
+  }
+  const Eigen::VectorXd scan = supportFunction(ows, directions);
+  for (int leaf : {1, 8, 32}) {
+    const SurfaceSupportIndex index(ows, d, arms, {.leaf_vertices = leaf});
+    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+      const Wrench n = directions.row(j).transpose();
+      const SupportBound exact = index.query(n, 0, static_cast<int>(random() % static_cast<unsigned>(ows.rows())));
+      ASSERT_TRUE(exact.exact());
+      EXPECT_NEAR(exact.upper, scan(j), 1e-13) << "leaf " << leaf << " direction " << j;
+      EXPECT_NEAR(ows.row(exact.argmax).dot(n.transpose()), scan(j), 1e-13);
+      for (std::size_t budget : {1, 3, 8}) EXPECT_GE(index.query(n, budget).upper, scan(j) - 1e-13);
+    }
+  }
+}
+
 // The point of the index: a query visits a small part of the tree.
 TEST(SurfaceSupportIndex, PrunesMostOfAnOws) {
   std::mt19937_64 random(5);

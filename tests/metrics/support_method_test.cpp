@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "graspq/hull/convex_hull.h"
+#include "graspq/hull/surface_support_index.h"
 #include "graspq/metrics/brute_force.h"
+#include "graspq/metrics/ows_support.h"
 
 namespace graspq {
 namespace {
@@ -521,6 +523,118 @@ TEST(SupportMethod, QowsIsInvariantUnderTorqueScaling) {
     ++checked;
   }
   EXPECT_EQ(checked, 5);
+}
+
+}  // namespace
+}  // namespace graspq
+
+namespace graspq {
+namespace {
+
+// The indexed support (SurfaceSupportIndex with its bound levels) gives the same Q_OWS as a plain
+// scan, and as brute, on random grasps of a round OWS: points on a sphere with radial normals are
+// the case where nearly every point is extreme and the index's bounds are loosest. Every third
+// group of cone edges repeats an earlier arm with another normal (the groups of a "face" OWS
+// share arms), which the index must handle. The statistics count what the method did.
+TEST(SupportMethod, IndexedSupportAgreesWithScanOnRoundOws) {
+  std::mt19937_64 random(1313);
+  const int d = 8;
+  std::vector<Wrench> rows;
+  std::vector<Eigen::Vector3d> arm_list;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d p = i % 3 == 2 ? arm_list[static_cast<std::size_t>(random() % arm_list.size())] : randomUnit(random);
+    const Eigen::Vector3d outward = i % 3 == 2 ? randomUnit(random) : p;
+    appendCone(p, outward, 0.5, d, rows);
+    arm_list.push_back(p);
+  }
+  const WrenchPoints ows = toPoints(rows);
+  Points3 arms(static_cast<Eigen::Index>(arm_list.size()), 3);
+  for (std::size_t i = 0; i < arm_list.size(); ++i) arms.row(static_cast<Eigen::Index>(i)) = arm_list[i].transpose();
+  const SurfaceSupportIndex index(ows, d, arms);
+  const IndexedPointSupport indexed(index);
+  const PointSetSupport scan(ows);
+  PartialHull engine;
+  int force_closure = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 3 + trial % 3;
+    // Half of the grasps symmetric (contacts at the vertices of a regular polygon or a
+    // tetrahedron, radial normals): many facets with equal keys.
+    std::vector<Contact3> contacts;
+    if (trial % 2 == 0) {
+      const Eigen::Vector3d axis = randomUnit(random), t1 = axis.unitOrthogonal(), t2 = axis.cross(t1);
+      for (int i = 0; i < n; ++i) {
+        const double th = 2.0 * M_PI * i / n;
+        const Eigen::Vector3d p = std::cos(th) * t1 + std::sin(th) * t2;
+        contacts.push_back({p, p});
+      }
+    } else {
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d p = randomUnit(random);
+        contacts.push_back({p, (p + 0.3 * randomUnit(random)).normalized()});
+      }
+    }
+    const double mu = trial % 4 == 0 ? 1.0 : 0.5;
+    const WrenchPoints gws = gwsOf(contacts, mu, d);
+    SupportStats stats;
+    GraspQuality fast;
+    {
+      const SupportStatsScope scope(stats);
+      fast = supportQuality(engine, gws, indexed);
+    }
+    const GraspQuality slow = supportQuality(engine, gws, scan);
+    ASSERT_EQ(fast.status, slow.status) << fast.message << " / " << slow.message;
+    ASSERT_EQ(fast.force_closure, slow.force_closure);
+    EXPECT_EQ(stats.evaluations, 1u);
+    EXPECT_EQ(stats.facets_built, fast.facets_built);
+    if (!fast.force_closure) continue;
+    ++force_closure;
+    EXPECT_TRUE(relativelyEqual(fast.qows, slow.qows, 1e-12)) << trial << ": " << fast.qows << " vs " << slow.qows;
+    EXPECT_GE(stats.exact_queries, 1u);
+    EXPECT_GE(stats.nodes_visited, stats.exact_queries);
+    EXPECT_GT(stats.points_scanned, 0u);
+    if (trial % 10 == 1) {
+      const GraspQuality brute = bruteForceQuality(gws, ows, MetricSelection{false, true});
+      ASSERT_TRUE(brute.force_closure);
+      EXPECT_TRUE(relativelyEqual(fast.qows, brute.qows, 1e-9)) << trial;
+    }
+  }
+  EXPECT_GE(force_closure, 50);
+}
+
+TEST(SupportMethod, StatisticsAreCollectedOnlyInsideAScope) {
+  std::mt19937_64 random(7);
+  const WrenchPoints ows = randomOws(40, 8, 0.5, random);
+  const PointSetSupport ows_support(ows);
+  WrenchPoints gws;
+  for (int trial = 0; trial < 100; ++trial) {
+    gws = randomGws(4, 8, 0.5, 0.3, random);
+    if (partialHullQ1(gws).force_closure) break;
+  }
+  ASSERT_TRUE(partialHullQ1(gws).force_closure);
+  SupportStats outer, inner;
+  EXPECT_EQ(SupportStatsScope::active(), nullptr);
+  {
+    const SupportStatsScope a(outer);
+    supportQuality(gws, ows_support);
+    {
+      const SupportStatsScope b(inner);
+      EXPECT_EQ(SupportStatsScope::active(), &inner);
+      const GraspQuality q = supportMethodQuality(gws, &ows_support, MetricSelection{true, true});
+      EXPECT_EQ(inner.facets_built, q.facets_built);
+    }
+    EXPECT_EQ(SupportStatsScope::active(), &outer);
+  }
+  EXPECT_EQ(SupportStatsScope::active(), nullptr);
+  supportQuality(gws, ows_support);  // not counted
+  EXPECT_EQ(outer.evaluations, 1u);
+  EXPECT_EQ(inner.evaluations, 1u);
+  EXPECT_GE(outer.exact_queries, 1u);
+  EXPECT_EQ(outer.points_scanned, outer.exact_queries * static_cast<std::size_t>(ows.rows()));  // a scan per query
+  EXPECT_EQ(outer.bound_queries, 0u);  // PointSetSupport has no bound levels
+  SupportStats sum = outer;
+  sum += inner;
+  EXPECT_EQ(sum.evaluations, 2u);
+  EXPECT_EQ(sum.facets_built, outer.facets_built + inner.facets_built);
 }
 
 }  // namespace

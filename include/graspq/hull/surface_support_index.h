@@ -10,8 +10,8 @@
 /// arms and a cone (unit axis A, half-angle beta) around all their cone edges. For every edge f of
 /// a vertex below the node, with g0 = g(c) and theta0 the angle between g0 and A:
 ///   f . g(r) = f . g0 + f . (b x (r - c)) <= |g0| cos(max(0, theta0 - beta)) + |b| R,
-/// because angle(f, g0) >= theta0 - beta and |f| = 1. This bound is what the search prunes with;
-/// leaves are scanned exactly. A patch is coherent in position and in normal, so the bound is tight
+/// because angle(f, g0) >= theta0 - beta and |f| = 1. The node also keeps the 6-D box around its
+/// points; the search prunes with the smaller of the two bounds; leaves are scanned exactly. A patch is coherent in position and in normal, so the bound is tight
 /// where it matters, far tighter than any box around the 6-D points.
 #pragma once
 
@@ -47,14 +47,21 @@ class SurfaceSupportIndex final : public SupportQueries {
     double cos_beta = -1.0, sin_beta = 0.0;            // half-angle of the edges' cone
     int begin = 0, end = 0;                            // range of vertices in tree order
     int left = -1, right = -1;
+    // The 6-D box around the node's points: a second valid bound, tighter where the cone bound's
+    // |b| R term dominates (torque-heavy directions, wide patches).
+    Eigen::Matrix<double, 6, 1> lo = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> hi = Eigen::Matrix<double, 6, 1>::Zero();
   };
   int build(std::vector<int>& vertices, int begin, int end, const Eigen::Ref<const WrenchPoints>& points,
             const Eigen::Ref<const Points3>& arms);
-  double bound(const Node& node, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double b_norm) const;
+  /// The largest n . w over the node's points (a leaf), and the tree position attaining it.
+  double scan(const Node& node, const Wrench& n, int& position) const;
 
   SurfaceSupportIndexOptions options_;
   int d_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> points_;  // in tree order, d columns per vertex
+  // In tree order, d columns per vertex; row-major, so each coordinate is contiguous and a leaf's
+  // dot products vectorize over its points.
+  Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> points_;
   std::vector<int> order_;                            // tree position of a point -> original row
   std::vector<int> position_;                         // original row -> tree position
   std::vector<Node> nodes_;

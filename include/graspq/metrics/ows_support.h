@@ -15,15 +15,16 @@ class IndexedPointSupport final : public SupportFunction {
  public:
   /// Keeps a reference: `index` must outlive this object. `bound_budgets` are the node budgets
   /// of the cheaper upper bounds, increasing (see boundLevels()).
-  explicit IndexedPointSupport(const SupportQueries& index, std::vector<std::size_t> bound_budgets = {2, 8, 32})
+  explicit IndexedPointSupport(const SupportQueries& index, std::vector<std::size_t> bound_budgets = {1, 8, 32})
       : index_(index), bound_budgets_(std::move(bound_budgets)) {}
   /// Exact. The previous answer's point seeds the search (facets queried in a row are neighbours
   /// with close normals, so it is usually near the maximum and prunes most of the tree at once).
   double operator()(const Wrench& direction) const override { return search(direction, 0); }
   /// A search stopped after bound_budgets[level] nodes: its upper end bounds h from above.
-  /// Measured on elephant.off and bunny-70k.stl, a 2-node bound orders facets well enough, and a
-  /// facet that reaches the top of the queue is worth a 16-node bound before an exact query or an
-  /// expansion (docs/support-index.md).
+  /// Measured (instruction counts) on sphere.off, oblong.off, the bundled ellipsoid, elephant.off
+  /// and bunny-70k.stl, a 1-node bound (the root's two children) orders facets well enough, and a
+  /// facet that reaches the top of the queue is worth 8- and 32-node bounds before an exact query
+  /// or an expansion (docs/support-index.md).
   double upperBound(const Wrench& direction, int level) const override {
     return search(direction, bound_budgets_.at(static_cast<std::size_t>(level)));
   }
@@ -35,6 +36,10 @@ class IndexedPointSupport final : public SupportFunction {
     thread_local int hint = -1;
     const SupportBound result = index_.query(direction, budget, hint);
     hint = result.argmax;
+    if (SupportStats* stats = SupportStatsScope::active()) {
+      stats->nodes_visited += result.nodes_visited;
+      stats->points_scanned += result.points_scanned;
+    }
     return result.upper;
   }
   const SupportQueries& index_;

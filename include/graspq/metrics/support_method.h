@@ -31,12 +31,41 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 
 #include "graspq/hull/partial_hull.h"
 #include "graspq/metrics/grasp_quality.h"
 #include "graspq/types.h"
 
 namespace graspq {
+
+/// Counters of support-method evaluations, for benchmarks and profiling (SupportStatsScope).
+struct SupportStats {
+  std::size_t evaluations = 0;     ///< calls of supportQuality / supportMethodQuality / partialHullQ1
+  std::size_t exact_queries = 0;   ///< exact support evaluations h(n) (SupportKey, exact level)
+  std::size_t bound_queries = 0;   ///< cheaper upper bounds H_l(n) (SupportKey, other levels)
+  std::size_t nodes_visited = 0;   ///< support-index nodes visited by those queries
+  std::size_t points_scanned = 0;  ///< OWS points scanned by those queries (leaves or plain scans)
+  std::size_t facets_built = 0;    ///< facets the engine created (as GraspQuality::facets_built)
+  std::size_t expansions = 0;      ///< QuickHull steps
+  SupportStats& operator+=(const SupportStats& o);
+};
+
+/// While a scope lives, support-method evaluations on the constructing thread add their counters
+/// to `stats` (scopes nest; the innermost collects). Without a scope nothing is counted beyond a
+/// thread-local pointer test.
+class SupportStatsScope {
+ public:
+  explicit SupportStatsScope(SupportStats& stats);
+  ~SupportStatsScope();
+  SupportStatsScope(const SupportStatsScope&) = delete;
+  SupportStatsScope& operator=(const SupportStatsScope&) = delete;
+  /// The statistics collected on this thread now, or null.
+  static SupportStats* active();
+
+ private:
+  SupportStats* previous_;
+};
 
 /// The support function h_K(n) = max_{x in K} n . x of a convex disturbance set K.
 /// Implementations must be thread safe for concurrent const calls.
