@@ -467,9 +467,12 @@ int runBench(const BenchArguments& a) {
     }
     if (exact.empty()) continue;
     const double worst_ratio = slowest.empty() ? NAN : *std::max_element(slowest.begin(), slowest.end());
-    std::cout << methods[j].label << ": per grasp (medians) " << fixed(quantile(exact, 0.5), 0) << " exact and "
-              << fixed(quantile(bounds, 0.5), 0) << " bound support queries, " << fixed(nodes.empty() ? NAN : quantile(nodes, 0.5), 1)
-              << " index nodes per query; worst grasp " << (slowest.empty() ? "-" : fixed(1.0 / worst_ratio, 2) + "x brute") << "\n";
+    std::cout << methods[j].label << ": ";
+    if (!nodes.empty()) {
+      std::cout << "per grasp (medians) " << fixed(quantile(exact, 0.5), 0) << " exact and " << fixed(quantile(bounds, 0.5), 0)
+                << " bound support queries, " << fixed(quantile(nodes, 0.5), 1) << " index nodes per query; ";
+    }
+    std::cout << "worst grasp " << (slowest.empty() ? "-" : fixed(1.0 / worst_ratio, 2) + "x brute") << "\n";
     per_method[methods[j].label]["median_exact_queries"] = quantile(exact, 0.5);
     per_method[methods[j].label]["median_bound_queries"] = quantile(bounds, 0.5);
     if (!nodes.empty()) per_method[methods[j].label]["median_nodes_per_query"] = quantile(nodes, 0.5);
