@@ -18,6 +18,7 @@ std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) 
   auto owned = std::make_unique<const GraspedObject>(std::move(loaded.mesh));
   const GraspedObject& object = *owned;
   const MeshProperties& p = object.properties();
+  for (const std::string& w : object.orientation().warnings) warn(arguments.mesh + ": " + w);
   if (!p.closed) {
     warn(arguments.mesh + ": mesh is open (" + std::to_string(p.boundary_edges) + " boundary and " +
          std::to_string(p.nonmanifold_edges) +

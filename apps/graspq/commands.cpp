@@ -20,6 +20,7 @@ int runInfo(const InfoArguments& arguments) {
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
   const MeshProperties& p = object.properties();
+  const OrientationReport& o = object.orientation();
   nlohmann::json out = {
       {"mesh", arguments.mesh.mesh},
       {"vertices", object.mesh().vertices.rows()},
@@ -29,6 +30,13 @@ int runInfo(const InfoArguments& arguments) {
       {"nonmanifold_edges", p.nonmanifold_edges},
       {"degenerate_triangles", p.degenerate_triangles},
       {"orientation_flipped", p.orientation_flipped},
+      {"reoriented_triangles", o.reoriented_triangles},
+      {"orientable", o.orientable},
+      {"incompatible_edges", o.incompatible_edges},
+      {"nonmanifold_vertices", o.nonmanifold_vertices},
+      {"components", o.components},
+      {"closed_components", o.closed_components},
+      {"self_intersecting", o.self_intersections_checked ? nlohmann::json(o.self_intersecting) : nlohmann::json(nullptr)},
       {"area", p.area},
       {"volume", p.closed ? nlohmann::json(p.volume) : nlohmann::json(nullptr)},
       {"area_centroid", toJson(p.area_centroid)},

@@ -54,7 +54,12 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   if (options.task_wrenches && options.task_wrenches->rows() == 0) throw InputError("the task wrench space is empty");
 }
 
-GraspedObject::GraspedObject(TriangleMesh mesh) : mesh_(std::move(mesh)), properties_(computeMeshProperties(mesh_)) {}
+GraspedObject::GraspedObject(TriangleMesh mesh) {
+  OrientedMesh oriented = orientMesh(mesh);
+  mesh_ = std::move(oriented.mesh);
+  orientation_ = std::move(oriented.report);
+  properties_ = computeMeshProperties(mesh_);
+}
 
 const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& model, double torque_scale) const {
   const OwsKey key{model.friction, model.cone_edges, static_cast<int>(model.convention), torque_scale};

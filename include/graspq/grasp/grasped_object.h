@@ -12,6 +12,7 @@
 
 #include "graspq/mesh/closest_point.h"
 #include "graspq/mesh/mass_properties.h"
+#include "graspq/mesh/orientation.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/grasp_quality.h"
 #include "graspq/wrench/object_wrench_space.h"
@@ -55,10 +56,15 @@ void validateEvaluationOptions(const EvaluationOptions& options);
 /// first use under a lock and then only read.
 class GraspedObject {
  public:
+  /// Orients the mesh (orientMesh) and computes its properties from the oriented mesh.
   explicit GraspedObject(TriangleMesh mesh);
 
+  /// The mesh as given, with the triangles that disagreed with their neighbours reversed
+  /// (orientation().reoriented_triangles of them); properties().oriented_triangles face outward.
   const TriangleMesh& mesh() const { return mesh_; }
   const MeshProperties& properties() const { return properties_; }
+  /// What orienting the mesh found and did, with its warnings.
+  const OrientationReport& orientation() const { return orientation_; }
 
   /// The OWS for a friction model with torques divided by `torque_scale`; built once per
   /// (mu, d, convention, torque_scale) and cached.
@@ -78,6 +84,7 @@ class GraspedObject {
 
  private:
   TriangleMesh mesh_;
+  OrientationReport orientation_;
   MeshProperties properties_;
   using OwsKey = std::tuple<double, int, int, double>;
   mutable std::mutex ows_mutex_;

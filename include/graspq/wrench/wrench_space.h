@@ -9,6 +9,7 @@
 #include "graspq/mesh/mass_properties.h"
 #include "graspq/types.h"
 #include "graspq/wrench/friction_cone.h"
+#include "graspq/wrench/ows_model.h"
 
 namespace graspq {
 
@@ -37,14 +38,33 @@ inline Wrench wrenchOf(const Eigen::Vector3d& force, const Eigen::Vector3d& poin
 WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::Vector3d& center,
                                const FrictionModel& model, double torque_scale);
 
-/// The OWS points of an object: at every mesh vertex a with a usable vertex normal n_a, the d
-/// edge wrenches of the cone around -n_a (m*d rows, vertex by vertex). Built once per object and
-/// friction model, reused by every grasp.
-WrenchPoints objectWrenchPoints(const TriangleMesh& mesh, const MeshProperties& properties,
-                                const FrictionModel& model, double torque_scale);
+/// Where the OWS points of an object sit and which outward unit normal their cones take: one
+/// sample per group of d OWS points (objectWrenchPoints), in the same order.
+/// - kVertex: every vertex v of properties.normal_vertices with its vertex normal n_v.
+/// - kFace: for each triangle of properties.oriented_triangles with (b-a) x (c-a) != 0, in order,
+///   its corners a, b, c with the unit normal normalize((b-a) x (c-a)). A (corner, normal) group
+///   already present (a coplanar neighbour at the same corner: normals whose coordinates round to
+///   the same multiple of 2^-40, about 1e-12) is left out: it would repeat the same d wrenches up
+///   to rounding, and a point already in the set cannot change its hull.
+struct OwsSamples {
+  std::vector<int> vertices;  ///< the mesh vertex of each sample
+  Points3 normals;            ///< its outward unit normal, one row per sample
+};
+OwsSamples objectWrenchSamples(const TriangleMesh& mesh, const MeshProperties& properties, OwsModel ows_model);
 
-/// The arms of those OWS points, one row per vertex of objectWrenchPoints (same order):
-/// (vertex - centre of mass) / torque_scale, so that each OWS point is (f, arm x f).
-Points3 objectWrenchArms(const TriangleMesh& mesh, const MeshProperties& properties, double torque_scale);
+/// The OWS points of an object: at every sample (p, n) of objectWrenchSamples, the d edge wrenches
+/// of the cone around -n (the contact cone of a contact at p with outward normal n), torques
+/// about the centre of mass divided by `torque_scale`; d consecutive rows per sample, edge j of
+/// sample k in row k*d + j. kVertex (the default) is DESIGN.md's OWS: m*d points for m vertices.
+/// Built once per object and friction model, reused by every grasp.
+WrenchPoints objectWrenchPoints(const TriangleMesh& mesh, const MeshProperties& properties,
+                                const FrictionModel& model, double torque_scale,
+                                OwsModel ows_model = OwsModel::kVertex);
+
+/// The arms of those OWS points, one row per sample of objectWrenchSamples (same order):
+/// (position - centre of mass) / torque_scale, so that each OWS point is (f, arm x f). A vertex
+/// is the position of several samples in the face model: its arm repeats, once per group.
+Points3 objectWrenchArms(const TriangleMesh& mesh, const MeshProperties& properties, double torque_scale,
+                         OwsModel ows_model = OwsModel::kVertex);
 
 }  // namespace graspq
