@@ -21,6 +21,8 @@ int runInfo(const InfoArguments& arguments) {
   const GraspedObject& object = *owned;
   const MeshProperties& p = object.properties();
   const OrientationReport& o = object.orientation();
+  // Self-intersections only here (about 0.3 s for 70k triangles): nothing else depends on them.
+  const bool self_intersecting = orientMesh(object.mesh(), {.check_self_intersections = true}).report.self_intersecting;
   nlohmann::json out = {
       {"mesh", arguments.mesh.mesh},
       {"vertices", object.mesh().vertices.rows()},
@@ -36,7 +38,7 @@ int runInfo(const InfoArguments& arguments) {
       {"nonmanifold_vertices", o.nonmanifold_vertices},
       {"components", o.components},
       {"closed_components", o.closed_components},
-      {"self_intersecting", o.self_intersections_checked ? nlohmann::json(o.self_intersecting) : nlohmann::json(nullptr)},
+      {"self_intersecting", self_intersecting},
       {"area", p.area},
       {"volume", p.closed ? nlohmann::json(p.volume) : nlohmann::json(nullptr)},
       {"area_centroid", toJson(p.area_centroid)},

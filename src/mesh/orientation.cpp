@@ -95,6 +95,71 @@ bool faceReversed(const SurfaceMesh& sm, Face f, const Polygon& polygon) {
   return false;
 }
 
+// Edge uses as computeMeshProperties counts them (every triangle's three edges), the manifold
+// edges whose two triangles run the same way, and the vertices whose corners, joined through
+// manifold edges at the vertex, form more than one fan.
+struct Topology {
+  std::size_t boundary_edges = 0, nonmanifold_edges = 0, incompatible_edges = 0, nonmanifold_vertices = 0;
+};
+
+Topology analyse(const Triangles& result, Eigen::Index vertex_count) {
+  Topology topology;
+  const Eigen::Index triangles = result.rows();
+  struct EdgeUse {
+    int uses = 0;
+    int direction = 0;            // sum of +1 (from the smaller index to the larger) and -1
+    int first = -1, second = -1;  // the first two triangles
+  };
+  std::unordered_map<std::uint64_t, EdgeUse> edges;
+  edges.reserve(static_cast<std::size_t>(3 * triangles));
+  for (Eigen::Index t = 0; t < triangles; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int u = result(t, k), v = result(t, (k + 1) % 3);
+      EdgeUse& e = edges[edgeKey(u, v)];
+      ++e.uses;
+      e.direction += u < v ? 1 : -1;
+      if (e.first < 0) {
+        e.first = static_cast<int>(t);
+      } else if (e.second < 0) {
+        e.second = static_cast<int>(t);
+      }
+    }
+  }
+  DisjointSets corners(static_cast<std::size_t>(3 * triangles));
+  auto corner = [&](int t, int vertex) {
+    for (int k = 0; k < 3; ++k) {
+      if (result(t, k) == vertex) return 3 * t + k;
+    }
+    return -1;
+  };
+  for (const auto& [key, e] : edges) {
+    if (e.uses == 1) ++topology.boundary_edges;
+    if (e.uses > 2) ++topology.nonmanifold_edges;
+    if (e.uses != 2 || e.first == e.second) continue;
+    if (e.direction != 0) ++topology.incompatible_edges;
+    for (const int vertex : {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu)}) {
+      corners.join(corner(e.first, vertex), corner(e.second, vertex));
+    }
+  }
+  std::vector<int> fan(static_cast<std::size_t>(vertex_count), -1);
+  std::vector<char> counted(fan.size(), 0);
+  for (Eigen::Index t = 0; t < triangles; ++t) {
+    const int a = result(t, 0), b = result(t, 1), c = result(t, 2);
+    if (a == b || b == c || c == a) continue;
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::size_t>(result(t, k));
+      const int root = corners.find(static_cast<int>(3 * t + k));
+      if (fan[v] < 0) {
+        fan[v] = root;
+      } else if (fan[v] != root && !counted[v]) {
+        counted[v] = 1;
+        ++topology.nonmanifold_vertices;
+      }
+    }
+  }
+  return topology;
+}
+
 std::string count(std::size_t n, const char* singular, const char* plural) {
   return std::to_string(n) + " " + (n == 1 ? singular : plural);
 }
@@ -122,14 +187,21 @@ OrientedMesh orientMesh(const TriangleMesh& mesh, const OrientationOptions& opti
   const std::size_t soup_size = polygons.size();
   std::vector<char> reversed(soup_size, 0);  // polygon i reversed relative to the input
 
-  // 1. Consistency across manifold edges (CGAL duplicates points where the surface is cut).
-  ReversalVisitor visitor;
-  visitor.reversed = &reversed;
-  pmp::orient_polygon_soup(points, polygons, CGAL::parameters::visitor(visitor));
+  // 1. Consistency across manifold edges (CGAL duplicates points where the surface is cut). A
+  // consistently wound manifold soup is a polygon mesh already: CGAL would change nothing.
+  const Topology input = analyse(mesh.triangles, mesh.vertices.rows());
+  const bool clean = soup_size == static_cast<std::size_t>(triangles) && input.incompatible_edges == 0 &&
+                     input.nonmanifold_edges == 0 && input.nonmanifold_vertices == 0;
+  bool is_mesh = true;
+  if (!clean) {
+    ReversalVisitor visitor;
+    visitor.reversed = &reversed;
+    pmp::orient_polygon_soup(points, polygons, CGAL::parameters::visitor(visitor));
+    is_mesh = pmp::is_polygon_soup_a_polygon_mesh(polygons);
+  }
 
   // 2. Outward, component by component, on the surface the oriented soup now is.
   SurfaceMesh sm;
-  const bool is_mesh = pmp::is_polygon_soup_a_polygon_mesh(polygons);
   if (is_mesh) pmp::polygon_soup_to_polygon_mesh(points, polygons, sm);
   double area = 0.0;
   const Eigen::Vector3d g = areaCentroid(mesh, area);
@@ -229,63 +301,13 @@ OrientedMesh orientMesh(const TriangleMesh& mesh, const OrientationOptions& opti
     out.mesh.triangles.row(soup_triangle[i]) = wound(mesh.triangles, soup_triangle[i], reversed[i] != 0);
   }
 
-  // Topology of the result: edge uses as computeMeshProperties counts them, their directions, and
-  // the fans around each vertex (corners joined through manifold edges).
-  struct EdgeUse {
-    int uses = 0;
-    int direction = 0;  // sum of +1 (from smaller to larger index) and -1
-    int first = -1, second = -1;  // the first two triangles
-  };
-  std::unordered_map<std::uint64_t, EdgeUse> edges;
-  edges.reserve(static_cast<std::size_t>(3 * triangles));
-  const Triangles& result = out.mesh.triangles;
-  for (Eigen::Index t = 0; t < triangles; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int u = result(t, k), v = result(t, (k + 1) % 3);
-      EdgeUse& e = edges[edgeKey(u, v)];
-      ++e.uses;
-      e.direction += u < v ? 1 : -1;
-      if (e.first < 0) {
-        e.first = static_cast<int>(t);
-      } else if (e.second < 0) {
-        e.second = static_cast<int>(t);
-      }
-    }
-  }
-  DisjointSets corners(static_cast<std::size_t>(3 * triangles));
-  auto corner = [&](int t, int vertex) {
-    for (int k = 0; k < 3; ++k) {
-      if (result(t, k) == vertex) return 3 * t + k;
-    }
-    return -1;
-  };
-  for (const auto& [key, e] : edges) {
-    if (e.uses == 1) ++report.boundary_edges;
-    if (e.uses > 2) ++report.nonmanifold_edges;
-    if (e.uses != 2 || e.first == e.second) continue;
-    if (e.direction != 0) ++report.incompatible_edges;
-    for (const int vertex : {static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu)}) {
-      corners.join(corner(e.first, vertex), corner(e.second, vertex));
-    }
-  }
+  const Topology topology = clean ? input : analyse(out.mesh.triangles, mesh.vertices.rows());
+  report.boundary_edges = topology.boundary_edges;
+  report.nonmanifold_edges = topology.nonmanifold_edges;
+  report.nonmanifold_vertices = topology.nonmanifold_vertices;
+  report.incompatible_edges = topology.incompatible_edges;
   report.closed = report.boundary_edges == 0 && report.nonmanifold_edges == 0;
   report.orientable = report.incompatible_edges == 0;
-  std::vector<int> fan(static_cast<std::size_t>(mesh.vertices.rows()), -1);
-  std::vector<char> counted(fan.size(), 0);
-  for (Eigen::Index t = 0; t < triangles; ++t) {
-    const int a = result(t, 0), b = result(t, 1), c = result(t, 2);
-    if (a == b || b == c || c == a) continue;
-    for (int k = 0; k < 3; ++k) {
-      const auto v = static_cast<std::size_t>(result(t, k));
-      const int root = corners.find(static_cast<int>(3 * t + k));
-      if (fan[v] < 0) {
-        fan[v] = root;
-      } else if (fan[v] != root && !counted[v]) {
-        counted[v] = 1;
-        ++report.nonmanifold_vertices;
-      }
-    }
-  }
 
   // Warnings, most important first.
   const std::string of_triangles = " of " + std::to_string(report.triangles) + " triangles";

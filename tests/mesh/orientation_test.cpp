@@ -178,8 +178,8 @@ TEST(Orientation, ConsistentMeshIsUntouched) {
   EXPECT_EQ(oriented.report.reoriented_triangles, 0u);
   EXPECT_FALSE(oriented.report.inward);
   EXPECT_TRUE(oriented.report.warnings.empty());
-  EXPECT_TRUE(oriented.report.self_intersections_checked);
-  EXPECT_FALSE(oriented.report.self_intersecting);
+  EXPECT_FALSE(oriented.report.self_intersections_checked) << "off by default";
+  EXPECT_FALSE(orientMesh(mesh, {.check_self_intersections = true}).report.self_intersecting);
 }
 
 // A mesh wound inward throughout keeps today's behaviour: flipped as a whole, no warning.
@@ -396,14 +396,23 @@ TEST(Orientation, NestedShellsBoundAHollowSolid) {
 }
 
 TEST(Orientation, SelfIntersectionsAreReported) {
+  const OrientationOptions check{.check_self_intersections = true};
   const TriangleMesh a = testing::box(1, 1, 1, 1);
   const TriangleMesh b = testing::transformed(a, Eigen::Matrix3d::Identity(), {0.5, 0.5, 0.5});
-  const OrientedMesh overlapping = orientMesh(joined(a, b));
+  const OrientedMesh overlapping = orientMesh(joined(a, b), check);
   EXPECT_TRUE(overlapping.report.self_intersections_checked);
   EXPECT_TRUE(overlapping.report.self_intersecting);
-  const OrientedMesh apart = orientMesh(joined(a, testing::transformed(a, Eigen::Matrix3d::Identity(), {3, 0, 0})));
+  const OrientedMesh apart = orientMesh(joined(a, testing::transformed(a, Eigen::Matrix3d::Identity(), {3, 0, 0})), check);
+  EXPECT_TRUE(apart.report.self_intersections_checked);
   EXPECT_FALSE(apart.report.self_intersecting);
-  const OrientedMesh unchecked = orientMesh(joined(a, b), {.check_self_intersections = false});
+  // Mixed winding and a zero-area triangle change nothing (CGAL would report the latter).
+  TriangleMesh degenerate = mixedWinding(joined(a, testing::transformed(a, Eigen::Matrix3d::Identity(), {3, 0, 0})), 0.4, 4);
+  degenerate.vertices.conservativeResize(degenerate.vertices.rows() + 1, 3);
+  degenerate.vertices.row(degenerate.vertices.rows() - 1) << 0.5 * (a.vertices.row(0) + a.vertices.row(1));
+  degenerate.triangles.conservativeResize(degenerate.triangles.rows() + 1, 3);
+  degenerate.triangles.row(degenerate.triangles.rows() - 1) << 0, 1, static_cast<int>(degenerate.vertices.rows() - 1);
+  EXPECT_FALSE(orientMesh(degenerate, check).report.self_intersecting);
+  const OrientedMesh unchecked = orientMesh(joined(a, b));
   EXPECT_FALSE(unchecked.report.self_intersections_checked);
   EXPECT_FALSE(unchecked.report.self_intersecting);
 }
@@ -428,7 +437,6 @@ TEST(Orientation, ReportAgreesWithMeshProperties) {
     EXPECT_EQ(o.boundary_edges, object.properties().boundary_edges);
     EXPECT_EQ(o.nonmanifold_edges, object.properties().nonmanifold_edges);
     EXPECT_EQ(o.triangles, static_cast<std::size_t>(object.mesh().triangles.rows()));
-    EXPECT_TRUE(o.self_intersections_checked);
   }
 }
 

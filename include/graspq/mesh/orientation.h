@@ -43,8 +43,10 @@ namespace graspq {
 /// How orientMesh() works.
 struct OrientationOptions {
   /// Also test the surface for self-intersections (CGAL::Polygon_mesh_processing::
-  /// does_self_intersect on the oriented surface, in parallel; about 0.1 s for 70k triangles).
-  bool check_self_intersections = true;
+  /// does_self_intersect on the oriented surface, zero-area triangles left out). Off by default:
+  /// on bunny-70k.stl it costs about 0.3 s, more than loading (0.06 s) and orienting (0.2 s)
+  /// together, and nothing graspq computes depends on it; `graspq info` asks for it.
+  bool check_self_intersections = false;
 };
 
 /// What orientMesh() found and did. Counts are of the input mesh.
@@ -71,8 +73,8 @@ struct OrientationReport {
   std::size_t incompatible_edges = 0;
   /// No incompatible edge: every component has a consistent orientation.
   bool orientable = true;
-  /// Whether two triangles of the surface intersect other than along a shared edge or vertex.
-  /// false when not checked (see self_intersections_checked).
+  /// Whether two triangles of the surface intersect other than along a shared edge or vertex
+  /// (OrientationOptions::check_self_intersections); false when not checked.
   bool self_intersecting = false;
   bool self_intersections_checked = false;
   /// One line per finding, without the file name (the caller prefixes it), for example
