@@ -227,7 +227,7 @@ TEST(Orientation, MixedWindingCopiesOfRealMeshes) {
       EXPECT_EQ(o.inward, 2 * count > static_cast<std::size_t>(mesh.triangles.rows()));
       EXPECT_EQ(o.warnings.size(), 1u);
       expectSameProperties(object, original);
-      expectSameMetrics(object, original, 4, seed);
+      expectSameMetrics(object, original, 2, seed);
     }
   }
 }

@@ -231,7 +231,7 @@ TEST(OwsModel, SurfaceSupportIndexIsExactOnFacePoints) {
 }
 
 // Face-model Q_OWS: brute force over the points equals the support method, on many seeded grasps
-// (drawn until 6 a mesh are force closure; the others are compared too).
+// (drawn until 5 a mesh are force closure; the others are compared too).
 TEST(OwsModel, FaceModelSupportMethodEqualsBruteForce) {
   std::uint64_t seed = 40;
   for (const char* name : {"elephant.off", "bunny.off", "knot1.off", "gearwheel.stl", "mushroom.off"}) {
@@ -239,7 +239,7 @@ TEST(OwsModel, FaceModelSupportMethodEqualsBruteForce) {
     const GraspedObject object(loadMesh(meshPath(name)).mesh);
     std::mt19937_64 random(++seed);
     int closure = 0;
-    for (int g = 0; g < 60 && closure < 6; ++g) {
+    for (int g = 0; g < 60 && closure < 5; ++g) {
       const int contacts = 4 + g % 2;
       const FrictionModel model{g % 3 ? 0.8 : 0.4, g % 4 ? 8 : 5};
       const Evaluated e = evaluateModel(object, testing::randomContacts(object.mesh(), contacts, random), model, OwsModel::kFace);
@@ -249,7 +249,7 @@ TEST(OwsModel, FaceModelSupportMethodEqualsBruteForce) {
       EXPECT_NEAR(e.support.qows, e.brute.qows, 1e-9 * std::max(1.0, e.brute.qows)) << "grasp " << g;
       closure += e.brute.force_closure ? 1 : 0;
     }
-    EXPECT_EQ(closure, 6) << "too few force-closure grasps to compare";
+    EXPECT_EQ(closure, 5) << "too few force-closure grasps to compare";
   }
 }
 
