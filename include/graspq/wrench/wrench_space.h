@@ -45,7 +45,9 @@ WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::V
 ///   its corners a, b, c with the unit normal normalize((b-a) x (c-a)). A (corner, normal) group
 ///   already present (a coplanar neighbour at the same corner: normals whose coordinates round to
 ///   the same multiple of 2^-40, about 1e-12) is left out: it would repeat the same d wrenches up
-///   to rounding, and a point already in the set cannot change its hull.
+///   to rounding, and a point already in the set cannot change its hull. A sliver whose corners
+///   are collinear in exact arithmetic but whose rounded cross product is not zero is kept, with
+///   the normal rounding gives it (the vertex model weighs it by its ~0 area instead).
 struct OwsSamples {
   std::vector<int> vertices;  ///< the mesh vertex of each sample
   Points3 normals;            ///< its outward unit normal, one row per sample
