@@ -20,6 +20,9 @@ int runInfo(const InfoArguments& arguments) {
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
   const MeshProperties& p = object.properties();
+  const OrientationReport& o = object.orientation();
+  // Self-intersections only here (about 0.3 s for 70k triangles): nothing else depends on them.
+  const bool self_intersecting = orientMesh(object.mesh(), {.check_self_intersections = true}).report.self_intersecting;
   nlohmann::json out = {
       {"mesh", arguments.mesh.mesh},
       {"vertices", object.mesh().vertices.rows()},
@@ -29,6 +32,13 @@ int runInfo(const InfoArguments& arguments) {
       {"nonmanifold_edges", p.nonmanifold_edges},
       {"degenerate_triangles", p.degenerate_triangles},
       {"orientation_flipped", p.orientation_flipped},
+      {"reoriented_triangles", o.reoriented_triangles},
+      {"orientable", o.orientable},
+      {"incompatible_edges", o.incompatible_edges},
+      {"nonmanifold_vertices", o.nonmanifold_vertices},
+      {"components", o.components},
+      {"closed_components", o.closed_components},
+      {"self_intersecting", self_intersecting},
       {"area", p.area},
       {"volume", p.closed ? nlohmann::json(p.volume) : nlohmann::json(nullptr)},
       {"area_centroid", toJson(p.area_centroid)},
@@ -59,6 +69,7 @@ int runEval(const EvalArguments& arguments) {
     }
   }
   options.ows_vertices = parseOwsVertices(arguments.ows_vertices);
+  options.ows_model = parseOwsModel(arguments.ows_model);
   options.memory_budget_bytes = arguments.memory_budget_mib << 20;
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;

@@ -25,6 +25,7 @@ struct EvalArguments {
   std::string metrics;  // empty: every metric of q1, qows, qellipsoid the method computes
   std::string method = "support";
   std::string ows_vertices = "all";
+  std::string ows_model = "vertex";
   std::size_t memory_budget_mib = 8192;
   std::string tws;
   double friction = 0.5;

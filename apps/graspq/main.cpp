@@ -38,6 +38,11 @@ int main(int argc, char** argv) {
                            "paper: associate all OWS points (exact) or hull = V(CH(OWS)) by qhull, as in the paper")
       ->check(CLI::IsMember({"all", "hull"}))
       ->default_val("all");
+  eval_command->add_option("--ows-model", eval.ows_model,
+                           "OWS: vertex (cones of the vertex normals, Liu and Carpin) or face (cones of each triangle's "
+                           "own normal at its corners: independent of how flat faces are tessellated; docs/ows-model.md)")
+      ->check(CLI::IsMember({"vertex", "face"}))
+      ->default_val("vertex");
   eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for CH(OWS) with --ows-vertices hull")
       ->default_val(8192);
   eval_command->add_option("--tws", eval.tws,

@@ -37,7 +37,8 @@ void validateGrasp(const GraspSpec& grasp, const std::string& at);
 EvaluationOptions makeEvaluationOptions(const std::string& method, const py::handle& metrics, double friction,
                                         int cone_edges, std::optional<double> torque_scale,
                                         const std::string& cone_convention, const py::handle& task_wrenches,
-                                        const std::string& ows_vertices, std::size_t memory_budget_mib);
+                                        const std::string& ows_vertices, std::size_t memory_budget_mib,
+                                        const std::string& ows_model);
 
 /// graspq.GraspedObject: a GraspedObject (not movable: it owns mutexes) with where it came from
 /// and the warnings the library reports about it.

@@ -93,7 +93,8 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
 #define GRASPQ_EVAL_ARGS                                                                                    \
   py::arg("method") = "support", py::arg("metrics") = py::none(), py::arg("friction") = 0.5,                 \
       py::arg("cone_edges") = 8, py::arg("torque_scale") = py::none(), py::arg("cone_convention") = "unit-edges", \
-      py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192
+      py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
+      py::arg("ows_model") = "vertex"
 
 constexpr const char* kEvalArgsDoc =
     "Keyword arguments (the names and defaults of `graspq eval`):\n"
@@ -109,7 +110,9 @@ constexpr const char* kEvalArgsDoc =
     "  task_wrenches: K x 6 array [fx fy fz tx ty tz] (torques about the centre of mass, unscaled)\n"
     "      or a task wrench file (the CLI's --tws), for metric qtws.\n"
     "  ows_vertices: method 'paper': 'all' (exact) or 'hull' (V(CH(OWS)) by qhull, as in the paper).\n"
-    "  memory_budget_mib: MiB allowed for CH(OWS) with ows_vertices='hull' (8192).\n";
+    "  memory_budget_mib: MiB allowed for CH(OWS) with ows_vertices='hull' (8192).\n"
+    "  ows_model: 'vertex' (cones of the vertex normals, the default) or 'face' (cones of each triangle's\n"
+    "      own normal at its corners: independent of how flat faces are tessellated).\n";
 
 }  // namespace
 
@@ -164,7 +167,8 @@ GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, cons
 EvaluationOptions makeEvaluationOptions(const std::string& method, const py::handle& metrics, double friction,
                                         int cone_edges, std::optional<double> torque_scale,
                                         const std::string& cone_convention, const py::handle& task_wrenches,
-                                        const std::string& ows_vertices, std::size_t memory_budget_mib) {
+                                        const std::string& ows_vertices, std::size_t memory_budget_mib,
+                                        const std::string& ows_model) {
   EvaluationOptions options;
   options.method = parseMethod(method);
   options.task_wrenches = taskWrenches(task_wrenches);
@@ -178,6 +182,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
     throw InputError("metric qtws needs a task wrench space (task_wrenches=)");
   }
   options.ows_vertices = parseOwsVertices(ows_vertices);
+  options.ows_model = parseOwsModel(ows_model);
   options.memory_budget_bytes = memory_budget_mib << 20;
   options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention)};
   options.torque_scale = torque_scale;
@@ -432,10 +437,10 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::handle& positions, const py::handle& normals, const std::string& method,
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
-             std::size_t memory_budget_mib, const std::string& id) {
+             std::size_t memory_budget_mib, const std::string& ows_model, const std::string& id) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
-                                                                    memory_budget_mib);
+                                                                    memory_budget_mib, ows_model);
             const GraspSpec grasp = graspArgument(positions, normals, id);
             py::gil_scoped_release release;
             return o.evaluate(grasp, options);
@@ -443,7 +448,7 @@ void bindEvaluation(py::module_& m) {
           py::arg("positions"), py::arg("normals") = py::none(), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("id") = "",
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
-                       "memory_budget_mib=8192, id='') -> Quality\n\n"
+                       "memory_budget_mib=8192, ows_model='vertex', id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
                        "surface point and takes that triangle's normal (reported in .snapped). The object's set-up "
@@ -455,10 +460,10 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::sequence& grasps, const std::string& method, const py::handle& metrics,
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
-             std::optional<int> threads) {
+             const std::string& ows_model, std::optional<int> threads) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
-                                                                    memory_budget_mib);
+                                                                    memory_budget_mib, ows_model);
             if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
             std::vector<GraspSpec> specs;
             specs.reserve(grasps.size());

@@ -186,12 +186,19 @@ void bindWrench(py::module_& m) {
       .def(
           "hull_vertices",
           [](const ObjectWrenchSpace& ows, std::size_t memory_budget_mib) {
-            py::gil_scoped_release release;
-            return ows.hullVertices(memory_budget_mib << 20);
+            std::vector<int> indices;
+            {
+              py::gil_scoped_release release;
+              const OwsHullVertices& hull = ows.hullVertices(memory_budget_mib << 20);
+              if (!hull.ok()) throw InputError("CH(OWS) by qhull failed: " + hull.message);
+              indices = hull.indices;
+            }
+            return indices;
           },
           py::arg("memory_budget_mib") = 8192,
           "V(CH(OWS)) by qhull as point indices (method paper with ows_vertices='hull'). Raises InputError "
-          "when the estimate exceeds the budget.")
+          "when the estimate exceeds the budget, or with qhull's message when qhull cannot build it (the "
+          "method 'paper' reports that as status 'numerical_failure').")
       .def_static(
           "estimate_hull",
           [](std::size_t points) {

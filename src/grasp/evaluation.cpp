@@ -14,6 +14,7 @@ namespace graspq {
 
 std::vector<std::string> objectWarnings(const GraspedObject& object, const std::string& source) {
   std::vector<std::string> warnings;
+  for (const std::string& w : object.orientation().warnings) warnings.push_back(source + ": " + w);
   const MeshProperties& p = object.properties();
   if (!p.closed) {
     warnings.push_back(source + ": mesh is open (" + std::to_string(p.boundary_edges) + " boundary and " +
@@ -63,6 +64,7 @@ GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& gras
   out.id = grasp.id;
   const EvaluationOptions options = resolveGraspOptions(grasp, defaults);
   out.model = options.friction;
+  out.ows_model = options.ows_model;
   object.prepare(options);  // object set-up, not timed
   GraspSpec snapped = grasp;
   out.snapped = snapGrasp(snapped, object);  // not timed either
@@ -153,6 +155,9 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
   if (!evaluation.ok()) return errorRecord(evaluation.id, evaluation.error);
   nlohmann::ordered_json record =
       qualityRecord(evaluation.id, evaluation.quality, metrics, evaluation.model, evaluation.time_us);
+  if (evaluation.ows_model != OwsModel::kVertex && (metrics.qows || metrics.qellipsoid)) {
+    record["ows_model"] = std::string(toString(evaluation.ows_model));
+  }
   if (!evaluation.snapped.empty()) record["snapped"] = snappedJson(evaluation.snapped);
   return record;
 }

@@ -56,18 +56,26 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   if (options.task_wrenches && options.task_wrenches->rows() == 0) throw InputError("the task wrench space is empty");
 }
 
-GraspedObject::GraspedObject(TriangleMesh mesh) : mesh_(std::move(mesh)), properties_(computeMeshProperties(mesh_)) {}
+GraspedObject::GraspedObject(TriangleMesh mesh) {
+  OrientedMesh oriented = orientMesh(mesh);
+  mesh_ = std::move(oriented.mesh);
+  orientation_ = std::move(oriented.report);
+  properties_ = computeMeshProperties(mesh_);
+}
 
-const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& model, double torque_scale) const {
-  const OwsKey key{model.friction, model.cone_edges, static_cast<int>(model.convention), torque_scale};
+const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& model, double torque_scale,
+                                                          OwsModel ows_model) const {
+  const OwsKey key{model.friction, model.cone_edges, static_cast<int>(model.convention), torque_scale,
+                   static_cast<int>(ows_model)};
   std::lock_guard lock(ows_mutex_);
   auto& slot = ows_[key];
   if (!slot) {
-    WrenchPoints points = graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale);
+    WrenchPoints points = graspq::objectWrenchPoints(mesh_, properties_, model, torque_scale, ows_model);
     if (model.convention == ConeConvention::kUnitEdges) {
-      // Unit forces: the surface index's cone bounds apply (SurfaceSupportIndex).
-      slot = std::make_unique<ObjectWrenchSpace>(std::move(points), model.cone_edges,
-                                                 graspq::objectWrenchArms(mesh_, properties_, torque_scale));
+      // Unit forces: the surface index's cone bounds apply (SurfaceSupportIndex); its points come
+      // in groups of d sharing an arm, in both OWS models.
+      slot = std::make_unique<ObjectWrenchSpace>(
+          std::move(points), model.cone_edges, graspq::objectWrenchArms(mesh_, properties_, torque_scale, ows_model));
     } else {
       // Edges longer than 1 (unit normal component): the generic 6-D index, exact but slower.
       slot = std::make_unique<ObjectWrenchSpace>(std::move(points));
@@ -94,7 +102,7 @@ const SurfaceLocator& GraspedObject::surfaceLocator() const {
 void GraspedObject::prepare(const EvaluationOptions& options) const {
   const MetricSelection& m = options.metrics;
   if (!m.qows && !m.qellipsoid) return;
-  const ObjectWrenchSpace& ows = objectWrenchSpace(options.friction, torqueScale(options));
+  const ObjectWrenchSpace& ows = objectWrenchSpace(options.friction, torqueScale(options), options.ows_model);
   if (ows.empty()) return;
   if (options.method == Method::kSupport && m.qows) ows.supportIndex();
   if (m.qellipsoid) ows.enclosingEllipsoid();
@@ -113,7 +121,7 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   const MetricSelection& metrics = options.metrics;
   const Method method = options.method;
   const bool needs_ows = metrics.qows || metrics.qellipsoid;
-  const ObjectWrenchSpace* ows = needs_ows ? &objectWrenchSpace(model, torque_scale) : nullptr;
+  const ObjectWrenchSpace* ows = needs_ows ? &objectWrenchSpace(model, torque_scale, options.ows_model) : nullptr;
   if (ows != nullptr && ows->empty()) {
     return degenerate(method, "the object wrench space is empty (no vertex has a usable normal)");
   }

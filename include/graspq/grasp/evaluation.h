@@ -32,7 +32,8 @@ struct LoadedObject {
   std::vector<std::string> warnings;  ///< the loader's, then objectWarnings()
 };
 
-/// The warnings about an object that every front end reports: an open mesh (centre of mass taken
+/// The warnings about an object that every front end reports: what its orientation repair did or
+/// could not do (OrientationReport::warnings), an open mesh (centre of mass taken
 /// as the area centroid), a closed mesh without volume, vertices without a usable normal (left
 /// out of the OWS). Each names `source`.
 std::vector<std::string> objectWarnings(const GraspedObject& object, const std::string& source);
@@ -63,6 +64,7 @@ struct GraspEvaluation {
   std::string id;
   GraspQuality quality;
   FrictionModel model;             ///< the grasp's resolved friction model
+  OwsModel ows_model = OwsModel::kVertex;  ///< the OWS model of its options
   double time_us = 0.0;            ///< the metrics' own compute time (object set-up excluded)
   std::vector<SnapRecord> snapped;  ///< contacts moved onto the surface before evaluation
   std::vector<Contact> contacts;   ///< the contacts as evaluated (after snapping)
@@ -102,8 +104,9 @@ std::vector<Contact> sampleUniformGrasp(const SurfaceSampler& sampler, int conta
 /// The "snapped" array of a record: [{"contact", "distance", "position", "normal"}].
 nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped);
 
-/// The `graspq eval` record of an evaluation (qualityRecord() plus "snapped"), or its error
-/// record when the grasp was invalid.
+/// The `graspq eval` record of an evaluation (qualityRecord(), "ows_model" when it is not the
+/// default vertex model and an OWS metric was computed, "snapped"), or its error record when the
+/// grasp was invalid.
 nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const MetricSelection& metrics);
 
 /// {"id", "status": "error", "message"}: the record of a grasp that could not be read or used.

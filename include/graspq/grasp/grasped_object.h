@@ -13,11 +13,13 @@
 
 #include "graspq/mesh/closest_point.h"
 #include "graspq/mesh/mass_properties.h"
+#include "graspq/mesh/orientation.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/grasp_quality.h"
 #include "graspq/names.h"
 #include "graspq/wrench/object_wrench_space.h"
+#include "graspq/wrench/ows_model.h"
 #include "graspq/wrench/wrench_space.h"
 
 namespace graspq {
@@ -47,6 +49,10 @@ struct EvaluationOptions {
   /// The task wrench space for metric qtws (rows [f; torque about the centre of mass], torques
   /// not yet scaled), or null.
   std::shared_ptr<const WrenchPoints> task_wrenches;
+  /// Which disturbance wrenches make up the OWS (docs/ows-model.md): the vertex model of Liu and
+  /// Carpin (the default: the reference values are computed with it), or the face model, which
+  /// does not depend on how flat faces are tessellated.
+  OwsModel ows_model = OwsModel::kVertex;
   OwsVertices ows_vertices = OwsVertices::kAll;
   std::size_t memory_budget_bytes = std::size_t{8} << 30;  ///< for CH(OWS) with kHull
   BruteForceOptions brute;  ///< tolerances of the reference method (shared by all)
@@ -64,10 +70,15 @@ void validateEvaluationOptions(const EvaluationOptions& options);
 /// built on first use under a lock and then only read.
 class GraspedObject {
  public:
+  /// Orients the mesh (orientMesh) and computes its properties from the oriented mesh.
   explicit GraspedObject(TriangleMesh mesh);
 
+  /// The mesh as given, with the triangles that disagreed with their neighbours reversed
+  /// (orientation().reoriented_triangles of them); properties().oriented_triangles face outward.
   const TriangleMesh& mesh() const { return mesh_; }
   const MeshProperties& properties() const { return properties_; }
+  /// What orienting the mesh found and did, with its warnings.
+  const OrientationReport& orientation() const { return orientation_; }
 
   /// The torque scale of `options`: its own, or rho.
   double torqueScale(const EvaluationOptions& options) const {
@@ -75,11 +86,13 @@ class GraspedObject {
   }
 
   /// The OWS for a friction model with torques divided by `torque_scale`; built once per
-  /// (mu, d, convention, torque_scale) and cached.
-  const ObjectWrenchSpace& objectWrenchSpace(const FrictionModel& model, double torque_scale) const;
+  /// (mu, d, convention, torque_scale, OWS model) and cached.
+  const ObjectWrenchSpace& objectWrenchSpace(const FrictionModel& model, double torque_scale,
+                                             OwsModel ows_model = OwsModel::kVertex) const;
   /// Its points.
-  const WrenchPoints& objectWrenchPoints(const FrictionModel& model, double torque_scale) const {
-    return objectWrenchSpace(model, torque_scale).points();
+  const WrenchPoints& objectWrenchPoints(const FrictionModel& model, double torque_scale,
+                                         OwsModel ows_model = OwsModel::kVertex) const {
+    return objectWrenchSpace(model, torque_scale, ows_model).points();
   }
 
   /// The per-vertex friction cones of the disturbance-surface computations, built once per
@@ -99,8 +112,9 @@ class GraspedObject {
 
  private:
   TriangleMesh mesh_;
+  OrientationReport orientation_;
   MeshProperties properties_;
-  using OwsKey = std::tuple<double, int, int, double>;
+  using OwsKey = std::tuple<double, int, int, double, int>;
   mutable std::mutex ows_mutex_;
   mutable std::map<OwsKey, std::unique_ptr<ObjectWrenchSpace>> ows_;
   using ConesKey = std::tuple<double, int, int, int, double>;
