@@ -1,5 +1,6 @@
-// graspq bench: the seed paper's timing experiment (Fig. 5), every method side by side on the
-// same sampled force-closure grasps, and the object set-up against the paper's CH(OWS).
+// graspq bench: the timing experiment (Fig. 5) of Liu and Carpin's OWS paper (CASE 2015), every method
+// side by side on the same sampled force-closure grasps, and the object set-up against the paper's
+// CH(OWS).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// graspq compare: Q1 against Q_OWS over a set of grasps (the seed paper's Fig. 6 experiment):
+// graspq compare: Q1 against Q_OWS over a set of grasps (the Fig. 6 experiment of Liu and Carpin's OWS paper, CASE 2015):
 // Kendall's tau-b between the two rankings, and the pairs the two metrics order most differently,
 // each grasp with the largest disturbance it resists and the disturbance that limits it.
 #pragma once

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
 
   BenchArguments bench;
   CLI::App* bench_command = app.add_subcommand(
-      "bench", "time every method side by side on sampled force-closure grasps (the seed paper's Fig. 5)");
+      "bench", "time every method side by side on sampled force-closure grasps (Fig. 5 of Liu and Carpin's OWS paper, CASE 2015)");
   addMeshOptions(bench_command, bench.mesh);
   bench_command->add_option("--grasps", bench.grasps, "force-closure grasps to sample and time")->default_val(100);
   bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);

@@ -130,7 +130,7 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
   CLI::App* command =
       app.add_subcommand("surface",
                          "disturbance-force surface of one grasp as PLY, with its volume and the Q_OWS check as JSON "
-                         "(the seed paper's Figs. 7 and 8)");
+                         "(Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015)");
   addMeshOptions(command, a.mesh);
   command->add_option("--grasp,-g", a.grasp, "one grasp: a JSON object, an array of grasps, or a JSON Lines file")
       ->required();

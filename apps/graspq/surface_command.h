@@ -1,4 +1,4 @@
-// graspq surface: the disturbance-force surface of one grasp (the seed paper's Figs. 7 and 8) as
+// graspq surface: the disturbance-force surface of one grasp (Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015) as
 // PLY, with its volume, extremes and the Q_OWS check at the OWS edge directions as JSON.
 #pragma once
 

@@ -269,7 +269,7 @@ void bindAnalysis(py::module_& m) {
   // ---- disturbance surfaces (graspq surface)
   py::class_<PySurface>(m, "DisturbanceSurface",
                         "The disturbance-force surface I(u) u of a grasp over an icosphere of force directions u "
-                        "(Figs. 7 and 8 of the seed paper), with the JSON `graspq surface` prints.")
+                        "(Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015), with the JSON `graspq surface` prints.")
       .def_readonly("force_closure", &PySurface::force_closure)
       .def_property_readonly("status", [](const PySurface& s) { return s.summary["status"].get<std::string>(); })
       .def_property_readonly("message", [](const PySurface& s) {
@@ -405,7 +405,7 @@ void bindAnalysis(py::module_& m) {
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("friction") = 0.5,
       py::arg("cone_edges") = 8,
       "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8) -> dict | None\n\n"
-      "The disturbance that limits Q_OWS (Fig. 6 of the seed paper), as `graspq compare` reports it: every unit "
+      "The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015), as `graspq compare` reports it: every unit "
       "disturbance force (any vertex, any cone edge) is resisted up to intensity Q_OWS, and this one, at "
       "'position' along 'direction', reaches the GWS boundary exactly there: {'intensity', 'vertex', 'position', "
       "'direction', 'force', 'torque', 'facet_offset'}. None unless force closure.");

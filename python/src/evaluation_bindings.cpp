@@ -99,7 +99,7 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
 constexpr const char* kEvalArgsDoc =
     "Keyword arguments (the names and defaults of `graspq eval`):\n"
     "  method: 'support' (exact, fastest; q1, qows, qtws), 'pqh' (q1), 'paper' (qows, Algorithm 1 of\n"
-    "      the seed paper), 'brute' (full qhull; q1, qows, qtws), 'ellipsoid-qhull' (q1, qellipsoid),\n"
+    "      Liu and Carpin's OWS paper, CASE 2015), 'brute' (full qhull; q1, qows, qtws), 'ellipsoid-qhull' (q1, qellipsoid),\n"
     "      'ellipsoid-partial' (qellipsoid). Default 'support'.\n"
     "  metrics: 'q1,qows' or ['q1', 'qows'], a subset of q1, qows, qellipsoid, qtws. Default: every\n"
     "      metric the method computes (qtws only when task_wrenches is given).\n"
@@ -268,7 +268,7 @@ void bindEvaluation(py::module_& m) {
       .def_property_readonly("q1", [](const QualityResult& r) { return metricValue(r.metrics.q1, r.quality().q1); },
                              "Ferrari-Canny Q1 (torques / torque_scale), 0 unless force closure")
       .def_property_readonly("qows", [](const QualityResult& r) { return metricValue(r.metrics.qows, r.quality().qows); },
-                             "Q_OWS (Eq. 3 of the seed paper), 0 unless force closure")
+                             "Q_OWS (Eq. 3 of Liu and Carpin's OWS paper, CASE 2015), 0 unless force closure")
       .def_property_readonly("qellipsoid",
                              [](const QualityResult& r) { return metricValue(r.metrics.qellipsoid, r.quality().qellipsoid); },
                              "the ellipsoid approximation of Q_OWS (approximate; <= qows)")
@@ -370,7 +370,7 @@ void bindEvaluation(py::module_& m) {
 
   py::class_<PyGraspedObject, std::shared_ptr<PyGraspedObject>>(
       m, "GraspedObject",
-      "An object to grasp: its mesh, its DESIGN.md properties and its object wrench spaces, each built once "
+      "An object to grasp: its mesh, its docs/design.md properties and its object wrench spaces, each built once "
       "per friction model and reused by every grasp and every thread.")
       .def(py::init([](const py::object& source, bool lenient_stl) {
              std::shared_ptr<PyGraspedObject> object;
@@ -582,7 +582,7 @@ void bindEvaluation(py::module_& m) {
         return pointSetResult(paperQows(g, v), {false, true, false, false}, start);
       },
       py::arg("gws"), py::arg("ows_vertices"),
-      "paper_qows(gws, ows_vertices) -> Quality: method 'paper' (Algorithm 1 of the seed paper) on raw points.");
+      "paper_qows(gws, ows_vertices) -> Quality: method 'paper' (Algorithm 1 of Liu and Carpin's OWS paper, CASE 2015) on raw points.");
 }
 
 }  // namespace graspq::python

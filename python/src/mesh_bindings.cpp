@@ -1,4 +1,4 @@
-// Meshes: TriangleMesh (graspq.Mesh), loadMesh (graspq.load_mesh) and the DESIGN.md section 1
+// Meshes: TriangleMesh (graspq.Mesh), loadMesh (graspq.load_mesh) and the docs/design.md section 1
 // properties (graspq.MeshProperties).
 #include "bindings.h"
 #include "graspq/mesh/load_mesh.h"
@@ -79,7 +79,7 @@ void bindMesh(py::module_& m) {
       "warnings (the CLI's --lenient-stl). Raises InputError naming the file and the problem.");
 
   py::class_<MeshProperties>(m, "MeshProperties",
-                             "What DESIGN.md section 1 derives from a mesh: orientation, closedness, centre of "
+                             "What docs/design.md section 1 derives from a mesh: orientation, closedness, centre of "
                              "mass, vertex normals, rho.")
       .def_readonly("oriented_triangles", &MeshProperties::oriented_triangles,
                     "triangles with outward winding (flipped when the signed volume was negative)")
@@ -105,7 +105,7 @@ void bindMesh(py::module_& m) {
       });
 
   m.def("mesh_properties", &computeMeshProperties, py::arg("mesh"),
-        "mesh_properties(mesh) -> MeshProperties (DESIGN.md section 1).");
+        "mesh_properties(mesh) -> MeshProperties (docs/design.md section 1).");
 }
 
 }  // namespace graspq::python

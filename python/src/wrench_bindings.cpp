@@ -30,7 +30,7 @@ void bindWrench(py::module_& m) {
       "friction_cone_edges(normal, friction=0.5, cone_edges=8, cone_convention='unit-edges') -> (d, 3) array\n\n"
       "The d edge forces of the linearized Coulomb cone at a contact with outward normal `normal` "
       "(normalized here): axis u = -n, f_j = normalize(u + mu (cos th_j t1 + sin th_j t2)), "
-      "th_j = 2 pi j / d (DESIGN.md section 1). 'unit-normal' leaves them unnormalized (GraspIt!).");
+      "th_j = 2 pi j / d (docs/design.md section 1). 'unit-normal' leaves them unnormalized (GraspIt!).");
 
   m.def(
       "tangent_basis",
@@ -40,7 +40,7 @@ void bindWrench(py::module_& m) {
         tangentBasis(u, t1, t2);
         return py::make_tuple(Eigen::Vector3d(t1), Eigen::Vector3d(t2));
       },
-      py::arg("axis"), "tangent_basis(axis) -> (t1, t2): DESIGN.md's tangent basis of a unit cone axis.");
+      py::arg("axis"), "tangent_basis(axis) -> (t1, t2): docs/design.md's tangent basis of a unit cone axis.");
 
   m.def(
       "grasp_wrench_points",

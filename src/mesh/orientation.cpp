@@ -278,7 +278,7 @@ OrientedMesh orientMesh(const TriangleMesh& mesh, const OrientationOptions& opti
       report.self_intersections_checked = true;
     }
   } else {
-    // Not expected after orient_polygon_soup; then DESIGN.md's rule for the whole mesh decides.
+    // Not expected after orient_polygon_soup; then docs/design.md's rule for the whole mesh decides.
     report.components = soup_size > 0 ? 1 : 0;
     report.warnings.push_back("the oriented triangles do not form a polygon mesh: outward side taken from the signed volume only");
   }

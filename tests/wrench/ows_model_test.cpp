@@ -126,7 +126,7 @@ TEST(OwsModel, Names) {
   }
 }
 
-// The vertex model is DESIGN.md's OWS, unchanged: the default, and the vertex normals' cones.
+// The vertex model is docs/design.md's OWS, unchanged: the default, and the vertex normals' cones.
 TEST(OwsModel, VertexModelIsTheDefault) {
   const GraspedObject object(testing::ellipsoid(2, 1.0, 0.6, 0.4));
   const MeshProperties& p = object.properties();

@@ -2,7 +2,7 @@
 /// @brief A partial convex hull of a 6-D point set (our own QuickHull, no qhull inside): a hull
 /// that is grown only where the caller's priority says, so that a metric defined by a minimum
 /// over the facets of the full hull can stop as soon as the minimizing facet is known to be a
-/// facet of the full hull (DESIGN.md section 2, methods `pqh` and `support`).
+/// facet of the full hull (docs/design.md section 2, methods `pqh` and `support`).
 ///
 /// The engine is the classic QuickHull (Barber, Dobkin and Huhdanpaa, "The Quickhull algorithm
 /// for convex hulls", ACM TOMS 1996) specialised to dimension 6 and made partial as in Liu and
@@ -20,9 +20,9 @@
 ///    expands the facet with the smallest key until that facet has an empty outside set; that
 ///    facet is then a facet of the full hull. For a key k(F) = o_F / h(n_F) that is monotone
 ///    under inclusion of hulls (P inside CH(all points) implies min_P k <= min_CH k), the key
-///    of that facet is the exact minimum over the full hull (proof in DESIGN.md section 2).
+///    of that facet is the exact minimum over the full hull (proof in docs/design.md section 2).
 ///
-/// Numerics (DESIGN.md section 3). All tolerances are relative to the scale s = max_i |x_i|
+/// Numerics (docs/design.md section 3). All tolerances are relative to the scale s = max_i |x_i|
 /// of the input and live in PartialHullOptions:
 ///  - a point is outside (or sees) a facet iff its signed distance exceeds
 ///    eps = distance_tolerance * s; points within eps of a plane are on it. Each contact's cone
@@ -251,7 +251,7 @@ class PartialHull {
   std::size_t facetsBuilt() const { return facets_built_; }
   /// The facets the last expand() deleted (their slots are free now; their ids say which facets
   /// they were) and the facets it created. For callers that keep per-facet data, such as the
-  /// vertex association of the seed paper's Algorithm 1.
+  /// vertex association of Algorithm 1 of Liu and Carpin's OWS paper (CASE 2015).
   const std::vector<FacetId>& lastVisible() const { return visible_; }
   const std::vector<FacetId>& lastNewFacets() const { return new_facets_; }
   /// Recomputes a facet's key (after the caller changed what the key reads) and reorders it.

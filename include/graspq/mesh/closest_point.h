@@ -31,7 +31,7 @@ struct RayHit {
 /// Closest points and ray hits on a mesh surface, by a CGAL AABB tree over its triangles (with
 /// the tree's k-d tree of hints for distance queries, both built in the constructor).
 ///
-/// Normals are those of the oriented triangles of MeshProperties (outward, DESIGN.md section 1).
+/// Normals are those of the oriented triangles of MeshProperties (outward, docs/design.md section 1).
 /// Triangles of zero area (exactly) have no normal and are left out: every point of the surface
 /// they would add lies on a segment, and a contact there has no defined normal.
 ///

@@ -1,6 +1,6 @@
 /// @file
 /// @brief Orientation, closedness, centre of mass, vertex normals and rho of a triangle mesh,
-/// exactly as DESIGN.md section 1 defines them.
+/// exactly as docs/design.md section 1 defines them.
 #pragma once
 
 #include <vector>
@@ -9,7 +9,7 @@
 
 namespace graspq {
 
-/// What DESIGN.md section 1 derives from a mesh.
+/// What docs/design.md section 1 derives from a mesh.
 struct MeshProperties {
   /// The triangles, flipped (b and c swapped) when the signed volume was negative, so that
   /// face normals (b-a) x (c-a) point outward.

@@ -17,7 +17,7 @@
 /// 2. outward: the closed components together are oriented by
 ///    CGAL::Polygon_mesh_processing::orient_to_bound_a_volume (outer shells outward, a shell
 ///    nested inside another inward, so that the mesh bounds a solid). An open component has no
-///    inside: it is oriented so that its signed volume from the mesh's area centroid g (DESIGN.md's
+///    inside: it is oriented so that its signed volume from the mesh's area centroid g (docs/design.md's
 ///    rule for the whole mesh, applied to the component) is positive, and when that volume is
 ///    (near) zero, as for a flat patch, it keeps the winding of most of its triangles.
 /// 3. the result is returned either as that outward mesh O or, when most triangles of the input

@@ -20,7 +20,7 @@ struct TriangleMesh {
 };
 
 /// Builds a TriangleMesh from polygons given by corner coordinates (STL) or by indices into a
-/// vertex list (OFF, OBJ, PLY), following DESIGN.md section 1:
+/// vertex list (OFF, OBJ, PLY), following docs/design.md section 1:
 /// - vertices with identical coordinates become one vertex (exact comparison, no tolerance;
 ///   -0.0 and 0.0 are the same coordinate);
 /// - a polygon (v0, v1, ..., vk) is fan-triangulated into (v0, vi, vi+1).

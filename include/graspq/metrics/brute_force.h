@@ -1,6 +1,6 @@
 /// @file
 /// @brief The reference method `brute`: the whole GWS by qhull, then Q1 and Q_OWS by their
-/// definitions over every facet and every OWS point (DESIGN.md sections 1 and 2).
+/// definitions over every facet and every OWS point (docs/design.md sections 1 and 2).
 #pragma once
 
 #include "graspq/hull/convex_hull.h"

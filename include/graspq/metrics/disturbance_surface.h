@@ -1,9 +1,11 @@
 /// @file
-/// @brief The disturbance-force surface of Figs. 7 and 8 of the seed paper (Strandberg and
-/// Wahlberg, "A method for grasp evaluation based on disturbance force rejection", IEEE T-RO
-/// 2006), and the disturbance that limits Q_OWS (their Fig. 6). docs/analysis.md has the proofs.
+/// @brief The disturbance-force surface of Figs. 7 and 8 of Liu and Carpin, "A Fast Algorithm for
+/// Grasp Quality Evaluation Using the Object Wrench Space" (IEEE CASE 2015), for the Q_OWS of
+/// Strandberg and Wahlberg ("A method for grasp evaluation based on disturbance force rejection",
+/// IEEE T-RO 2006), and the disturbance that limits Q_OWS (Liu and Carpin's Fig. 6).
+/// docs/analysis.md has the proofs.
 ///
-/// Conventions are DESIGN.md's. For a force f applied at mesh vertex a, the wrench is
+/// Conventions are docs/design.md's. For a force f applied at mesh vertex a, the wrench is
 ///   w_a(f) = (f, r_a x f),  r_a = (p_a - c) / s  (s = the torque scale, rho here),
 /// and for a wrench w the largest t with t w in the GWS is
 ///   r(w) = min over facets j with n_j . w > 0 of o_j / (n_j . w) = 1 / g(w),
@@ -17,7 +19,7 @@
 ///
 /// Admissibility ("the friction cone of a contains u"), with a = the OWS vertex, its cone around
 /// A_a = -n_a of half-angle alpha = atan(mu), and an angular tolerance tau:
-///  - kPolyhedral (default): u is in the cone spanned by a's d unit edges f_{a,k} (DESIGN.md's
+///  - kPolyhedral (default): u is in the cone spanned by a's d unit edges f_{a,k} (docs/design.md's
 ///    discretised cone, the one the OWS and Q_OWS are built from), each side plane relaxed by tau:
 ///    s_{a,k} . u >= -sin(tau) with s_{a,k} = normalize(f_{a,k} x f_{a,k+1}) (inward), and also
 ///    A_a . u >= cos(alpha + tau). Reason: it is the friction model of the GWS and the OWS, so I is
@@ -62,7 +64,7 @@ namespace graspq {
 
 /// Which friction cone decides whether a vertex admits a force direction (see the file comment).
 enum class AdmissibleCone {
-  kPolyhedral,  ///< the cone of the d unit edges (DESIGN.md), the OWS's model
+  kPolyhedral,  ///< the cone of the d unit edges (docs/design.md), the OWS's model
   kCircular,    ///< the Coulomb cone of half-angle atan(mu)
 };
 std::string_view toString(AdmissibleCone cone);
@@ -115,7 +117,7 @@ class DirectionBuckets {
 
 /// What a grasp's disturbance computations need from the object under one friction model, built
 /// once and shared read-only by every grasp and thread: for each OWS vertex (a mesh vertex with a
-/// usable normal, DESIGN.md) its cone axis A = -n, arm r = (p - c) / rho, its d unit cone edges and
+/// usable normal, docs/design.md) its cone axis A = -n, arm r = (p - c) / rho, its d unit cone edges and
 /// the inward side normals of its polyhedral cone, and buckets of the axes and of the edges.
 class DisturbanceCones {
  public:
@@ -175,7 +177,7 @@ struct DirectionResistance {
   bool admitted() const { return admitting > 0; }
 };
 
-/// The disturbance that limits Q_OWS (Fig. 6 of the seed paper): every unit disturbance force, at
+/// The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015): every unit disturbance force, at
 /// any vertex and along any cone edge, is resisted up to intensity Q_OWS, and this one reaches
 /// the GWS boundary exactly at Q_OWS.
 struct LimitingDisturbance {

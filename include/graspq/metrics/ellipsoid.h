@@ -1,7 +1,7 @@
 /// @file
 /// @brief The ellipsoid approximation of the object wrench space (Borst, Fischer and Hirzinger,
 /// "Grasp planning: how to choose a suitable task wrench space", ICRA 2004), used by the seed
-/// paper's Fig. 5 (methods `ellipsoid-qhull`, `ellipsoid-partial`; DESIGN.md section 2).
+/// paper's Fig. 5 (methods `ellipsoid-qhull`, `ellipsoid-partial`; docs/design.md section 2).
 ///
 /// The OWS points v_i are replaced by the minimum-volume ellipsoid centred at the origin that
 /// encloses them, E = {x : x^T A x <= 1}, i.e. the minimum-volume enclosing ellipsoid (MVEE) of

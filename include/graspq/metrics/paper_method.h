@@ -1,6 +1,6 @@
 /// @file
-/// @brief Method `paper`: Q_OWS by Algorithm 1 of the seed paper (Liu and Carpin, "A Fast
-/// Algorithm for Grasp Quality Evaluation Using the Object Wrench Space"), faithfully.
+/// @brief Method `paper`: Q_OWS by Algorithm 1 of Liu and Carpin, "A Fast Algorithm for Grasp
+/// Quality Evaluation Using the Object Wrench Space" (IEEE CASE 2015), faithfully.
 ///
 /// After the partial hull P of the GWS contains the origin, every OWS vertex v is associated with
 /// the facet F of P through which its ray from the origin leaves P (the smallest positive

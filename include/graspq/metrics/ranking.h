@@ -1,5 +1,5 @@
 /// @file
-/// @brief Comparing two grasp rankings (Q1 against Q_OWS, the seed paper's Fig. 6): Kendall's
+/// @brief Comparing two grasp rankings (Q1 against Q_OWS, Fig. 6 of Liu and Carpin's OWS paper, CASE 2015): Kendall's
 /// tau-b with ties, and the pairs of grasps the two metrics order most differently.
 #pragma once
 

@@ -1,6 +1,6 @@
 /// @file
 /// @brief Exact grasp metrics on the partial hull: `pqh` (Q1) and `support` (Q_K for a convex
-/// disturbance set K given by its support function), DESIGN.md section 2.
+/// disturbance set K given by its support function), docs/design.md section 2.
 ///
 /// Let P be the partial hull of the GWS points (PartialHull), with facets F of unit outward
 /// normal n_F and offset o_F. For a compact convex disturbance set K with support function
@@ -11,12 +11,12 @@
 ///
 /// The `support` method orders the facets of P by the key k(F) = o_F / h_K(n_F) (+inf when
 /// h_K(n_F) <= 0) and expands the facet with the smallest key until that facet's outside set
-/// is empty. Exactness (DESIGN.md): P is inside the GWS, so min_F k(F) <= Q_K; the stopping
+/// is empty. Exactness (docs/design.md): P is inside the GWS, so min_F k(F) <= Q_K; the stopping
 /// facet's plane supports every GWS point, so Q_K <= its key. Hence Q_K = its key.
 ///  - K = unit ball, h = 1: Q_K = Q1, the Ferrari-Canny metric (method `pqh`, Liu and Carpin,
 ///    "Fast grasp quality evaluation with partial convex hull computation", ICRA 2015).
-///  - K = the OWS points, h(n) = max_v v . n: Q_K = Q_OWS, Eq. 3 of the seed paper (Strandberg
-///    and Wahlberg, "A method for grasp evaluation based on disturbance force rejection",
+///  - K = the OWS points, h(n) = max_v v . n: Q_K = Q_OWS (Eq. 3 of Liu and Carpin's OWS paper, CASE 2015), the metric of Strandberg
+///    and Wahlberg ( "A method for grasp evaluation based on disturbance force rejection",
 ///    IEEE T-RO 2006), without ever building the hull of the OWS.
 ///  - K = an origin-centred ellipsoid {x : x^T A x <= 1}: h(n) = sqrt(n^T A^-1 n) (Borst,
 ///    Fischer and Hirzinger, ICRA 2004).

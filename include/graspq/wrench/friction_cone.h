@@ -1,5 +1,5 @@
 /// @file
-/// @brief Linearized Coulomb friction cones (DESIGN.md section 1, "Friction cone").
+/// @brief Linearized Coulomb friction cones (docs/design.md section 1, "Friction cone").
 #pragma once
 
 #include <Eigen/Dense>
@@ -13,7 +13,7 @@ namespace graspq {
 
 /// How cone edge vectors are scaled.
 enum class ConeConvention {
-  /// f_j = normalize(u + mu (cos th_j t1 + sin th_j t2)): unit forces, as in the seed paper.
+  /// f_j = normalize(u + mu (cos th_j t1 + sin th_j t2)): unit forces, as in Liu and Carpin's OWS paper (CASE 2015).
   /// graspq's default and the convention of every reference value.
   kUnitEdges,
   /// f_j = u + mu (cos th_j t1 + sin th_j t2): unit normal component, as GraspIt! and Dex-Net.
@@ -36,7 +36,7 @@ struct FrictionModel {
 /// @throws InputError unless mu is finite and > 0 and d >= 3.
 void validateFrictionModel(const FrictionModel& model);
 
-/// The tangent basis (t1, t2) of DESIGN.md for a unit cone axis u: k is the index of the
+/// The tangent basis (t1, t2) of docs/design.md for a unit cone axis u: k is the index of the
 /// smallest |u_k| (first on ties), e its unit axis, t1 = normalize(e - (e.u) u), t2 = u x t1.
 void tangentBasis(const Eigen::Vector3d& axis, Eigen::Vector3d& t1, Eigen::Vector3d& t2);
 

@@ -1,6 +1,6 @@
 /// @file
 /// @brief Contacts and the point sets of the grasp wrench space (GWS) and object wrench space
-/// (OWS), DESIGN.md section 1, "Wrenches".
+/// (OWS), docs/design.md section 1, "Wrenches".
 #pragma once
 
 #include <span>
@@ -57,7 +57,7 @@ OwsSamples objectWrenchSamples(const TriangleMesh& mesh, const MeshProperties& p
 /// The OWS points of an object: at every sample (p, n) of objectWrenchSamples, the d edge wrenches
 /// of the cone around -n (the contact cone of a contact at p with outward normal n), torques
 /// about the centre of mass divided by `torque_scale`; d consecutive rows per sample, edge j of
-/// sample k in row k*d + j. kVertex (the default) is DESIGN.md's OWS: m*d points for m vertices.
+/// sample k in row k*d + j. kVertex (the default) is docs/design.md's OWS: m*d points for m vertices.
 /// Built once per object and friction model, reused by every grasp.
 WrenchPoints objectWrenchPoints(const TriangleMesh& mesh, const MeshProperties& properties,
                                 const FrictionModel& model, double torque_scale,
