@@ -94,6 +94,32 @@ TEST_F(Cli, EvalThreadsGiveTheSameRecordsInTheSameOrder) {
   EXPECT_NE(bad.err.find("--threads must be >= 1"), std::string::npos) << bad.err;
 }
 
+TEST_F(Cli, EvalFaceOwsModelIsNamedInRecordsAndExactAgainstBrute) {
+  const std::string files = " --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl");
+  const CliRun support = graspq("eval --ows-model face" + files);
+  const CliRun brute = graspq("eval --ows-model face --method brute" + files);
+  const CliRun vertex = graspq("eval" + files);
+  ASSERT_EQ(support.exit_code, 0) << support.err;
+  ASSERT_EQ(brute.exit_code, 0) << brute.err;
+  const auto s = jsonLines(support.out), b = jsonLines(brute.out), v = jsonLines(vertex.out);
+  ASSERT_EQ(s.size(), 10u);
+  int closure = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_EQ(s[i]["ows_model"], "face");
+    EXPECT_FALSE(v[i].contains("ows_model")) << "the default model is not written";
+    EXPECT_EQ(s[i]["force_closure"], b[i]["force_closure"]);
+    if (!s[i]["force_closure"].get<bool>()) continue;
+    ++closure;
+    const double qs = s[i]["qows"].get<double>(), qb = b[i]["qows"].get<double>();
+    EXPECT_NEAR(qs, qb, 1e-9 * qb) << s[i]["id"];
+    EXPECT_EQ(s[i]["q1"], v[i]["q1"]) << "Q1 does not depend on the OWS";
+  }
+  EXPECT_GT(closure, 3);
+  const CliRun bad = graspq("eval --ows-model edge" + files);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--ows-model"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, TableFormatIsReadable) {
   const CliRun run = graspq("eval --format table --mesh " + example("ellipsoid.off") + " --grasps " + example("ellipsoid.grasps.jsonl"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
