@@ -1,5 +1,6 @@
 /// @file
-/// @brief Loading triangle meshes from OFF, OBJ, STL (ASCII and binary) and PLY files.
+/// @brief Loading triangle meshes from OFF, OBJ, STL (ASCII and binary), PLY and the formats assimp
+/// reads (docs/inputs.md).
 #pragma once
 
 #include <filesystem>
@@ -18,23 +19,34 @@ struct MeshLoadOptions {
   /// Structural problems (wrong counts, a facet with other than 3 vertices, NaN, truncation)
   /// are always errors.
   bool strict_stl = true;
+  /// Formats that go through assimp (everything but OFF, STL, OBJ and PLY) are imported in a
+  /// child process, so that a file assimp mishandles cannot crash or hang graspq: the child may
+  /// use this much memory beyond what the process already maps (0: no limit; not enforced in
+  /// AddressSanitizer builds) ...
+  std::size_t assimp_memory_mib = 4096;
+  /// ... and this much wall-clock time, after which it is killed and the file refused.
+  double assimp_time_limit_s = 60.0;
 };
 
 /// A loaded mesh with what the loader noticed on the way.
 struct LoadedMesh {
   TriangleMesh mesh;
-  std::string format;                 ///< "off", "stl-ascii", "stl-binary", or "assimp:<ext>"
+  /// "off", "stl-ascii", "stl-binary", "obj", "ply-ascii", "ply-binary", or "assimp:<ext>"
+  std::string format;
   std::vector<std::string> warnings;  ///< one line each, already naming the file
 };
 
 /// Loads a mesh, joining identical vertices exactly and fan-triangulating polygons.
 ///
-/// OFF (with COFF/NOFF/... colour and normal columns and `#` comments) and STL are read by
-/// graspq's own double-precision readers, which report errors with line (ASCII) or byte (binary)
-/// positions. Every other format (OBJ, PLY, and the rest assimp knows) goes through assimp.
-/// Debian's assimp is built in single precision, so coordinates of text OBJ/PLY files are rounded
-/// to float; a warning says so.
-/// @throws InputError with a one-line message that names the file and what is wrong.
+/// OFF (with COFF/NOFF/... colour and normal columns and `#` comments), STL, OBJ and PLY are read by
+/// graspq's own double-precision readers (graspq/mesh/mesh_readers.h), chosen by the extension
+/// (case-insensitive), which report errors with line (text) or byte (binary) positions. Every
+/// other format (DAE, glTF, 3DS, ...) goes through assimp in a child process bounded by
+/// `options.assimp_memory_mib` and `options.assimp_time_limit_s`; Debian's assimp is built in
+/// single precision, so those coordinates are rounded to float, and a warning says so. A warning
+/// that repeats (a zero normal on every facet) is one line with a count.
+/// @throws InputError with a one-line message that names the file and what is wrong (also when
+/// the file is too large for memory).
 LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
 
 }  // namespace graspq
