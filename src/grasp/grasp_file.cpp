@@ -10,6 +10,69 @@
 namespace graspq {
 namespace {
 
+// Bounds on the numbers of a grasp line (docs/inputs.md): beyond them the wrench arithmetic loses
+// every digit (a position of 1e20 times a force of 1) or overflows.
+constexpr double kMaxCoordinate = 1e9;  // |x|, |y|, |z| of a position or normal
+constexpr double kMaxFriction = 1e6;
+
+/// `text` with every byte that is not part of valid UTF-8, and every control character, written
+/// as \xNN: messages and ids end up in JSON records, which must be valid UTF-8.
+std::string printable(std::string_view text) {
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  auto escape = [&](unsigned char c) {
+    out += "\\x";
+    out += hex[c >> 4];
+    out += hex[c & 15];
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f) {
+        escape(c);
+      } else {
+        out += static_cast<char>(c);
+      }
+      ++i;
+      continue;
+    }
+    // The length of a well-formed sequence starting with c (RFC 3629: no overlongs, no
+    // surrogates, nothing above U+10FFFF), or 0.
+    std::size_t length = 0;
+    unsigned char low = 0x80, high = 0xbf;
+    if (c >= 0xc2 && c <= 0xdf) {
+      length = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3;
+      if (c == 0xe0) low = 0xa0;
+      if (c == 0xed) high = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4;
+      if (c == 0xf0) low = 0x90;
+      if (c == 0xf4) high = 0x8f;
+    }
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      valid = k == 1 ? next >= low && next <= high : next >= 0x80 && next <= 0xbf;
+    }
+    if (valid) {
+      out.append(text.substr(i, length));
+      i += length;
+    } else {
+      escape(c);
+      ++i;
+    }
+  }
+  return out;
+}
+
+/// The number of a JSON value, as the grasp line wrote it (valid UTF-8).
+std::string shown(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const std::string& where) {
   const auto it = object.find(key);
   if (it == object.end()) throw InputError(where + ": missing \"" + key + "\"");
@@ -20,6 +83,9 @@ Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const
     if (!value.is_number()) throw InputError(where + ": \"" + key + "\" must be an array of 3 numbers");
     v[k] = value.get<double>();
     if (!std::isfinite(v[k])) throw InputError(where + ": \"" + key + "\" is not finite");
+    if (std::abs(v[k]) > kMaxCoordinate) {
+      throw InputError(where + ": \"" + key + "\" has a coordinate " + shown(value) + " beyond +-1e9");
+    }
   }
   return v;
 }
@@ -29,12 +95,12 @@ Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const
 GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, const std::string& default_id) {
   if (!object.is_object()) throw InputError(where + ": a grasp must be a JSON object");
   GraspSpec grasp;
-  grasp.id = default_id;
+  grasp.id = printable(default_id);
   if (const auto id = object.find("id"); id != object.end()) {
     if (id->is_string()) {
-      grasp.id = id->get<std::string>();
+      grasp.id = printable(id->get<std::string>());
     } else if (id->is_number_integer()) {
-      grasp.id = std::to_string(id->get<long long>());
+      grasp.id = shown(*id);
     } else {
       throw InputError(where + ": \"id\" must be a string or an integer");
     }
@@ -59,14 +125,17 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
   if (const auto mu = object.find("friction"); mu != object.end()) {
     if (!mu->is_number()) throw InputError(at + ": \"friction\" must be a number");
     grasp.friction = mu->get<double>();
-    if (!std::isfinite(*grasp.friction) || *grasp.friction <= 0.0) {
-      throw InputError(at + ": \"friction\" must be finite and > 0, got " + mu->dump());
+    if (!(*grasp.friction > 0.0 && *grasp.friction <= kMaxFriction)) {
+      throw InputError(at + ": \"friction\" must be in (0, 1e6], got " + shown(*mu));
     }
   }
   if (const auto d = object.find("cone_edges"); d != object.end()) {
     if (!d->is_number_integer()) throw InputError(at + ": \"cone_edges\" must be an integer");
+    // (nlohmann keeps a non-negative integer unsigned, which get<long long> would wrap)
+    const bool in_range = d->is_number_unsigned() ? d->get<unsigned long long>() >= 3 && d->get<unsigned long long>() <= 4096
+                                                  : d->get<long long>() >= 3 && d->get<long long>() <= 4096;
+    if (!in_range) throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + shown(*d));
     const long long edges = d->get<long long>();
-    if (edges < 3 || edges > 4096) throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + d->dump());
     grasp.cone_edges = static_cast<int>(edges);
   }
   return grasp;
@@ -89,14 +158,16 @@ std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
       const nlohmann::json object = nlohmann::json::parse(text);
       if (object.is_object()) {
         if (const auto id = object.find("id"); id != object.end() && (id->is_string() || id->is_number_integer())) {
-          line.id = id->is_string() ? id->get<std::string>() : std::to_string(id->get<long long>());
+          line.id = id->is_string() ? printable(id->get<std::string>()) : shown(*id);
         }
       }
       line.grasp = parseGrasp(object, where, line.id);
-    } catch (const nlohmann::json::exception& e) {  // parse errors and number overflow
-      line.error = where + ": not valid JSON: " + e.what();
+    } catch (const nlohmann::json::exception& e) {  // parse errors (invalid UTF-8 too) and number overflow
+      line.error = printable(where + ": not valid JSON: " + e.what());
     } catch (const InputError& e) {
-      line.error = e.what();
+      line.error = printable(e.what());
+    } catch (const std::exception& e) {  // std::bad_alloc of a line too large for memory, and the like
+      line.error = printable(where + ": cannot read the line: " + e.what());
     }
     lines.push_back(std::move(line));
   }

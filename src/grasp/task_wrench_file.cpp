@@ -6,9 +6,35 @@
 #include <vector>
 
 namespace graspq {
+namespace {
+
+constexpr double kMaxComponent = 1e9;  // |fx| ... |tz| (docs/inputs.md)
+
+/// At most 40 bytes of `text`, quoted, with bytes outside printable ASCII written as \xNN.
+std::string quote(std::string_view text) {
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string out(1, '\'');
+  for (std::size_t i = 0; i < text.size() && i < 40; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (text.size() > 40) out += "...";
+  out += '\'';
+  return out;
+}
+
+}  // namespace
 
 WrenchPoints readTaskWrenchFile(const std::filesystem::path& path) {
   const std::string file = path.string();
+  std::error_code fs_error;
+  if (std::filesystem::is_directory(path, fs_error)) throw InputError(file + ": is a directory, not a task wrench file");
   std::ifstream in(path);
   if (!in) throw InputError(file + ": cannot open task wrench file");
   std::vector<Wrench> wrenches;
@@ -29,8 +55,14 @@ WrenchPoints readTaskWrenchFile(const std::filesystem::path& path) {
       const char* first = text.data() + start + (text[start] == '+' ? 1 : 0);
       const auto [end, error] = std::from_chars(first, text.data() + i, value);
       if (error != std::errc() || end != text.data() + i || !std::isfinite(value)) {
-        throw InputError(file + ":" + std::to_string(number) + ": '" + text.substr(start, i - start) +
-                         "' is not a finite number");
+        throw InputError(file + ":" + std::to_string(number) + ": wrench " + std::to_string(wrenches.size() + 1) +
+                         ", value " + std::to_string(values.size() + 1) + ": " + quote(text.substr(start, i - start)) +
+                         " is not a finite number");
+      }
+      if (std::abs(value) > kMaxComponent) {
+        throw InputError(file + ":" + std::to_string(number) + ": wrench " + std::to_string(wrenches.size() + 1) +
+                         ", value " + std::to_string(values.size() + 1) + ": " + quote(text.substr(start, i - start)) +
+                         " is beyond +-1e9");
       }
       values.push_back(value);
     }

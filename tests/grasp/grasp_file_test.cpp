@@ -50,8 +50,15 @@ TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
       {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [0, 0, 0]}]})", "contact normal has zero length"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, "x"], "normal": [1, 0, 0]}]})", "must be an array of 3 numbers"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, 1e999], "normal": [1, 0, 0]}]})", "not valid JSON"},
-      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": 0})", "\"friction\" must be finite and > 0"},
-      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": -1})", "\"friction\" must be finite and > 0"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": 0})", "\"friction\" must be in (0, 1e6], got 0"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": -1})", "\"friction\" must be in (0, 1e6], got -1"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "friction": 1e155})", "\"friction\" must be in (0, 1e6]"},
+      {R"({"id": "a", "contacts": [{"position": [1e20, 0, 0], "normal": [1, 0, 0]}]})", "grasp a: contact 0: \"position\" has a coordinate 1e+20 beyond +-1e9"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, -1000000001]}]})", "\"position\" has a coordinate -1000000001 beyond +-1e9"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1e300, 0, 0]}]})", "contact 0: \"normal\" has a coordinate"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": 4097})", "\"cone_edges\" must be in [3, 4096], got 4097"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": 18446744073709551615})", "\"cone_edges\" must be in [3, 4096], got 18446744073709551615"},
+      {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": -9223372036854775808})", "\"cone_edges\" must be in [3, 4096]"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": 2})", "\"cone_edges\" must be in [3, 4096]"},
       {R"({"id": "a", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "cone_edges": 4.5})", "\"cone_edges\" must be an integer"},
       {R"([1, 2, 3])", "a grasp must be a JSON object"},
@@ -70,6 +77,27 @@ TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
   }
   EXPECT_TRUE(lines.back().grasp);
   EXPECT_THROW(readGraspFile("/nonexistent/graspq.jsonl"), InputError);
+}
+
+// An invalid UTF-8 byte (in a string or outside one) is that line's error, and the error and the
+// ids of every line can be written as JSON records; the lines after it are still read.
+TEST(GraspFile, InvalidUtf8IsThatLinesErrorAndRecordsStayValidJson) {
+  const std::string good = R"({"id": "caf\u00e9", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}]})";
+  const auto path = writeTemp("graspq-grasps-utf8.jsonl", "{\"id\": \"\xff\xfe\", \"contacts\": []}\n"
+                                                          "{\"id\": \"a\", \xc3\x28 \"contacts\": []}\n"
+                                                          "\xed\xa0\x80\n" + good + "\n");
+  const std::vector<GraspLine> lines = readGraspFile(path);
+  ASSERT_EQ(lines.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_FALSE(lines[i].grasp);
+    EXPECT_NE(lines[i].error.find(":" + std::to_string(i + 1) + ": not valid JSON"), std::string::npos) << lines[i].error;
+    const nlohmann::json record = {{"id", lines[i].id}, {"status", "error"}, {"message", lines[i].error}};
+    EXPECT_NO_THROW((void)record.dump());
+  }
+  ASSERT_TRUE(lines[3].grasp);
+  EXPECT_EQ(lines[3].id, "caf\u00e9");
+  EXPECT_NO_THROW((void)graspToJson(*lines[3].grasp).dump());
 }
 
 TEST(GraspFile, ContactWithoutNormalIsReadForSnapping) {
