@@ -73,7 +73,11 @@ void writeAll(int fd, const void* data, std::size_t size) {
     Assimp::Importer importer;
     // No joining or triangulation by assimp: graspq joins exactly and fan-triangulates itself.
     const aiScene* scene = importer.ReadFile(file, aiProcess_PreTransformVertices);
-    if (scene == nullptr) throw InputError(importer.GetErrorString());
+    if (scene == nullptr) {
+      const std::string error = importer.GetErrorString();
+      if (error.find("bad_alloc") != std::string::npos) throw std::bad_alloc();  // assimp caught it
+      throw InputError(error);
+    }
     MeshBuilder builder;
     std::uint64_t skipped = 0;
     std::vector<int> ids, corners;
@@ -140,7 +144,7 @@ LoadedMesh readWithAssimp(const std::filesystem::path& path, const MeshLoadOptio
   }
   int fds[2];
   if (::pipe(fds) != 0) throw InputError(file + ": cannot start the assimp import (pipe: " + std::strerror(errno) + ")");
-  const std::size_t limit = options.assimp_memory_mib == 0 ? 0 : mappedBytes() + (options.assimp_memory_mib << 20);
+  [[maybe_unused]] const std::size_t limit = options.assimp_memory_mib == 0 ? 0 : mappedBytes() + (options.assimp_memory_mib << 20);
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(fds[0]);

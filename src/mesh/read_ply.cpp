@@ -401,7 +401,6 @@ LoadedMesh readPlyData(std::string_view data, const std::string& file) {
                        " has no list property 'vertex_indices'");
     }
   }
-  if (vertex->count > kMaxElements) throw InputError(file + ": more vertices than graspq supports (2^31 - 1)");
   // Every element takes at least this much of the body: its counts cannot exceed what is left.
   const std::uint64_t body = data.size() - header.position();
   for (const Element& e : elements) {
@@ -414,6 +413,7 @@ LoadedMesh readPlyData(std::string_view data, const std::string& file) {
                        std::to_string(e.count) + " entries but the body has only " + std::to_string(body) + " bytes");
     }
   }
+  if (vertex->count > kMaxElements) throw InputError(file + ": more vertices than graspq supports (2^31 - 1)");
   Collected collected;
   std::vector<std::string> warnings;
   auto trailing = [&](auto& source) {

@@ -349,11 +349,11 @@ TEST_F(ObjPlyReaders, ErrorsNameFileLineOrElementAndProblem) {
       {head + "2 0 1\n", "bad.ply:13: face 0 has 2 corners"},
       {head + "3 0 1\n", "file ends inside face 0"},
       {head + "300 0 1\n", "property vertex_indices (list count): 300 is out of the range of its type"},
-      {binary("int", 3), "bad.ply: face 0 (byte 195): vertex index 3 out of range [0, 3)"},
+      {binary("int", 3), "bad.ply: face 0 (byte 205): vertex index 3 out of range [0, 3)"},
       {binary("int", -1), "vertex index -1 out of range [0, 3)"},
       {binary("uint", -1), "vertex index 4294967295 out of range [0, 3)"},
       {binary("int", 100000000), "vertex index 100000000 out of range [0, 3)"},
-      {binary("int", 0).substr(0, 200), "file ends inside face 0"},
+      {binary("int", 0).substr(0, 212), "face 0 (byte 205): property vertex_indices: list of 3 items, more than the rest"},
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_headr\n0\n0\n0\n",
        "bad.ply:5: unknown header line 'end_headr' (misspelt 'end_header'?)"},
       {"ply\nformat ascii 1.0\nelement vertex 3\n", "the header has no 'end_header' line"},
@@ -393,41 +393,55 @@ TEST_F(ObjPlyReaders, ErrorsNameFileLineOrElementAndProblem) {
 
 using AssimpReader = TempFiles;
 
-/// A tetrahedron in COLLADA, the format of many robot descriptions.
-const char* const kColladaTetrahedron = R"(<?xml version="1.0" encoding="utf-8"?>
+/// `mesh` in COLLADA, the format of many robot descriptions.
+std::string collada(const TriangleMesh& mesh) {
+  std::ostringstream out;
+  out << R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
   <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
-  <library_geometries><geometry id="tet" name="tet"><mesh>
-    <source id="tet-pos"><float_array id="tet-pos-array" count="12">0 0 0 1 0 0 0 1 0 0 0 1</float_array>
-      <technique_common><accessor source="#tet-pos-array" count="4" stride="3">
+  <library_geometries><geometry id="g" name="g"><mesh>
+    <source id="g-pos"><float_array id="g-pos-array" count=")" << 3 * mesh.vertices.rows() << "\">";
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+    out << mesh.vertices(v, 0) << " " << mesh.vertices(v, 1) << " " << mesh.vertices(v, 2) << " ";
+  }
+  out << R"(</float_array>
+      <technique_common><accessor source="#g-pos-array" count=")" << mesh.vertices.rows() << R"(" stride="3">
         <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
       </accessor></technique_common></source>
-    <vertices id="tet-vtx"><input semantic="POSITION" source="#tet-pos"/></vertices>
-    <triangles count="4"><input semantic="VERTEX" source="#tet-vtx" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+    <vertices id="g-vtx"><input semantic="POSITION" source="#g-pos"/></vertices>
+    <triangles count=")" << mesh.triangles.rows() << R"("><input semantic="VERTEX" source="#g-vtx" offset="0"/><p>)";
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    out << mesh.triangles(t, 0) << " " << mesh.triangles(t, 1) << " " << mesh.triangles(t, 2) << " ";
+  }
+  out << R"(</p></triangles>
   </mesh></geometry></library_geometries>
-  <library_visual_scenes><visual_scene id="scene"><node id="n"><instance_geometry url="#tet"/></node></visual_scene>
+  <library_visual_scenes><visual_scene id="scene"><node id="n"><instance_geometry url="#g"/></node></visual_scene>
   </library_visual_scenes>
   <scene><instance_visual_scene url="#scene"/></scene>
 </COLLADA>
 )";
+  return out.str();
+}
 
 TEST_F(AssimpReader, OtherFormatsGoThroughAssimpInABoundedChild) {
-  const auto path = write("tet.dae", kColladaTetrahedron);
+  const TriangleMesh box = testing::box(1.0, 0.5, 0.25, 40);  // 19,200 triangles
+  const auto path = write("box.dae", collada(box));
   const LoadedMesh loaded = loadMesh(path);
   EXPECT_EQ(loaded.format, "assimp:dae");
-  EXPECT_EQ(loaded.mesh.triangles.rows(), 4);
-  EXPECT_NEAR(computeMeshProperties(loaded.mesh).volume, 1.0 / 6.0, 1e-7);
+  EXPECT_EQ(loaded.mesh.triangles.rows(), box.triangles.rows());
+  EXPECT_NEAR(computeMeshProperties(loaded.mesh).volume, 1.0, 1e-6);  // (box takes half extents)
   ASSERT_FALSE(loaded.warnings.empty());
   EXPECT_NE(loaded.warnings.front().find("single precision"), std::string::npos);
   // The guard: a child that runs out of time is killed and the file refused, and this process goes on.
   const std::string late = errorOf([&] { loadMesh(path, MeshLoadOptions{.assimp_time_limit_s = 1e-9}); });
-  EXPECT_NE(late.find("tet.dae: assimp (which reads this format) did not finish within"), std::string::npos) << late;
+  EXPECT_NE(late.find("box.dae: assimp (which reads this format) did not finish within 1e-09 s"), std::string::npos)
+      << late;
 #if !defined(__SANITIZE_ADDRESS__)
   // ... and one that runs out of memory (the address-space limit is not set under ASan).
   const std::string small = errorOf([&] { loadMesh(path, MeshLoadOptions{.assimp_memory_mib = 1}); });
-  EXPECT_NE(small.find("tet.dae: assimp (which reads this format) "), std::string::npos) << small;
+  EXPECT_NE(small.find("box.dae: assimp (which reads this format) "), std::string::npos) << small;
 #endif
-  EXPECT_EQ(loadMesh(path).mesh.triangles.rows(), 4);  // still here, and assimp still works
+  EXPECT_EQ(loadMesh(path).mesh.triangles.rows(), box.triangles.rows());  // still here, and assimp still works
   EXPECT_NE(errorOf([&] { loadMesh(write("junk.dae", "this is not a mesh\n")); }).find("junk.dae"), std::string::npos);
   EXPECT_NE(errorOf([&] { loadMesh(write("empty.3ds", "")); }).find("file is empty"), std::string::npos);
 }
