@@ -91,7 +91,10 @@ TEST(GraspFile, InvalidUtf8IsThatLinesErrorAndRecordsStayValidJson) {
   for (std::size_t i = 0; i < 3; ++i) {
     SCOPED_TRACE(i);
     EXPECT_FALSE(lines[i].grasp);
-    EXPECT_NE(lines[i].error.find(":" + std::to_string(i + 1) + ": not valid JSON"), std::string::npos) << lines[i].error;
+    std::string expected(1, ':');  // (not ":" + string: GCC 12 warns -Wrestrict on it)
+    expected += std::to_string(i + 1);
+    expected += ": not valid JSON";
+    EXPECT_NE(lines[i].error.find(expected), std::string::npos) << lines[i].error;
     const nlohmann::json record = {{"id", lines[i].id}, {"status", "error"}, {"message", lines[i].error}};
     EXPECT_NO_THROW((void)record.dump());
   }
