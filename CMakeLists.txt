@@ -28,6 +28,7 @@ find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(src)
+add_subdirectory(tests/fuzz)  # libFuzzer harnesses: only with GRASPQ_BUILD_FUZZERS=ON (clang), scripts/fuzz.sh
 if(GRASPQ_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps/graspq)
