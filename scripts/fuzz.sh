@@ -28,9 +28,15 @@ clang=""
 for c in clang++ clang++-14 clang++-15 clang++-16; do
   if command -v "$c" >/dev/null; then clang="$c"; break; fi
 done
-if [ -z "$clang" ]; then
-  echo "fuzz.sh: needs clang++ with libFuzzer (Debian: apt-get install clang)" >&2
-  exit 1
+if [ -z "$clang" ]; then  # Debian's clang (14 on Debian 12) brings libFuzzer's runtime with it
+  echo "fuzz.sh: installing clang (libFuzzer)" >&2
+  if [ "$(id -u)" -eq 0 ]; then sudo=(); elif command -v sudo >/dev/null; then sudo=(sudo); else
+    echo "fuzz.sh: needs clang++ with libFuzzer (Debian: apt-get install clang)" >&2; exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends clang >/dev/null
+  clang=clang++
 fi
 
 build=build-fuzz
