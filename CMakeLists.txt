@@ -44,6 +44,7 @@ if(GRASPQ_USE_INSTALLED_LIBRARY)
   set(GRASPQ_INSTALL OFF)
 else()
   add_subdirectory(src)
+  add_subdirectory(tests/fuzz)  # libFuzzer harnesses: only with GRASPQ_BUILD_FUZZERS=ON (clang), scripts/fuzz.sh
 endif()
 if(GRASPQ_BUILD_APPS)
   find_package(CLI11 REQUIRED)
