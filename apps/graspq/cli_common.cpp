@@ -9,14 +9,19 @@ namespace graspq::cli {
 void addMeshOptions(CLI::App* command, MeshArguments& mesh) {
   command->add_option("--mesh,-m", mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
   command->add_flag("--lenient-stl", mesh.lenient_stl,
-                    "read STL files that break the format's soft rules (stored normals, 'solid' names, binary "
-                    "header), with warnings");
+                    "read STL files that break the format's soft rules (stored normals against the winding, "
+                    "mismatched 'solid' names, ASCII text of a binary file's size), with warnings");
 }
 
 void warn(const std::string& message) { std::cerr << "graspq: warning: " << message << "\n"; }
 
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {
-  LoadedObject loaded = graspq::loadObject(arguments.mesh, MeshLoadOptions{.strict_stl = !arguments.lenient_stl});
+  LoadedObject loaded;
+  try {
+    loaded = graspq::loadObject(arguments.mesh, MeshLoadOptions{.strict_stl = !arguments.lenient_stl});
+  } catch (const StrictStlError& e) {
+    throw InputError(std::string(e.what()) + "; use --lenient-stl to read it anyway");
+  }
   for (const std::string& w : loaded.warnings) warn(w);
   return std::move(loaded.object);
 }

@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
   EvalArguments eval;
   CLI::App* eval_command = app.add_subcommand("eval", "evaluate the grasps of a JSON Lines file; JSON Lines out");
   addMeshOptions(eval_command, eval.mesh);
-  eval_command->add_option("--grasps,-g", eval.grasps, "grasp file, JSON Lines (one grasp a line)")->required();
+  eval_command->add_option("--grasps,-g", eval.grasps,
+                           "grasp file: JSON Lines (one grasp a line) or a JSON array of grasps; - reads standard input")
+      ->required();
   eval_command->add_option("--metric", eval.metrics,
                            "comma-separated metrics: q1, qows, qellipsoid, qtws (default: q1 and qows, or qellipsoid "
                            "for the ellipsoid methods; qtws is added when --tws is given)");

@@ -34,7 +34,7 @@ class Mesh:
 
 class LoadedMesh:
     mesh: Mesh
-    format: str  # 'off', 'stl-ascii', 'stl-binary', 'assimp:<ext>'
+    format: str  # 'off', 'stl-ascii', 'stl-binary', 'obj', 'ply-ascii', 'ply-binary', 'assimp:<ext>'
     warnings: List[str]
 
 

@@ -380,7 +380,12 @@ void bindEvaluation(py::module_& m) {
                object = std::make_shared<PyGraspedObject>(std::move(grasped), "mesh", "arrays", std::move(warnings));
              } else {
                const auto path = source.cast<std::filesystem::path>();
-               LoadedObject loaded = loadObject(path, MeshLoadOptions{.strict_stl = !lenient_stl});
+               LoadedObject loaded;
+               try {
+                 loaded = loadObject(path, MeshLoadOptions{.strict_stl = !lenient_stl});
+               } catch (const StrictStlError& e) {
+                 throw InputError(std::string(e.what()) + "; pass lenient_stl=True to read it anyway");
+               }
                object = std::make_shared<PyGraspedObject>(std::move(loaded.object), loaded.source, loaded.format,
                                                           std::move(loaded.warnings));
              }

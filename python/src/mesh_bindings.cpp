@@ -64,13 +64,18 @@ void bindMesh(py::module_& m) {
 
   py::class_<LoadedMesh>(m, "LoadedMesh", "A mesh as read from a file, with what the reader noticed.")
       .def_readonly("mesh", &LoadedMesh::mesh, "the Mesh")
-      .def_readonly("format", &LoadedMesh::format, "'off', 'stl-ascii', 'stl-binary' or 'assimp:<ext>'")
+      .def_readonly("format", &LoadedMesh::format,
+                    "'off', 'stl-ascii', 'stl-binary', 'obj', 'ply-ascii', 'ply-binary' or 'assimp:<ext>'")
       .def_readonly("warnings", &LoadedMesh::warnings, "the reader's warnings, one line each, naming the file");
 
   m.def(
       "load_mesh",
       [](const std::filesystem::path& path, bool lenient_stl) {
-        return loadMesh(path, MeshLoadOptions{.strict_stl = !lenient_stl});
+        try {
+          return loadMesh(path, MeshLoadOptions{.strict_stl = !lenient_stl});
+        } catch (const StrictStlError& e) {
+          throw InputError(std::string(e.what()) + "; pass lenient_stl=True to read it anyway");
+        }
       },
       py::arg("path"), py::arg("lenient_stl") = false,
       "load_mesh(path, lenient_stl=False) -> LoadedMesh\n\n"

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "graspq/mesh/closest_point.h"
@@ -141,37 +144,84 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
   return grasp;
 }
 
-std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": is a directory, not a grasp file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open grasp file");
-  std::vector<GraspLine> lines;
-  std::string text;
-  for (std::size_t number = 1; std::getline(in, text); ++number) {
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    GraspLine line;
-    line.line = number;
-    line.id = "line " + std::to_string(number);
-    const std::string where = path.string() + ":" + std::to_string(number);
-    try {
-      const nlohmann::json object = nlohmann::json::parse(text);
-      if (object.is_object()) {
-        if (const auto id = object.find("id"); id != object.end() && (id->is_string() || id->is_number_integer())) {
-          line.id = id->is_string() ? printable(id->get<std::string>()) : shown(*id);
-        }
+namespace {
+
+/// One grasp of a file: its JSON text or value, number (line, or element of an array) and place.
+GraspLine readGraspValue(const std::function<nlohmann::json()>& parse, std::size_t number, const std::string& where) {
+  GraspLine line;
+  line.line = number;
+  line.id = "line " + std::to_string(number);
+  try {
+    const nlohmann::json object = parse();
+    if (object.is_object()) {
+      if (const auto id = object.find("id"); id != object.end() && (id->is_string() || id->is_number_integer())) {
+        line.id = id->is_string() ? printable(id->get<std::string>()) : shown(*id);
       }
-      line.grasp = parseGrasp(object, where, line.id);
-    } catch (const nlohmann::json::exception& e) {  // parse errors (invalid UTF-8 too) and number overflow
-      line.error = printable(where + ": not valid JSON: " + e.what());
-    } catch (const InputError& e) {
-      line.error = printable(e.what());
-    } catch (const std::exception& e) {  // std::bad_alloc of a line too large for memory, and the like
-      line.error = printable(where + ": cannot read the line: " + e.what());
     }
-    lines.push_back(std::move(line));
+    line.grasp = parseGrasp(object, where, line.id);
+  } catch (const nlohmann::json::exception& e) {  // parse errors (invalid UTF-8 too) and number overflow
+    line.error = printable(where + ": not valid JSON: " + e.what());
+  } catch (const InputError& e) {
+    line.error = printable(e.what());
+  } catch (const std::exception& e) {  // std::bad_alloc of a line too large for memory, and the like
+    line.error = printable(where + ": cannot read the line: " + e.what());
+  }
+  return line;
+}
+
+bool blank(const std::string& text) { return text.find_first_not_of(" \t\r\n") == std::string::npos; }
+
+}  // namespace
+
+std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name) {
+  std::vector<GraspLine> lines;
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return lines;
+  // One JSON document: an array of grasps, or one grasp written over several lines.
+  const std::size_t first_end = text.find('\n', first);
+  const std::string first_line = text.substr(first, first_end == std::string::npos ? std::string::npos : first_end - first);
+  const bool array = text[first] == '[';
+  if (array || (text[first] == '{' && !nlohmann::json::accept(first_line))) {
+    nlohmann::json document;
+    try {
+      document = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      if (array) throw InputError(printable(name + ": starts as a JSON array of grasps but is not valid JSON: " + e.what()));
+      document = nullptr;  // not one document: read as JSON Lines, each malformed line its own error
+    }
+    if (document.is_array()) {
+      for (std::size_t i = 0; i < document.size(); ++i) {
+        lines.push_back(readGraspValue([&] { return document[i]; }, i + 1, name + ": grasp " + std::to_string(i)));
+      }
+      return lines;
+    }
+    if (document.is_object()) {
+      lines.push_back(readGraspValue([&] { return document; }, 1, name));
+      return lines;
+    }
+  }
+  std::istringstream in(text);
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (blank(line)) continue;
+    lines.push_back(readGraspValue([&] { return nlohmann::json::parse(line); }, number, name + ":" + std::to_string(number)));
   }
   return lines;
+}
+
+std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
+  if (path == "-") {  // standard input
+    std::ostringstream text;
+    text << std::cin.rdbuf();
+    return readGraspText(text.str(), "<stdin>");
+  }
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": is a directory, not a grasp file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open grasp file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return readGraspText(text.str(), path.string());
 }
 
 nlohmann::json graspToJson(const GraspSpec& grasp) {

@@ -22,7 +22,7 @@ struct StlChecks {
   /// starts the message ("f.stl:30: facet 4"), `where` names the place in a collapsed warning.
   void soft(const std::string& kind, const std::string& prefix, const std::string& where,
             const std::string& problem) const {
-    if (strict) throw InputError(prefix + ": " + problem + " (use --lenient-stl to read it anyway)");
+    if (strict) throw StrictStlError(prefix + ": " + problem + " (lenient STL reading accepts it)");
     warnings.add(kind, where, prefix + ": " + problem);
   }
   /// Coordinates must be finite; a zero stored normal is normal practice (readers compute normals
@@ -238,9 +238,8 @@ LoadedMesh readStlData(std::string_view data, const std::string& file, const Mes
     }
     if (ascii) {
       if (options.strict_stl) {
-        throw InputError(file + ": ambiguous STL: it is valid ASCII STL and its size is that of a binary STL of " +
-                         std::to_string(binaryCount(data)) +
-                         " triangles (use --lenient-stl to read it as ASCII)");
+        throw StrictStlError(file + ": ambiguous STL: it is valid ASCII STL and its size is that of a binary STL of " +
+                             std::to_string(binaryCount(data)) + " triangles (lenient STL reading reads it as ASCII)");
       }
       loaded.warnings.insert(loaded.warnings.begin(),
                              file + ": ambiguous STL (valid ASCII, and the size of a binary STL): read as ASCII");

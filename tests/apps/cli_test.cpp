@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -92,6 +93,37 @@ TEST_F(Cli, EvalThreadsGiveTheSameRecordsInTheSameOrder) {
   const CliRun bad = graspq("eval --threads 0" + files);
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--threads must be >= 1"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, EvalReadsStandardInputAndJsonArraysLikeAFile) {
+  const std::string mesh = " --mesh " + example("ellipsoid.off");
+  const CliRun file = graspq("eval" + mesh + " --grasps " + example("ellipsoid.grasps.jsonl"));
+  const CliRun piped = graspq("eval" + mesh + " --grasps - < " + example("ellipsoid.grasps.jsonl"));
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  // The same grasps as one JSON array, pretty-printed.
+  nlohmann::json array = nlohmann::json::array();
+  {
+    std::ifstream in(example("ellipsoid.grasps.jsonl"));
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty()) array.push_back(nlohmann::json::parse(line));
+    }
+  }
+  const auto path = std::filesystem::temp_directory_path() / ("graspq-array-" + std::to_string(getpid()) + ".json");
+  std::ofstream(path) << array.dump(2) << "\n";
+  const CliRun from_array = graspq("eval" + mesh + " --grasps " + path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(from_array.exit_code, 0) << from_array.err;
+  auto a = jsonLines(file.out), b = jsonLines(piped.out), c = jsonLines(from_array.out);
+  ASSERT_EQ(a.size(), 10u);
+  ASSERT_EQ(b.size(), a.size());
+  ASSERT_EQ(c.size(), a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (auto* r : {&a[i], &b[i], &c[i]}) r->erase("time_us");
+    EXPECT_EQ(a[i], b[i]) << "record " << i;
+    EXPECT_EQ(a[i], c[i]) << "record " << i;
+  }
+  EXPECT_EQ(from_array.err.find("not valid JSON"), std::string::npos) << from_array.err;
 }
 
 TEST_F(Cli, EvalFaceOwsModelIsNamedInRecordsAndExactAgainstBrute) {

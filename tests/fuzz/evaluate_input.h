@@ -89,12 +89,13 @@ inline void evaluateFuzzInput(const std::uint8_t* data, std::size_t size) {
     contacts.push_back(c);
   }
   EvaluationOptions options;
-  options.method = "support";
+  options.method = Method::kSupport;
+  options.friction = model;
   try {
-    checkQuality(fuzzBox().evaluate(contacts, model, options));
+    checkQuality(fuzzBox().evaluate(contacts, options));
     if (brute) {
-      options.method = "brute";
-      checkQuality(fuzzBox().evaluate(contacts, model, options));
+      options.method = Method::kBrute;
+      checkQuality(fuzzBox().evaluate(contacts, options));
     }
   } catch (const InputError&) {
   }

@@ -123,3 +123,49 @@ TEST(GraspFile, ContactWithoutNormalIsReadForSnapping) {
 
 }  // namespace
 }  // namespace graspq
+
+namespace graspq {
+namespace {
+
+TEST(GraspFile, JsonArraysAndPrettyPrintedGraspsReadLikeJsonLines) {
+  const std::string a = R"({"id": "a", "contacts": [{"position": [1, 0, 0], "normal": [1, 0, 0]}], "friction": 0.3})";
+  const std::string b = R"({"id": "b", "contacts": [{"position": [0, 1, 0], "normal": [0, 1, 0]}]})";
+  const std::vector<GraspLine> jsonl = readGraspText(a + "\n" + b + "\n", "g.jsonl");
+  const std::vector<GraspLine> array = readGraspText("[\n  " + a + ",\n  " + b + "\n]\n", "g.json");
+  const std::vector<GraspLine> pretty =
+      readGraspText(nlohmann::json::parse(a).dump(2) + "\n", "one.json");  // one grasp over many lines
+  ASSERT_EQ(jsonl.size(), 2u);
+  ASSERT_EQ(array.size(), 2u);
+  ASSERT_EQ(pretty.size(), 1u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_TRUE(array[i].grasp) << array[i].error;
+    EXPECT_EQ(array[i].id, jsonl[i].id);
+    EXPECT_EQ(array[i].line, i + 1) << "the element's number";
+    EXPECT_EQ(graspToJson(*array[i].grasp), graspToJson(*jsonl[i].grasp));
+  }
+  ASSERT_TRUE(pretty[0].grasp) << pretty[0].error;
+  EXPECT_EQ(graspToJson(*pretty[0].grasp), graspToJson(*jsonl[0].grasp));
+  // A bad element is that element's error; the others are read.
+  const std::vector<GraspLine> mixed = readGraspText("[" + a + ", {\"id\": \"c\"}, " + b + "]", "m.json");
+  ASSERT_EQ(mixed.size(), 3u);
+  EXPECT_TRUE(mixed[0].grasp && mixed[2].grasp);
+  EXPECT_FALSE(mixed[1].grasp);
+  EXPECT_EQ(mixed[1].error, "m.json: grasp 1: grasp c: missing \"contacts\" array");
+  // A broken array is one clear message, not an error a line.
+  try {
+    readGraspText("[\n" + a + ",\n" + b + "\n", "broken.json");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("broken.json: starts as a JSON array of grasps but is not valid JSON", 0), 0u)
+        << e.what();
+  }
+  // A JSON Lines file whose first line is broken still reads its good lines.
+  const std::vector<GraspLine> first_bad = readGraspText("{\"id\": \n" + b + "\n", "f.jsonl");
+  ASSERT_EQ(first_bad.size(), 2u);
+  EXPECT_FALSE(first_bad[0].grasp);
+  EXPECT_TRUE(first_bad[1].grasp);
+  EXPECT_TRUE(readGraspText(" \n\n", "empty").empty());
+}
+
+}  // namespace
+}  // namespace graspq

@@ -191,7 +191,7 @@ TEST_F(StlReader, NormalsAgainstTheWindingAreAnErrorUnlessLenientThenOneWarning)
   const std::string message = errorOf([&] { loadMesh(path); });
   EXPECT_NE(message.find("reversed.stl: triangle 0 (byte 84): facet normal points against the vertex winding"),
             std::string::npos) << message;
-  EXPECT_NE(message.find("use --lenient-stl"), std::string::npos) << message;
+  EXPECT_NE(message.find("(lenient STL reading accepts it)"), std::string::npos) << message;
   const LoadedMesh lenient = loadMesh(path, MeshLoadOptions{.strict_stl = false});
   ASSERT_EQ(lenient.warnings.size(), 1u);
   EXPECT_NE(lenient.warnings[0].find("5 facets have a stored normal against the vertex winding"), std::string::npos)

@@ -8,6 +8,7 @@
 
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
+#include "support/evaluation.h"
 #include "support/paths.h"
 #include "support/shapes.h"
 
@@ -113,10 +114,10 @@ void expectSameMetrics(const GraspedObject& repaired, const GraspedObject& origi
     const std::vector<Contact> contacts = testing::randomContacts(original.mesh(), 5, random);
     for (const char* method : {"support", "brute"}) {
       EvaluationOptions options;
-      options.method = method;
+      options.method = parseMethod(method);
       options.metrics = {.q1 = true, .qows = true};
-      const GraspQuality a = repaired.evaluate(contacts, model, options);
-      const GraspQuality b = original.evaluate(contacts, model, options);
+      const GraspQuality a = repaired.evaluate(contacts, ::graspq::testing::withModel(options, model));
+      const GraspQuality b = original.evaluate(contacts, ::graspq::testing::withModel(options, model));
       ASSERT_EQ(a.status, b.status) << method << " attempt " << attempt;
       EXPECT_EQ(a.force_closure, b.force_closure);
       EXPECT_NEAR(a.q1, b.q1, 1e-9 * std::max(1.0, b.q1)) << method << " attempt " << attempt;

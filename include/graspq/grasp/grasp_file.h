@@ -39,16 +39,22 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
 
 /// One line of a grasp file: a grasp, or the error that line produced.
 struct GraspLine {
-  std::size_t line = 0;               ///< 1-based line number in the file
+  std::size_t line = 0;               ///< 1-based line number in the file (element number in an array)
   std::string id;                     ///< the grasp id, or "line N" when it has none or the line is malformed
   std::optional<GraspSpec> grasp;     ///< set when the line parsed
   std::string error;                  ///< set when it did not: "file:line: what is wrong"
 };
 
-/// Reads every non-blank line of a grasp file. A malformed line becomes a GraspLine with an error
-/// and the rest are still read.
-/// @throws InputError when the file cannot be opened.
+/// Reads a grasp file: JSON Lines (one grasp a line; every non-blank line is read, a malformed line
+/// becomes a GraspLine with an error and the rest are still read), or one JSON document: an
+/// array of grasps (GraspLine::line is then the element's 1-based number) or a single grasp
+/// written over several lines. "-" reads standard input.
+/// @throws InputError when the file cannot be opened, or starts as a JSON array but is not valid
+/// JSON (one message, not one per line).
 std::vector<GraspLine> readGraspFile(const std::filesystem::path& path);
+
+/// readGraspFile() of a file's text; `name` names it in messages.
+std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name);
 
 /// The JSON form of a grasp (the input format), so that outputs can be fed back to `eval`.
 /// A contact of contacts_without_normal is written without "normal".

@@ -11,6 +11,13 @@
 
 namespace graspq {
 
+/// The error of a file that only breaks the STL format's soft rules: MeshLoadOptions::strict_stl =
+/// false reads it (with warnings). Front ends catch it to name their own way of saying so.
+class StrictStlError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// How strictly files are read.
 struct MeshLoadOptions {
   /// STL files: treat the format's soft rules as errors (a binary header that starts with
