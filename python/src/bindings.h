@@ -39,9 +39,6 @@ Eigen::Vector3d toVector3(const py::handle& value, const std::string& name);
 /// GraspedObject::evaluate and parseGrasp validate them with the library's messages).
 std::vector<Contact> toContacts(const py::handle& positions, const py::handle& normals);
 
-/// "unit-edges" or "unit-normal" (the CLI's --cone-convention). @throws InputError otherwise.
-ConeConvention parseConeConvention(const std::string& name);
-std::string coneConventionName(ConeConvention convention);
 /// A validated friction model (validateFrictionModel's messages).
 FrictionModel makeFrictionModel(double friction, int cone_edges, const std::string& convention);
 

@@ -65,16 +65,6 @@ std::vector<Contact> toContacts(const py::handle& positions, const py::handle& n
   return contacts;
 }
 
-ConeConvention parseConeConvention(const std::string& name) {
-  if (name == "unit-edges") return ConeConvention::kUnitEdges;
-  if (name == "unit-normal") return ConeConvention::kUnitNormalComponent;
-  throw InputError("unknown cone convention '" + name + "' (available: unit-edges, unit-normal)");
-}
-
-std::string coneConventionName(ConeConvention convention) {
-  return convention == ConeConvention::kUnitNormalComponent ? "unit-normal" : "unit-edges";
-}
-
 FrictionModel makeFrictionModel(double friction, int cone_edges, const std::string& convention) {
   FrictionModel model{friction, cone_edges, parseConeConvention(convention)};
   validateFrictionModel(model);

@@ -85,6 +85,8 @@ def test_bad_stl_files_same_message_as_cli(cli, data_dir):
                 graspq.GraspedObject(path)  # accepted by both (perhaps with warnings)
             continue
         expected = result.stderr.strip().splitlines()[-1][len("graspq: error: "):]
+        # The library's message; each front end names its own way to read a file leniently.
+        expected = expected.replace("; use --lenient-stl to read it anyway", "; pass lenient_stl=True to read it anyway")
         with pytest.raises(graspq.InputError) as error:
             graspq.GraspedObject(path)
         assert str(error.value) == expected, path.name

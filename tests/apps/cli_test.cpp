@@ -212,6 +212,11 @@ TEST_F(Cli, EveryBadInputFileIsRefusedOrWarned) {
     if (name == "missingFace.ascii.stl" || name == "singleFace.ascii.stl") {
       EXPECT_EQ(run.exit_code, 0) << run.err;
       EXPECT_NE(run.err.find("mesh is open"), std::string::npos) << run.err;
+    } else if (name == "wrongHeader.bin.stl" || name == "wrongNormals.ascii.stl") {
+      // A binary STL whose header starts with "solid" is binary by its size; zero stored normals
+      // are one counted warning (docs/inputs.md): both are read.
+      EXPECT_EQ(run.exit_code, 0) << run.err;
+      EXPECT_TRUE(nlohmann::json::accept(run.out)) << run.out;
     } else {
       EXPECT_EQ(run.exit_code, 1) << run.err;
       EXPECT_EQ(run.err.rfind("graspq: error: " + entry.path().string(), 0), 0u) << run.err;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "graspq/metrics/force_closure.h"
@@ -177,8 +178,12 @@ TEST(Evaluation, ObjectWarningsAreData) {
   open.triangles.conservativeResize(open.triangles.rows() - 1, 3);  // one hole
   const GraspedObject object(std::move(open));
   const std::vector<std::string> warnings = objectWarnings(object, "hole.off");
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_EQ(warnings[0].rfind("hole.off: mesh is open (3 boundary", 0), 0u) << warnings[0];
+  ASSERT_FALSE(warnings.empty());
+  for (const std::string& w : warnings) EXPECT_EQ(w.rfind("hole.off: ", 0), 0u) << w;
+  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(),
+                          [](const std::string& w) { return w.rfind("hole.off: mesh is open (3 boundary", 0) == 0; }),
+            1)
+      << warnings.size() << " warnings, the first: " << warnings[0];
   EXPECT_TRUE(objectWarnings(GraspedObject(testing::icosphere(1)), "ball").empty());
 }
 

@@ -14,7 +14,7 @@ python=/usr/bin/python3
 rm -rf "$work"; mkdir -p "$work/checkout" "$work/elsewhere"
 # What `pip install .` needs from a checkout (git ls-files would do the same, but this runs on an
 # exported tree too).
-cp -r "$source_dir"/{CMakeLists.txt,pyproject.toml,setup.py,README.md,cmake,include,src,python} "$work/checkout/"
+cp -r "$source_dir"/{CMakeLists.txt,pyproject.toml,setup.py,README.md,cmake,include,src,python,web} "$work/checkout/"
 rm -f "$work/checkout"/python/graspq/_graspq*.so
 "$python" -m venv --system-site-packages "$work/venv"
 if [ -n "$build_dir" ]; then
