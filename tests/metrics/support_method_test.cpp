@@ -580,9 +580,9 @@ TEST(SupportMethod, IndexedSupportAgreesWithScanOnRoundOws) {
     GraspQuality fast;
     {
       const SupportStatsScope scope(stats);
-      fast = supportQuality(engine, gws, indexed);
+      fast = supportQuality(engine, gws, indexed, Metric::kQows);
     }
-    const GraspQuality slow = supportQuality(engine, gws, scan);
+    const GraspQuality slow = supportQuality(engine, gws, scan, Metric::kQows);
     ASSERT_EQ(fast.status, slow.status) << fast.message << " / " << slow.message;
     ASSERT_EQ(fast.force_closure, slow.force_closure);
     EXPECT_EQ(stats.evaluations, 1u);
@@ -616,7 +616,7 @@ TEST(SupportMethod, StatisticsAreCollectedOnlyInsideAScope) {
   EXPECT_EQ(SupportStatsScope::active(), nullptr);
   {
     const SupportStatsScope a(outer);
-    supportQuality(gws, ows_support);
+    supportQuality(gws, ows_support, Metric::kQows);
     {
       const SupportStatsScope b(inner);
       EXPECT_EQ(SupportStatsScope::active(), &inner);
@@ -626,7 +626,7 @@ TEST(SupportMethod, StatisticsAreCollectedOnlyInsideAScope) {
     EXPECT_EQ(SupportStatsScope::active(), &outer);
   }
   EXPECT_EQ(SupportStatsScope::active(), nullptr);
-  supportQuality(gws, ows_support);  // not counted
+  supportQuality(gws, ows_support, Metric::kQows);  // not counted
   EXPECT_EQ(outer.evaluations, 1u);
   EXPECT_EQ(inner.evaluations, 1u);
   EXPECT_GE(outer.exact_queries, 1u);
