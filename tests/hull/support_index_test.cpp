@@ -11,12 +11,7 @@
 namespace graspq {
 namespace {
 
-Wrench randomDirection(std::mt19937_64& random) {
-  std::normal_distribution<double> normal;
-  Wrench n;
-  for (int k = 0; k < 6; ++k) n[k] = normal(random);
-  return n.normalized();
-}
+using testing::randomDirection;
 
 // The index gives exactly the scan's maximum, on an OWS and on unstructured point sets.
 TEST(SupportIndex, ExactAgainstScan) {

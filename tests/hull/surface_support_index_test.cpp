@@ -15,12 +15,7 @@
 namespace graspq {
 namespace {
 
-Wrench randomDirection(std::mt19937_64& random) {
-  std::normal_distribution<double> normal;
-  Wrench n;
-  for (int k = 0; k < 6; ++k) n[k] = normal(random);
-  return n.normalized();
-}
+using testing::randomDirection;
 
 // Exact against a scan, for random directions, every leaf size, bounded searches and hints.
 void expectExactAgainstScan(const GraspedObject& object, const FrictionModel& model, int directions_count,
@@ -159,21 +154,16 @@ TEST(SurfaceSupportIndex, UnitNormalConventionUsesTheGenericIndexAndStaysExact) 
   const SupportQueries& index = object.objectWrenchSpace(model, object.properties().rho).supportIndex();
   EXPECT_NE(dynamic_cast<const SupportIndex*>(&index), nullptr);
   std::mt19937_64 random(8);
-  int checked = 0;
-  for (int trial = 0; trial < 100 && checked < 5; ++trial) {
-    const std::vector<Contact> contacts = testing::randomContacts(object.mesh(), 4, random);
+  const std::vector<testing::ReferenceGrasp> grasps = testing::forceClosureGrasps(object, model, 4, 5, 100, random);
+  for (const auto& [contacts, brute] : grasps) {
     EvaluationOptions options;
-    options.method = Method::kBrute;
-    const GraspQuality brute = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
-    if (!brute.force_closure) continue;
     options.method = Method::kSupport;
     const GraspQuality support = object.evaluate(contacts, ::graspq::testing::withModel(options, model));
     ASSERT_EQ(support.status, QualityStatus::kOk) << support.message;
     EXPECT_NEAR(support.qows, brute.qows, 1e-9 * brute.qows);
     EXPECT_NEAR(support.q1, brute.q1, 1e-9 * brute.q1);
-    ++checked;
   }
-  EXPECT_EQ(checked, 5);
+  EXPECT_EQ(grasps.size(), 5u);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@ namespace {
 
 using testing::box;
 using testing::icosphere;
+using testing::openBox;
 
 TEST(MassProperties, BoxIsExact) {
   const TriangleMesh mesh = testing::transformed(box(1.0, 2.0, 3.0, 3), Eigen::Matrix3d::Identity(), Eigen::Vector3d(5, -1, 2));
@@ -55,15 +56,7 @@ TEST(MassProperties, InwardOrientationIsFlipped) {
 
 TEST(MassProperties, OpenMeshUsesAreaCentroid) {
   // A box without its top: the volume centroid is undefined; c = g.
-  TriangleMesh closed = box(1, 1, 1, 2);
-  std::vector<int> keep;
-  for (Eigen::Index t = 0; t < closed.triangles.rows(); ++t) {
-    bool top = true;
-    for (int k = 0; k < 3; ++k) top = top && closed.vertices(closed.triangles(t, k), 2) == 1.0;
-    if (!top) keep.push_back(static_cast<int>(t));
-  }
-  TriangleMesh open = closed;
-  open.triangles = closed.triangles(keep, Eigen::all);
+  const TriangleMesh open = openBox();
   const MeshProperties p = computeMeshProperties(open);
   EXPECT_FALSE(p.closed);
   EXPECT_EQ(p.boundary_edges, 8u);  // the top rim, 2 x 4 segments

@@ -111,17 +111,18 @@ void expectSameMetrics(const GraspedObject& repaired, const GraspedObject& origi
   const int attempts = require_closure ? 40 * grasps : 5 * grasps;
   for (int attempt = 0; attempt < attempts && closure < grasps; ++attempt) {
     const std::vector<Contact> contacts = testing::randomContacts(original.mesh(), 5, random);
-    for (const char* method : {"support", "brute"}) {
+    for (Method method : {Method::kSupport, Method::kBrute}) {
       EvaluationOptions options;
       options.method = method;
+      options.friction = model;
       options.metrics = {.q1 = true, .qows = true};
-      const GraspQuality a = repaired.evaluate(contacts, model, options);
-      const GraspQuality b = original.evaluate(contacts, model, options);
-      ASSERT_EQ(a.status, b.status) << method << " attempt " << attempt;
+      const GraspQuality a = repaired.evaluate(contacts, options);
+      const GraspQuality b = original.evaluate(contacts, options);
+      ASSERT_EQ(a.status, b.status) << toString(method) << " attempt " << attempt;
       EXPECT_EQ(a.force_closure, b.force_closure);
-      EXPECT_NEAR(a.q1, b.q1, 1e-9 * std::max(1.0, b.q1)) << method << " attempt " << attempt;
-      EXPECT_NEAR(a.qows, b.qows, 1e-9 * std::max(1.0, b.qows)) << method << " attempt " << attempt;
-      if (std::string_view(method) == "brute") closure += b.force_closure ? 1 : 0;
+      EXPECT_NEAR(a.q1, b.q1, 1e-9 * std::max(1.0, b.q1)) << toString(method) << " attempt " << attempt;
+      EXPECT_NEAR(a.qows, b.qows, 1e-9 * std::max(1.0, b.qows)) << toString(method) << " attempt " << attempt;
+      if (method == Method::kBrute) closure += b.force_closure ? 1 : 0;
     }
   }
   if (require_closure) {
@@ -257,15 +258,7 @@ TEST(Orientation, OpenMeshes) {
 
 // An open box (no top) wound inward is flipped outward like a closed one: positive signed volume.
 TEST(Orientation, OpenBoxFacesOutward) {
-  const TriangleMesh closed = testing::box(1, 1, 1, 2);
-  std::vector<int> keep;
-  for (Eigen::Index t = 0; t < closed.triangles.rows(); ++t) {
-    bool top = true;
-    for (int k = 0; k < 3; ++k) top = top && closed.vertices(closed.triangles(t, k), 2) == 1.0;
-    if (!top) keep.push_back(static_cast<int>(t));
-  }
-  TriangleMesh open = closed;
-  open.triangles = closed.triangles(keep, Eigen::all);
+  const TriangleMesh open = testing::openBox();
   const GraspedObject object(mixedWinding(reversed(open), 0.2, 5));
   const TriangleMesh& m = object.mesh();
   const Triangles& f = object.properties().oriented_triangles;

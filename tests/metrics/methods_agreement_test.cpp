@@ -106,21 +106,17 @@ TEST(MethodsAgreement, DataMeshes) {
 TEST(MethodsAgreement, PaperWithHullVerticesOnASmallMesh) {
   const GraspedObject object(testing::icosphere(1));  // 42 vertices, 336 OWS points at d = 8
   std::mt19937_64 random(5);
-  int checked = 0;
-  for (int trial = 0; trial < 100 && checked < 10; ++trial) {
-    const std::vector<Contact> contacts = testing::randomContacts(object.mesh(), 4, random);
+  const std::vector<testing::ReferenceGrasp> grasps =
+      testing::forceClosureGrasps(object, FrictionModel{0.5, 8}, 4, 10, 100, random);
+  for (const auto& [contacts, reference] : grasps) {
     EvaluationOptions options;
-    options.method = Method::kBrute;
-    const GraspQuality reference = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
-    if (!reference.force_closure) continue;
     options.method = Method::kPaper;
     options.metrics = methodMetrics(Method::kPaper);
     options.ows_vertices = OwsVertices::kHull;
     const GraspQuality q = object.evaluate(contacts, ::graspq::testing::withModel(options, FrictionModel{0.5, 8}));
     EXPECT_LE(relativeDifference(q.qows, reference.qows), 1e-9);
-    ++checked;
   }
-  EXPECT_EQ(checked, 10);
+  EXPECT_EQ(grasps.size(), 10u);
   const GraspedObject fresh(testing::icosphere(1));
   const ObjectWrenchSpace& ows = fresh.objectWrenchSpace({0.5, 8}, fresh.properties().rho);
   EXPECT_THROW(ows.hullVertices(1), InputError) << "refused over the memory budget";

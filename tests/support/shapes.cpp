@@ -1,8 +1,10 @@
 #include "support/shapes.h"
 
+#include <array>
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <utility>
 
 #include "graspq/mesh/mass_properties.h"
 #include "graspq/mesh/surface_sampling.h"
@@ -27,7 +29,8 @@ TriangleMesh ellipsoid(int subdivisions, double a, double b, double c) {
   return mesh;
 }
 
-TriangleMesh box(double a, double b, double c, int n) {
+TriangleMesh box(double a, double b, double c, int n, std::mt19937_64* diagonals) {
+  std::bernoulli_distribution other(0.5);
   MeshBuilder builder;
   const Eigen::Vector3d half(a, b, c);
   for (int axis = 0; axis < 3; ++axis) {
@@ -43,19 +46,33 @@ TriangleMesh box(double a, double b, double c, int n) {
       for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) {
           const int p00 = corner(i, j), p10 = corner(i + 1, j), p11 = corner(i + 1, j + 1), p01 = corner(i, j + 1);
-          // u x w = axis direction: counter-clockwise seen from outside when side = +1.
-          if (side > 0) {
-            builder.addPolygon(std::array{p00, p10, p11});
-            builder.addPolygon(std::array{p00, p11, p01});
-          } else {
-            builder.addPolygon(std::array{p00, p11, p10});
-            builder.addPolygon(std::array{p00, p01, p11});
+          using Triangle = std::array<int, 3>;
+          std::array<Triangle, 2> pair = diagonals != nullptr && other(*diagonals)
+                                             ? std::array<Triangle, 2>{{{p00, p10, p01}, {p10, p11, p01}}}
+                                             : std::array<Triangle, 2>{{{p00, p10, p11}, {p00, p11, p01}}};
+          for (Triangle& t : pair) {
+            // u x w = axis direction: counter-clockwise seen from outside when side = +1.
+            if (side < 0) std::swap(t[1], t[2]);
+            builder.addPolygon(t);
           }
         }
       }
     }
   }
   return builder.build();
+}
+
+TriangleMesh openBox() {
+  const TriangleMesh closed = box(1, 1, 1, 2);
+  std::vector<int> keep;
+  for (Eigen::Index t = 0; t < closed.triangles.rows(); ++t) {
+    bool top = true;
+    for (int k = 0; k < 3; ++k) top = top && closed.vertices(closed.triangles(t, k), 2) == 1.0;
+    if (!top) keep.push_back(static_cast<int>(t));
+  }
+  TriangleMesh open = closed;
+  open.triangles = closed.triangles(keep, Eigen::all);
+  return open;
 }
 
 TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
@@ -68,6 +85,13 @@ Eigen::Matrix3d randomRotation(std::mt19937_64& random) {
   std::normal_distribution<double> normal;
   Eigen::Quaterniond q(normal(random), normal(random), normal(random), normal(random));
   return q.normalized().toRotationMatrix();
+}
+
+Wrench randomDirection(std::mt19937_64& random) {
+  std::normal_distribution<double> normal;
+  Wrench n;
+  for (int k = 0; k < 6; ++k) n[k] = normal(random);
+  return n.normalized();
 }
 
 std::vector<Contact> randomContacts(const TriangleMesh& mesh, int n, std::mt19937_64& random) {

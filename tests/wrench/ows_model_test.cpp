@@ -27,33 +27,7 @@ std::filesystem::path meshPath(const std::string& name) { return testing::source
 // diagonal chosen at random (seeded): the same surface as testing::box, triangulated otherwise.
 TriangleMesh boxWithRandomDiagonals(double a, double b, double c, int n, std::uint64_t seed) {
   std::mt19937_64 random(seed);
-  std::bernoulli_distribution other(0.5);
-  MeshBuilder builder;
-  const Eigen::Vector3d half(a, b, c);
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side : {-1, 1}) {
-      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-      auto corner = [&](int i, int j) {
-        Eigen::Vector3d p;
-        p[axis] = side * half[axis];
-        p[u] = half[u] * (-1.0 + 2.0 * i / n);
-        p[w] = half[w] * (-1.0 + 2.0 * j / n);
-        return builder.addVertex(p.x(), p.y(), p.z());
-      };
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          const int p00 = corner(i, j), p10 = corner(i + 1, j), p11 = corner(i + 1, j + 1), p01 = corner(i, j + 1);
-          std::array<std::array<int, 3>, 2> pair = other(random) ? std::array<std::array<int, 3>, 2>{{{p00, p10, p11}, {p00, p11, p01}}}
-                                                                 : std::array<std::array<int, 3>, 2>{{{p00, p10, p01}, {p10, p11, p01}}};
-          for (auto& t : pair) {
-            if (side < 0) std::swap(t[1], t[2]);
-            builder.addPolygon(t);
-          }
-        }
-      }
-    }
-  }
-  return builder.build();
+  return testing::box(a, b, c, n, &random);
 }
 
 struct Evaluated {
