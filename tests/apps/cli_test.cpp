@@ -18,16 +18,10 @@ namespace {
 
 using testing::CliRun;
 using testing::example;
+using testing::graspq;
 using testing::jsonLines;
 
-CliRun graspq(const std::string& arguments) { return testing::runCli(arguments); }
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (testing::cliPath().empty()) GTEST_SKIP() << "graspq executable not built (GRASPQ_BUILD_APPS=OFF)";
-  }
-};
+class Cli : public testing::CliTest {};
 
 TEST_F(Cli, InfoPrintsMeshProperties) {
   const CliRun run = graspq("info --mesh " + example("ellipsoid.off"));

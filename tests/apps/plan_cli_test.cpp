@@ -19,6 +19,7 @@
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/mass_properties.h"
 #include "support/cli.h"
+#include "support/files.h"
 #include "support/paths.h"
 
 namespace graspq {
@@ -26,21 +27,25 @@ namespace {
 
 using testing::CliRun;
 using testing::example;
+using testing::graspq;
 using testing::jsonLines;
 
-CliRun graspq(const std::string& arguments) { return testing::runCli(arguments); }
+using testing::readFile;
 
-/// A temporary file name of this process (CTest runs tests in parallel processes).
+/// A new file name in this process's own directory (CTest runs tests in parallel processes).
 std::filesystem::path temporary(const std::string& what) {
+  static const std::filesystem::path directory = testing::scratchDirectory("plan-cli");
   static int calls = 0;
-  return std::filesystem::temp_directory_path() /
-         ("graspq-plan-cli-" + std::to_string(getpid()) + "-" + std::to_string(++calls) + "-" + what);
+  return directory / (std::to_string(++calls) + "-" + what);
 }
 
-std::string readFile(const std::filesystem::path& path) {
-  std::stringstream text;
-  text << std::ifstream(path).rdbuf();
-  return text.str();
+/// graspq eval of `grasps` (JSON Lines) on examples/ellipsoid.off, through a temporary file `name`.
+CliRun evalOnEllipsoid(const std::string& grasps, const std::string& name) {
+  const auto path = temporary(name);
+  std::ofstream(path) << grasps;
+  const CliRun run = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " + path.string());
+  std::filesystem::remove(path);
+  return run;
 }
 
 /// The records without time_us (a measured time, the one field that differs from run to run).
@@ -98,12 +103,7 @@ bool forceClosureImpossible(const std::filesystem::path& path, double mu) {
   return std::all_of(normals.begin(), normals.end(), [&](const Eigen::Vector3d& n) { return n.dot(mean) > limit; });
 }
 
-class PlanCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (testing::cliPath().empty()) GTEST_SKIP() << "graspq executable not built (GRASPQ_BUILD_APPS=OFF)";
-  }
-};
+class PlanCli : public testing::CliTest {};
 
 TEST_F(PlanCli, EveryDataMeshGivesForceClosureGraspsThatEvalReproduces) {
   std::size_t meshes = 0, impossible = 0;
@@ -346,10 +346,7 @@ TEST_F(PlanCli, EvalSnapsContactsWithoutNormalAndSaysByHowFar) {
     }
     lines += grasp.dump() + "\n";
   }
-  const auto path = temporary("snap.jsonl");
-  std::ofstream(path) << lines;
-  const CliRun eval = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " + path.string());
-  std::filesystem::remove(path);
+  const CliRun eval = evalOnEllipsoid(lines, "snap.jsonl");
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const auto records = jsonLines(eval.out);
   ASSERT_EQ(records.size(), 3u);
@@ -379,10 +376,7 @@ TEST_F(PlanCli, EvalSnapsContactsWithoutNormalAndSaysByHowFar) {
     snapped_grasps += grasp.dump() + "\n";
   }
   // The snapped contacts as reported, given explicitly: exactly the values of the snapped run.
-  const auto explicit_path = temporary("snapped.jsonl");
-  std::ofstream(explicit_path) << snapped_grasps;
-  const CliRun again = graspq("eval --mesh " + example("ellipsoid.off") + " --grasps " + explicit_path.string());
-  std::filesystem::remove(explicit_path);
+  const CliRun again = evalOnEllipsoid(snapped_grasps, "snapped.jsonl");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const auto explicit_records = jsonLines(again.out);
   ASSERT_EQ(explicit_records.size(), 3u);

@@ -19,6 +19,7 @@
 #include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/ranking.h"
 #include "support/cli.h"
+#include "support/files.h"
 #include "support/paths.h"
 #include "support/shapes.h"
 
@@ -27,20 +28,13 @@ namespace {
 
 using testing::CliRun;
 using testing::example;
-
-CliRun graspq(const std::string& arguments) { return testing::runCli(arguments); }
+using testing::graspq;
 
 /// A directory of its own for this process's files (CTest runs tests in parallel processes).
-std::filesystem::path scratch() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("graspq-surface-cli-" + std::to_string(getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+const std::filesystem::path& scratch() {
+  static const std::filesystem::path directory = testing::scratchDirectory("surface-cli");
+  return directory;
 }
-
-
 
 std::string writeFile(const std::string& name, const std::string& text) {
   const auto path = scratch() / name;
@@ -97,12 +91,7 @@ Ply readPly(const std::string& path) {
   return ply;
 }
 
-class SurfaceCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (testing::cliPath().empty()) GTEST_SKIP() << "graspq executable not built (GRASPQ_BUILD_APPS=OFF)";
-  }
-};
+class SurfaceCli : public testing::CliTest {};
 
 TEST_F(SurfaceCli, WritesAPlyThatAgreesWithTheJson) {
   const std::string ply_path = (scratch() / "tripod.ply").string();

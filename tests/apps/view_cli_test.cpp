@@ -16,6 +16,7 @@
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/mass_properties.h"
 #include "support/cli.h"
+#include "support/files.h"
 #include "support/paths.h"
 
 namespace graspq {
@@ -23,20 +24,12 @@ namespace {
 
 using testing::runCli;
 
-std::filesystem::path scratch() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("graspq-view-cli-" + std::to_string(getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+using testing::readFile;
 
-std::string readFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+/// A directory of its own for this process's files.
+const std::filesystem::path& scratch() {
+  static const std::filesystem::path directory = testing::scratchDirectory("view-cli");
+  return directory;
 }
 
 void writeFile(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
