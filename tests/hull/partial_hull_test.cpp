@@ -16,12 +16,24 @@
 namespace graspq {
 namespace {
 
+/// Starts `hull` on `points` and grows it to the whole hull: the first status that is not kOk, or kOk.
+PartialHullStatus buildCompletely(PartialHull& hull, const WrenchPoints& points) {
+  const PartialHullStatus status = hull.reset(points);
+  return status == PartialHullStatus::kOk ? hull.growToCompletion() : status;
+}
+
 WrenchPoints gaussianPoints(int n, std::mt19937_64& random) {
   std::normal_distribution<double> g;
   WrenchPoints p(n, 6);
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 6; ++k) p(i, k) = g(random);
   return p;
+}
+
+/// `n` Gaussian points drawn from a generator seeded with `seed`.
+WrenchPoints gaussianPoints(int n, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  return gaussianPoints(n, random);
 }
 
 WrenchPoints cubePoints(int n, std::mt19937_64& random) {
@@ -115,8 +127,7 @@ void expectSameHullAsQhull(const WrenchPoints& points, const std::string& what) 
   ASSERT_EQ(reference.status, ConvexHullStatus::kOk) << reference.message;
 
   PartialHull hull;
-  ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk) << hull.message();
-  ASSERT_EQ(hull.growToCompletion(), PartialHullStatus::kOk) << hull.message();
+  ASSERT_EQ(buildCompletely(hull, points), PartialHullStatus::kOk) << hull.message();
   EXPECT_EQ(hull.validate(), "");
 
   const double tol = 1e-8 * (1.0 + hull.scale());
@@ -334,10 +345,8 @@ TEST(PartialHull, EngineReuseGivesIdenticalResults) {
   for (int round = 0; round < 2; ++round) {
     for (const WrenchPoints& points : sets) {
       PartialHull fresh;
-      ASSERT_EQ(fresh.reset(points), PartialHullStatus::kOk);
-      ASSERT_EQ(reused.reset(points), PartialHullStatus::kOk);
-      ASSERT_EQ(fresh.growToCompletion(), PartialHullStatus::kOk);
-      ASSERT_EQ(reused.growToCompletion(), PartialHullStatus::kOk);
+      ASSERT_EQ(buildCompletely(fresh, points), PartialHullStatus::kOk);
+      ASSERT_EQ(buildCompletely(reused, points), PartialHullStatus::kOk);
       EXPECT_EQ(fresh.aliveFacetCount(), reused.aliveFacetCount());
       EXPECT_EQ(fresh.facetsBuilt(), reused.facetsBuilt());
       EXPECT_EQ(fresh.vertexIndices(), reused.vertexIndices());
@@ -346,11 +355,9 @@ TEST(PartialHull, EngineReuseGivesIdenticalResults) {
 }
 
 TEST(PartialHull, FreedSlotsAreReused) {
-  std::mt19937_64 random(12);
-  const WrenchPoints points = gaussianPoints(60, random);
+  const WrenchPoints points = gaussianPoints(60, 12);
   PartialHull hull;
-  ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
-  ASSERT_EQ(hull.growToCompletion(), PartialHullStatus::kOk);
+  ASSERT_EQ(buildCompletely(hull, points), PartialHullStatus::kOk);
   // Facets were deleted along the way; the pool is far smaller than the facets ever built.
   EXPECT_GT(hull.facetsBuilt(), hull.aliveFacetCount());
   EXPECT_LT(hull.facetSlots(), hull.facetsBuilt());
@@ -358,17 +365,12 @@ TEST(PartialHull, FreedSlotsAreReused) {
 }
 
 TEST(PartialHull, LimitsAreStatuses) {
-  std::mt19937_64 random(13);
-  const WrenchPoints points = gaussianPoints(60, random);
-  PartialHullOptions options;
-  options.max_iterations = 3;
-  PartialHull hull(options);
+  const WrenchPoints points = gaussianPoints(60, 13);
+  PartialHull hull({.max_iterations = 3});
   ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
   EXPECT_EQ(hull.growToCompletion(), PartialHullStatus::kIterationLimit);
   EXPECT_EQ(hull.iterations(), 3u);
-  options = {};
-  options.max_facets = 40;
-  hull.setOptions(options);
+  hull.setOptions({.max_facets = 40});
   ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
   EXPECT_EQ(hull.growToCompletion(), PartialHullStatus::kFacetLimit);
   EXPECT_LE(hull.aliveFacetCount(), 40u);

@@ -45,6 +45,27 @@ std::vector<Contact> forceClosureGrasp(const GraspedObject& object, const Fricti
   return {};
 }
 
+/// A seeded force-closure grasp of 4 contacts on the ellipsoid of semi-axes (0.06, 0.04, 0.03)
+/// subdivided `subdivisions` times, friction {0.5, 8}, with its disturbance cones and resistance.
+struct BlobGrasp {
+  BlobGrasp(int subdivisions, std::uint64_t seed)
+      : blob(testing::ellipsoid(subdivisions, 0.06, 0.04, 0.03)),
+        contacts([&] {
+          std::mt19937_64 random(seed);
+          return forceClosureGrasp(blob, model, 4, random);
+        }()),
+        cones(blob.mesh(), blob.properties(), model),
+        resistance(cones, contacts) {}
+  BlobGrasp(const BlobGrasp&) = delete;  // the cones and the resistance refer to the members
+  BlobGrasp& operator=(const BlobGrasp&) = delete;
+
+  const GraspedObject blob;
+  const FrictionModel model{0.5, 8};
+  const std::vector<Contact> contacts;
+  const DisturbanceCones cones;
+  const DisturbanceResistance resistance;
+};
+
 /// Whether unit u lies in the cone of the d unit edges (rows) around `axis`, decided apart from
 /// the library: u is inside iff the point where its ray meets the plane of the edges' tips
 /// (axis . x = cos(alpha)) is inside the convex polygon of the tips. Returns the signed
@@ -472,12 +493,8 @@ TEST(OwsEdgeCheck, EqualsQowsWhenTheConesAreDisjoint) {
 }
 
 TEST(DisturbanceSurface, PolyhedralIntensityIsAtLeastQowsCosAlphaEverywhere) {
-  const GraspedObject blob(testing::ellipsoid(3, 0.06, 0.04, 0.03));
-  const FrictionModel model{0.5, 8};
-  std::mt19937_64 random(17);
-  const std::vector<Contact> contacts = forceClosureGrasp(blob, model, 4, random);
-  const DisturbanceCones cones(blob.mesh(), blob.properties(), model);
-  const DisturbanceResistance resistance(cones, contacts);
+  const BlobGrasp grasp(3, 17);
+  const auto& [blob, model, contacts, cones, resistance] = grasp;
   ASSERT_EQ(resistance.status(), QualityStatus::kOk);
   const double qows = blob.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model)).qows;
   const DisturbanceSurface surface = disturbanceSurface(resistance, icosphereDirections(3));
@@ -544,12 +561,8 @@ TEST(DisturbanceResistance, NotForceClosureIsAStatusAndQueriesRefuse) {
 // The limiting disturbance (Fig. 6): the OWS point attaining Q_OWS lies on the GWS boundary at
 // intensity Q_OWS, on the facet reported.
 TEST(DisturbanceResistance, LimitingDisturbanceLiesOnItsFacet) {
-  const GraspedObject blob(testing::ellipsoid(2, 0.06, 0.04, 0.03));
-  const FrictionModel model{0.5, 8};
-  std::mt19937_64 random(29);
-  const std::vector<Contact> contacts = forceClosureGrasp(blob, model, 4, random);
-  const DisturbanceCones cones(blob.mesh(), blob.properties(), model);
-  const DisturbanceResistance resistance(cones, contacts);
+  const BlobGrasp grasp(2, 29);
+  const auto& [blob, model, contacts, cones, resistance] = grasp;
   const LimitingDisturbance limit = resistance.limiting();
   const GraspQuality brute = blob.evaluate(contacts, ::graspq::testing::withModel(bruteOptions(), model));
   EXPECT_LT(relativeDifference(limit.qows, brute.qows), 1e-9);

@@ -36,7 +36,7 @@ KendallTau quadraticTau(const std::vector<double>& x, const std::vector<double>&
   return t;
 }
 
-void expectSameCounts(const KendallTau& a, const KendallTau& b) {
+void expectSamePairCounts(const KendallTau& a, const KendallTau& b) {
   EXPECT_EQ(a.n, b.n);
   EXPECT_EQ(a.pairs, b.pairs);
   EXPECT_EQ(a.ties_x, b.ties_x);
@@ -44,6 +44,10 @@ void expectSameCounts(const KendallTau& a, const KendallTau& b) {
   EXPECT_EQ(a.ties_both, b.ties_both);
   EXPECT_EQ(a.concordant, b.concordant);
   EXPECT_EQ(a.discordant, b.discordant);
+}
+
+void expectSameCounts(const KendallTau& a, const KendallTau& b) {
+  expectSamePairCounts(a, b);
   if (std::isnan(b.tau_b)) {
     EXPECT_TRUE(std::isnan(a.tau_b));
   } else {
@@ -59,22 +63,15 @@ TEST(KendallTau, HandComputedExamples) {
   // x = 12 2 1 12 2, y = 1 4 7 1 0: pairs (0,3) tied in both, (1,4) tied in x; concordant (0,4),
   // (3,4); the other six discordant. tau_b = (2 - 6) / sqrt((10 - 2)(10 - 1)) = -4 / sqrt(72).
   const KendallTau a = kendallTau(std::vector<double>{12, 2, 1, 12, 2}, std::vector<double>{1, 4, 7, 1, 0});
-  EXPECT_EQ(a.pairs, 10u);
-  EXPECT_EQ(a.ties_x, 2u);
-  EXPECT_EQ(a.ties_y, 1u);
-  EXPECT_EQ(a.ties_both, 1u);
-  EXPECT_EQ(a.concordant, 2u);
-  EXPECT_EQ(a.discordant, 6u);
+  expectSamePairCounts(
+      a, {.n = 5, .pairs = 10, .ties_x = 2, .ties_y = 1, .ties_both = 1, .concordant = 2, .discordant = 6});
   EXPECT_NEAR(a.tau_b, -4.0 / std::sqrt(72.0), 1e-15);
 
   // x = 1 1 2 2 3, y = 1 2 1 2 3: ties in x (0,1), (2,3); in y (0,2), (1,3); discordant (1,2);
   // concordant (0,3), (0,4), (1,4), (2,4), (3,4). tau_b = (5 - 1) / sqrt(8 * 8) = 0.5.
   const KendallTau b = kendallTau(std::vector<double>{1, 1, 2, 2, 3}, std::vector<double>{1, 2, 1, 2, 3});
-  EXPECT_EQ(b.ties_x, 2u);
-  EXPECT_EQ(b.ties_y, 2u);
-  EXPECT_EQ(b.ties_both, 0u);
-  EXPECT_EQ(b.concordant, 5u);
-  EXPECT_EQ(b.discordant, 1u);
+  expectSamePairCounts(
+      b, {.n = 5, .pairs = 10, .ties_x = 2, .ties_y = 2, .ties_both = 0, .concordant = 5, .discordant = 1});
   EXPECT_DOUBLE_EQ(b.tau_b, 0.5);
 
   // x = 1 2 2 3, y = 1 3 2 4: one tie in x, five concordant pairs: 5 / sqrt(5 * 6).
