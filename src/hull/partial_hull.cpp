@@ -2,10 +2,13 @@
 #include "graspq/hull/partial_hull.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <sstream>
 #include <utility>
+
+#include "graspq/names.h"
 
 namespace graspq {
 namespace {
@@ -13,25 +16,18 @@ namespace {
 constexpr std::size_t kMaxPoints = 65535;  // sub-ridge keys pack 4 indices in 16 bits each
 constexpr std::int32_t kDim = 6;
 
+constexpr std::array<NamedValue<PartialHullStatus>, 6> kStatusNames{{
+    {PartialHullStatus::kOk, "ok"},
+    {PartialHullStatus::kRankDeficient, "rank deficient"},
+    {PartialHullStatus::kOriginOutside, "origin outside"},
+    {PartialHullStatus::kIterationLimit, "iteration limit"},
+    {PartialHullStatus::kFacetLimit, "facet limit"},
+    {PartialHullStatus::kNumericalFailure, "numerical failure"},
+}};
+
 }  // namespace
 
-std::string_view toString(PartialHullStatus status) {
-  switch (status) {
-    case PartialHullStatus::kOk:
-      return "ok";
-    case PartialHullStatus::kRankDeficient:
-      return "rank deficient";
-    case PartialHullStatus::kOriginOutside:
-      return "origin outside";
-    case PartialHullStatus::kIterationLimit:
-      return "iteration limit";
-    case PartialHullStatus::kFacetLimit:
-      return "facet limit";
-    case PartialHullStatus::kNumericalFailure:
-      return "numerical failure";
-  }
-  return "unknown";
-}
+std::string_view toString(PartialHullStatus status) { return nameOf<PartialHullStatus>(kStatusNames, status); }
 
 PartialHull::PartialHull(const PartialHullOptions& options) : options_(options) {}
 
