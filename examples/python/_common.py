@@ -1,5 +1,6 @@
 """What the examples share: where the repository, its meshes (data/meshes), the graspq executable
 and the figures are, and a readable error when graspq is not importable."""
+import argparse
 import os
 import pathlib
 import shutil
@@ -22,6 +23,14 @@ def default_mesh(name="elephant.off"):
     if not path.exists():
         sys.exit(f"{path} not found: the examples use the meshes committed in data/meshes")
     return path
+
+
+def example_parser(doc):
+    """The command line every example starts from: its docstring's first paragraph as the
+    description, and --mesh (None: default_mesh())."""
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0])
+    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
+    return parser
 
 
 def vertical_axis(mesh):

@@ -11,21 +11,19 @@ arrow is the one that reaches the grasp wrench space's boundary exactly there.
 Writes docs/figures/ranking-scatter.png (Q1 against Q_OWS) and docs/figures/ranking-pair.png.
 `graspq compare --mesh M --sample 400 --seed 1` prints the same tau and pairs.
 """
-import argparse
 import sys
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from _common import FIGURES, default_mesh, vertical_axis
+from _common import FIGURES, default_mesh, example_parser, vertical_axis
 
 import graspq
 from graspq import plots
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
+    parser = example_parser(__doc__)
     parser.add_argument("--samples", type=int, default=400)
     parser.add_argument("--contacts", type=int, default=4)
     parser.add_argument("--seed", type=int, default=1)

@@ -11,13 +11,12 @@ surface I(u) u encloses a larger volume for a more robust grasp. The two grasps 
 
 Writes docs/figures/surfaces.png (each grasp above its surface).
 """
-import argparse
 import json
 import subprocess
 import sys
 import tempfile
 
-from _common import FIGURES, default_mesh, graspq_cli, vertical_axis
+from _common import FIGURES, default_mesh, example_parser, graspq_cli, vertical_axis
 
 import graspq
 from graspq import plots
@@ -39,8 +38,7 @@ def surfaces_with_cli(mesh, grasps, directions):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
+    parser = example_parser(__doc__)
     parser.add_argument("--samples", type=int, default=2000, help="candidates of graspq plan")
     parser.add_argument("--directions", type=int, default=2562)
     parser.add_argument("--seed", type=int, default=1)

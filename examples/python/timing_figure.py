@@ -11,13 +11,12 @@ Writes docs/figures/fig5-timing.csv (the `graspq bench --csv` format) and docs/f
 With the bindings, grasps are sampled uniformly by area (4 contacts, face normals), kept when force
 closure, and every method runs on every grasp in turn (interleaved, so machine drift hits all alike).
 """
-import argparse
 import csv
 import random
 import subprocess
 import sys
 
-from _common import FIGURES, default_mesh, graspq_cli
+from _common import FIGURES, default_mesh, example_parser, graspq_cli
 
 import graspq
 from graspq import plots
@@ -75,8 +74,7 @@ def time_with_bench(mesh, count, contacts, seed, csv_path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--mesh", default=None, help="default: data/meshes/elephant.off")
+    parser = example_parser(__doc__)
     parser.add_argument("--grasps", type=int, default=100)
     parser.add_argument("--contacts", type=int, default=4)
     parser.add_argument("--seed", type=int, default=1)

@@ -43,24 +43,16 @@ def _is_path(value: Any) -> bool:
     return isinstance(value, (str, os.PathLike))
 
 
-def _grasp_json(grasp: Any) -> str:
-    if isinstance(grasp, _graspq.Grasp):
-        return grasp.to_json()
-    if isinstance(grasp, dict):
-        return json.dumps(grasp)
-    if isinstance(grasp, str):
-        return grasp
-    raise _graspq.InputError(f"view: a grasp is a graspq.Grasp, a dict or a JSON string, not {type(grasp).__name__}")
-
-
-def _result_json(result: Any) -> str:
-    if isinstance(result, _graspq.Quality):
-        return result.to_json()
-    if isinstance(result, dict):
-        return json.dumps(result)
-    if isinstance(result, str):
-        return result
-    raise _graspq.InputError(f"view: a result is a graspq.Quality, a dict or a JSON string, not {type(result).__name__}")
+def _record_json(value: Any, record_type: type, what: str) -> str:
+    """One JSON record: a `record_type` (graspq.Grasp or graspq.Quality), a dict or a JSON string."""
+    if isinstance(value, record_type):
+        return value.to_json()
+    if isinstance(value, dict):
+        return json.dumps(value)
+    if isinstance(value, str):
+        return value
+    raise _graspq.InputError(f"view: a {what} is a graspq.{record_type.__name__}, a dict or a JSON string, "
+                             f"not {type(value).__name__}")
 
 
 def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: Union[PathLike, Iterable[Any]],
@@ -93,7 +85,7 @@ def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: 
     if _is_path(grasps):
         grasp_file = os.fspath(grasps)
     else:
-        grasp_lines = [_grasp_json(g) for g in grasps]
+        grasp_lines = [_record_json(g, _graspq.Grasp, "grasp") for g in grasps]
     result_lines, results_name = [], ""
     if results is not None:
         if _is_path(results):
@@ -104,7 +96,7 @@ def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: 
             except OSError as error:
                 raise _graspq.InputError(f"{os.fspath(results)}: cannot open results file ({error.strerror})") from None
         else:
-            result_lines = [_result_json(r) for r in results]
+            result_lines = [_record_json(r, _graspq.Quality, "result") for r in results]
             results_name = "results"
     page, warnings = _graspq._view_page(obj, grasp_lines, grasp_file=grasp_file, result_lines=result_lines,
                                         results_name=results_name, surface=os.fspath(surface) if surface else "",
