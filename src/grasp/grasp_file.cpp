@@ -8,6 +8,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "graspq/input_file.h"
 #include "graspq/mesh/closest_point.h"
 
 namespace graspq {
@@ -215,10 +216,7 @@ std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
     text << std::cin.rdbuf();
     return readGraspText(text.str(), "<stdin>");
   }
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": is a directory, not a grasp file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open grasp file");
+  std::ifstream in = openInputFile(path, "grasp file");
   std::ostringstream text;
   text << in.rdbuf();
   return readGraspText(text.str(), path.string());

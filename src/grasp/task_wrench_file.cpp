@@ -1,5 +1,7 @@
 #include "graspq/grasp/task_wrench_file.h"
 
+#include "graspq/input_file.h"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -10,33 +12,13 @@ namespace {
 
 constexpr double kMaxComponent = 1e9;  // |fx| ... |tz| (docs/inputs.md)
 
-/// At most 40 bytes of `text`, quoted, with bytes outside printable ASCII written as \xNN.
-std::string quote(std::string_view text) {
-  static constexpr char hex[] = "0123456789abcdef";
-  std::string out(1, '\'');
-  for (std::size_t i = 0; i < text.size() && i < 40; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  if (text.size() > 40) out += "...";
-  out += '\'';
-  return out;
-}
+std::string quote(std::string_view text) { return quoteForMessage(text); }
 
 }  // namespace
 
 WrenchPoints readTaskWrenchFile(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code fs_error;
-  if (std::filesystem::is_directory(path, fs_error)) throw InputError(file + ": is a directory, not a task wrench file");
-  std::ifstream in(path);
-  if (!in) throw InputError(file + ": cannot open task wrench file");
+  std::ifstream in = openInputFile(path, "task wrench file");
   std::vector<Wrench> wrenches;
   std::string text;
   for (std::size_t number = 1; std::getline(in, text); ++number) {

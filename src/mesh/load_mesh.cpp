@@ -1,5 +1,7 @@
 #include "graspq/mesh/load_mesh.h"
 
+#include "graspq/input_file.h"
+
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <poll.h>
@@ -39,9 +41,7 @@ std::string lowercase(std::string text) {
 std::string readFile(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(file + ": is a directory, not a mesh file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open file (" + std::strerror(errno) + ")");
+  std::ifstream in = openInputFile(path, "mesh file");
   const auto size = std::filesystem::file_size(path, error);
   if (!error && std::filesystem::is_regular_file(path, error)) {
     std::string data(static_cast<std::size_t>(size), '\0');
@@ -136,11 +136,9 @@ std::size_t mappedBytes() {
 LoadedMesh readWithAssimp(const std::filesystem::path& path, const MeshLoadOptions& options) {
   const std::string file = path.string();
   {
+    openInputFile(path, "mesh file");
     std::error_code error;
-    if (std::filesystem::is_directory(path, error)) throw InputError(file + ": is a directory, not a mesh file");
     if (std::filesystem::file_size(path, error) == 0 && !error) throw InputError(file + ": file is empty");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(file + ": cannot open file (" + std::strerror(errno) + ")");
   }
   int fds[2];
   if (::pipe(fds) != 0) throw InputError(file + ": cannot start the assimp import (pipe: " + std::strerror(errno) + ")");

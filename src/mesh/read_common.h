@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "graspq/input_file.h"
 #include "graspq/types.h"
 
 namespace graspq::mesh_io {
@@ -36,25 +37,8 @@ inline bool parseInt(std::string_view token, long long& value) {
   return error == std::errc() && end == token.data() + token.size();
 }
 
-/// At most 40 characters of `text`, quoted, with bytes outside printable ASCII shown as \xNN, so
-/// that a message stays one printable line whatever the file holds.
-inline std::string quote(std::string_view text) {
-  static constexpr char hex[] = "0123456789abcdef";
-  std::string result(1, '\'');  // (not "'" + string: GCC 12 warns -Wrestrict on it)
-  for (std::size_t i = 0; i < text.size() && i < 40; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      result += static_cast<char>(c);
-    } else {
-      result += "\\x";
-      result += hex[c >> 4];
-      result += hex[c & 15];
-    }
-  }
-  if (text.size() > 40) result += "...";
-  result += '\'';
-  return result;
-}
+/// quoteForMessage() (graspq/input_file.h), under the readers' short name.
+inline std::string quote(std::string_view text) { return quoteForMessage(text); }
 
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 

@@ -17,12 +17,9 @@
 namespace graspq {
 namespace {
 
-using testing::CliRun;
-using testing::example;
-using testing::graspq;
-using testing::jsonLines;
+using namespace graspq::testing;  // CliRun, graspq(), example(), jsonLines(), dataDir()
 
-class Cli : public testing::CliTest {};
+class Cli : public CliTest {};
 
 TEST_F(Cli, InfoPrintsMeshProperties) {
   const CliRun run = graspq("info --mesh " + example("ellipsoid.off"));

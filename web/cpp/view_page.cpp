@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "graspq/input_file.h"
 #include "graspq/types.h"
 
 namespace graspq::view {
@@ -150,10 +151,7 @@ std::vector<ViewGrasp> readViewGrasps(const std::filesystem::path& path, const G
 }
 
 std::vector<nlohmann::json> readResults(const std::filesystem::path& path, std::vector<std::string>& warnings) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": is a directory, not a results file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open results file");
+  std::ifstream in = openInputFile(path, "results file");
   std::vector<nlohmann::json> records;
   std::string text;
   for (std::size_t line = 1; std::getline(in, text); ++line) {
@@ -203,10 +201,7 @@ void matchResults(std::vector<ViewGrasp>& grasps, const std::vector<nlohmann::js
 
 ViewSurface readSurfacePly(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(name + ": is a directory, not a PLY file");
-  std::ifstream in(path);
-  if (!in) throw InputError(name + ": cannot open surface file");
+  std::ifstream in = openInputFile(path, "surface file");
   auto fail = [&](const std::string& what) { return InputError(name + ": " + what); };
   std::string line;
   if (!std::getline(in, line) || line.substr(0, 3) != "ply") throw fail("not a PLY file (no 'ply' line)");
