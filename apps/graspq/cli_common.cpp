@@ -13,6 +13,12 @@ void addMeshOptions(CLI::App* command, MeshArguments& mesh) {
                     "mismatched 'solid' names, ASCII text of a binary file's size), with warnings");
 }
 
+CLI::App* addMeshCommand(CLI::App& app, const std::string& name, const std::string& description, MeshArguments& mesh) {
+  CLI::App* command = app.add_subcommand(name, description);
+  addMeshOptions(command, mesh);
+  return command;
+}
+
 void warn(const std::string& message) { std::cerr << "graspq: warning: " << message << "\n"; }
 
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {

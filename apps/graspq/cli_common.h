@@ -17,6 +17,9 @@ namespace graspq::cli {
 /// Adds --mesh and --lenient-stl to a subcommand.
 void addMeshOptions(CLI::App* command, MeshArguments& mesh);
 
+/// A subcommand of `app` about one object: `name`, `description`, and the mesh options.
+CLI::App* addMeshCommand(CLI::App& app, const std::string& name, const std::string& description, MeshArguments& mesh);
+
 /// Prints "graspq: warning: <message>" on stderr.
 void warn(const std::string& message);
 

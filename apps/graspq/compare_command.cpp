@@ -44,11 +44,12 @@ struct Limit {
 
 CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
   CLI::App* command =
-      app.add_subcommand("compare",
-                         "Q1 against Q_OWS over a set of grasps: Kendall tau-b and the most discordant pairs with the "
-                         "disturbance that limits each grasp (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015)");
-  addMeshOptions(command, a.mesh);
-  CLI::Option* grasps = command->add_option("--grasps,-g", a.grasps, "grasp file, JSON Lines (one grasp a line)");
+      addMeshCommand(app, "compare",
+                     "Q1 against Q_OWS over a set of grasps: Kendall tau-b and the most discordant pairs with the "
+                     "disturbance that limits each grasp (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015)",
+                     a.mesh);
+  CLI::Option* grasps = command->add_option(
+      "--grasps,-g", a.grasps, "grasp file: JSON Lines, or a JSON array of grasps; - reads standard input");
   CLI::Option* sample = command->add_option("--sample", a.sample,
                                             "compare this many sampled grasps instead (uniform by area, face normals)");
   grasps->excludes(sample);

@@ -19,13 +19,13 @@ int main(int argc, char** argv) {
 
 
   InfoArguments info;
-  CLI::App* info_command = app.add_subcommand("info", "print a mesh's properties as JSON (closed, volume, centre of mass, rho)");
-  addMeshOptions(info_command, info.mesh);
+  CLI::App* info_command =
+      addMeshCommand(app, "info", "print a mesh's properties as JSON (closed, volume, centre of mass, rho)", info.mesh);
   info_command->add_option("--cone-edges", info.cone_edges, "cone edges d, for the OWS point count")->default_val(8);
 
   EvalArguments eval;
-  CLI::App* eval_command = app.add_subcommand("eval", "evaluate the grasps of a JSON Lines file; JSON Lines out");
-  addMeshOptions(eval_command, eval.mesh);
+  CLI::App* eval_command =
+      addMeshCommand(app, "eval", "evaluate the grasps of a JSON Lines file; JSON Lines out", eval.mesh);
   eval_command->add_option("--grasps,-g", eval.grasps,
                            "grasp file: JSON Lines (one grasp a line) or a JSON array of grasps; - reads standard input")
       ->required();
@@ -66,9 +66,10 @@ int main(int argc, char** argv) {
       ->default_val(1);
 
   BenchArguments bench;
-  CLI::App* bench_command = app.add_subcommand(
-      "bench", "time every method side by side on sampled force-closure grasps (Fig. 5 of Liu and Carpin's OWS paper, CASE 2015)");
-  addMeshOptions(bench_command, bench.mesh);
+  CLI::App* bench_command = addMeshCommand(app, "bench",
+                                           "time every method side by side on sampled force-closure grasps (Fig. 5 of "
+                                           "Liu and Carpin's OWS paper, CASE 2015)",
+                                           bench.mesh);
   bench_command->add_option("--grasps", bench.grasps, "force-closure grasps to sample and time")->default_val(100);
   bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
   bench_command->add_option("--friction,--mu", bench.friction, "friction coefficient mu > 0")->default_val(0.5);

@@ -157,9 +157,9 @@ PlanOptions planOptions(const PlanArguments& arguments) {
 }  // namespace
 
 CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
-  CLI::App* command = app.add_subcommand(
-      "plan", "sample candidate grasps, evaluate them in parallel, write the best K as JSON Lines (eval records)");
-  addMeshOptions(command, arguments.mesh);
+  CLI::App* command = addMeshCommand(
+      app, "plan", "sample candidate grasps, evaluate them in parallel, write the best K as JSON Lines (eval records)",
+      arguments.mesh);
   command->add_option("--contacts,-n", arguments.contacts, "contacts per grasp (antipodal: 2 or 3)")->required();
   command->add_option("--samples,-s", arguments.samples, "candidate grasps to draw")->default_val(1000);
   command->add_option("--top,-k", arguments.top, "best grasps to keep and write")->default_val(10);

@@ -128,10 +128,10 @@ GraspSpec readOneGrasp(const std::string& path, const std::string& id) {
 
 CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
   CLI::App* command =
-      app.add_subcommand("surface",
-                         "disturbance-force surface of one grasp as PLY, with its volume and the Q_OWS check as JSON "
-                         "(Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015)");
-  addMeshOptions(command, a.mesh);
+      addMeshCommand(app, "surface",
+                     "disturbance-force surface of one grasp as PLY, with its volume and the Q_OWS check as JSON "
+                     "(Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015)",
+                     a.mesh);
   command->add_option("--grasp,-g", a.grasp, "one grasp: a JSON object, an array of grasps, or a JSON Lines file")
       ->required();
   command->add_option("--id", a.id, "the grasp to take from the file (default: the first)");

@@ -10,13 +10,13 @@
 namespace graspq::cli {
 
 CLI::App* addViewCommand(CLI::App& app, ViewArguments& a) {
-  CLI::App* command = app.add_subcommand(
-      "view", "write one self-contained HTML page (three.js, no network) showing the mesh, the grasps with their "
-              "friction cones, their metrics and a disturbance-force surface");
-  command->add_option("--mesh,-m", a.mesh.mesh, "object mesh: OFF, STL, OBJ, PLY (anything assimp reads)")->required();
-  command->add_flag("--lenient-stl", a.mesh.lenient_stl,
-                    "read STL files that break the format's soft rules, with warnings");
-  command->add_option("--grasps,-g", a.grasps, "grasp file, JSON Lines (one grasp a line)")->required();
+  CLI::App* command = addMeshCommand(app, "view",
+                                     "write one self-contained HTML page (three.js, no network) showing the mesh, the "
+                                     "grasps with their friction cones, their metrics and a disturbance-force surface",
+                                     a.mesh);
+  command
+      ->add_option("--grasps,-g", a.grasps, "grasp file: JSON Lines, or a JSON array of grasps; - reads standard input")
+      ->required();
   command->add_option("--results,-r", a.results, "graspq eval records (JSON Lines), matched to the grasps by id");
   command->add_option("--surface,-s", a.surface, "a disturbance-force surface written by graspq surface (PLY)");
   command->add_option("--title", a.title, "the page's title (default: the mesh's file name)");

@@ -181,16 +181,16 @@ void bindAnalysis(py::module_& m) {
       "kendall_tau",
       [](const std::vector<double>& x, const std::vector<double>& y) {
         const KendallTau tau = kendallTau(x, y);
-        py::dict out;
-        out["n"] = tau.n;
-        out["pairs"] = tau.pairs;
-        out["ties_x"] = tau.ties_x;
-        out["ties_y"] = tau.ties_y;
-        out["ties_both"] = tau.ties_both;
-        out["concordant"] = tau.concordant;
-        out["discordant"] = tau.discordant;
-        out["tau_b"] = std::isnan(tau.tau_b) ? py::object(py::none()) : py::object(py::float_(tau.tau_b));
-        return out;
+        const nlohmann::ordered_json out = {
+            {"n", tau.n},
+            {"pairs", tau.pairs},
+            {"ties_x", tau.ties_x},
+            {"ties_y", tau.ties_y},
+            {"ties_both", tau.ties_both},
+            {"concordant", tau.concordant},
+            {"discordant", tau.discordant},
+            {"tau_b", std::isnan(tau.tau_b) ? nlohmann::json(nullptr) : nlohmann::json(tau.tau_b)}};
+        return toPython(out);
       },
       py::arg("x"), py::arg("y"),
       "kendall_tau(x, y) -> dict\n\nKendall's tau-b of paired values with ties (Knight's O(n log n) algorithm): "
@@ -201,17 +201,15 @@ void bindAnalysis(py::module_& m) {
   m.def(
       "most_discordant_pairs",
       [](const std::vector<double>& x, const std::vector<double>& y, std::size_t count) {
-        py::list out;
+        nlohmann::ordered_json out = nlohmann::ordered_json::array();
         for (const DiscordantPair& p : mostDiscordantPairs(x, y, count)) {
-          py::dict d;
-          d["preferred_by_x"] = p.preferred_by_x;
-          d["preferred_by_y"] = p.preferred_by_y;
-          d["log_ratio_x"] = p.log_ratio_x;
-          d["log_ratio_y"] = p.log_ratio_y;
-          d["discordance"] = p.discordance;
-          out.append(d);
+          out.push_back({{"preferred_by_x", p.preferred_by_x},
+                         {"preferred_by_y", p.preferred_by_y},
+                         {"log_ratio_x", p.log_ratio_x},
+                         {"log_ratio_y", p.log_ratio_y},
+                         {"discordance", p.discordance}});
         }
-        return out;
+        return toPython(out);
       },
       py::arg("x"), py::arg("y"), py::arg("count") = 5,
       "most_discordant_pairs(x, y, count=5) -> list[dict]\n\nThe pairs of items two positive metrics order "
