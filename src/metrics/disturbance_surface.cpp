@@ -432,7 +432,10 @@ OwsEdgeCheck DisturbanceResistance::owsEdgeCheck() const {
   tbb::parallel_for(tbb::blocked_range<int>(0, m, 4), [&](const tbb::blocked_range<int>& range) {
     Eigen::MatrixXd mk;
     for (int position = range.begin(); position != range.end(); ++position) {
-      const auto [negative_bound, k] = order[static_cast<std::size_t>(position)];
+      // (Not a structured binding: the lambda below captures k, which clang 14, the fuzzers'
+      // compiler, does not allow for bindings.)
+      const double negative_bound = order[static_cast<std::size_t>(position)].first;
+      const int k = order[static_cast<std::size_t>(position)].second;
       if (-negative_bound < best_value.load(std::memory_order_relaxed)) continue;
       searched.fetch_add(1, std::memory_order_relaxed);
       vertexFacetVectors(force_normals_, torque_normals_, cones_.arms().row(k).transpose(), mk);

@@ -8,11 +8,9 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "GRASPQ_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
 endif()
 
-# The harnesses link a static library of their own made of the library's sources, without those
-# they never reach that clang 14 cannot compile (it does not capture structured bindings in
-# lambdas, a C++20 feature it lacks), so that Debian's clang is enough.
+# The harnesses link a static library of their own made of the library's sources, instrumented
+# like them (Debian's clang 14 compiles every one).
 file(GLOB_RECURSE fuzz_library_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER fuzz_library_sources EXCLUDE REGEX "/src/metrics/disturbance_surface\\.cpp$")
 add_library(graspq_fuzz_library STATIC ${fuzz_library_sources})
 target_include_directories(graspq_fuzz_library PUBLIC ${PROJECT_SOURCE_DIR}/include)
 find_package(CGAL REQUIRED)
