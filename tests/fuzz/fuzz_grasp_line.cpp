@@ -1,7 +1,9 @@
 // libFuzzer harness: grasp files (readGraspFile, parseGrasp) and the records made of what they
 // return. Every line must come back as a grasp or an error; ids and errors must dump as JSON (an
-// invalid UTF-8 byte must not make nlohmann throw when the record is written).
+// invalid UTF-8 byte must not make nlohmann throw when the record is written). A file that starts
+// as a JSON array and is not valid JSON is one InputError, and only such a file.
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "fuzz_file.h"
 #include "graspq/grasp/grasp_file.h"
@@ -22,8 +24,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       (void)record.dump();  // throws type_error.316 on invalid UTF-8: a finding
     }
-  } catch (const graspq::InputError&) {  // the file cannot be opened: not expected here
-    __builtin_trap();
+  } catch (const graspq::InputError& e) {
+    // One message for the whole file is right only for a file that starts as a JSON array but is
+    // not valid JSON (readGraspFile); anything else would mean the file could not be opened.
+    std::size_t first = 0;
+    while (first < size && (data[first] == ' ' || data[first] == '\t' || data[first] == '\r' || data[first] == '\n')) {
+      ++first;
+    }
+    if (first == size || data[first] != '[' ||
+        std::string(e.what()).find("starts as a JSON array of grasps but is not valid JSON") == std::string::npos) {
+      __builtin_trap();
+    }
   }
   return 0;
 }
