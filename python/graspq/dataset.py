@@ -69,6 +69,8 @@ EVALUATION_KEYS = ("method", "friction", "cone_edges", "cone_convention", "torqu
 def _metric_list(settings: Dict[str, Any]) -> List[str]:
     import graspq
     metrics = settings.get("metrics")
+    if settings["method"] not in graspq.methods():
+        raise ValueError(f"unknown method {settings['method']!r} (graspq.methods(): {', '.join(graspq.methods())})")
     default = metrics is None
     if default:
         metrics = graspq.method_metrics(settings["method"])
@@ -447,7 +449,7 @@ def _start_cluster(workers: Optional[int], threads: int):
     count = workers or len(os.sched_getaffinity(0))
     # A task whose worker dies is rescheduled; it counts as failed (KilledWorker) only after this many.
     dask.config.set({"distributed.scheduler.allowed-failures": 5})
-    return LocalCluster(n_workers=count, threads_per_worker=threads, processes=True, dashboard_address=None,
+    return LocalCluster(n_workers=count, threads_per_worker=threads, processes=True, dashboard_address=":0",
                         silence_logs=logging.ERROR)
 
 
