@@ -152,7 +152,9 @@ def _evaluate(obj, positions: np.ndarray, normals: np.ndarray, settings: Dict[st
     import graspq
     grasps = [graspq.Grasp(p, n, id=str(i)) for i, (p, n) in enumerate(zip(positions, normals))]
     options = {k: settings[k] for k in EVALUATION_KEYS}
+    began, cpu_began = time.perf_counter(), time.process_time()
     results = obj.evaluate_batch(grasps, metrics=settings["metrics"], threads=threads, **options)
+    seconds, cpu_seconds = time.perf_counter() - began, time.process_time() - cpu_began
     out: Dict[str, Any] = {m: np.array([getattr(q, m) for q in results], dtype=np.float64)
                            for m in settings["metrics"]}
     out["status"] = np.array([STATUSES.get(q.status, STATUSES["numerical_failure"]) for q in results], dtype=np.uint8)
@@ -160,6 +162,8 @@ def _evaluate(obj, positions: np.ndarray, normals: np.ndarray, settings: Dict[st
     out["facets_built"] = np.array([q.facets_built for q in results], dtype=np.int64)
     out["messages"] = {i: q.message for i, q in enumerate(results)
                        if q.status not in ("ok", "not_force_closure") and q.message}
+    out["evaluation_seconds"] = seconds  # inside graspq's evaluate_batch only
+    out["evaluation_cpu_seconds"] = cpu_seconds
     return out
 
 
@@ -233,11 +237,9 @@ def evaluate_chunk(path: str, sha256: str, settings: Dict[str, Any], start: int,
     began = time.perf_counter()
     entry = _prepared(path, sha256, settings)
     positions, normals = entry.positions[start:stop], entry.normals[start:stop]
-    evaluation_began = time.perf_counter()
     result = _evaluate(entry.obj, positions, normals, settings, threads)
-    ended = time.perf_counter()
     result.update(start=start, stop=stop, positions=positions, normals=normals,
-                  evaluation_seconds=ended - evaluation_began, task_seconds=ended - began, pid=os.getpid())
+                  task_seconds=time.perf_counter() - began, pid=os.getpid())
     return result
 
 
@@ -443,6 +445,17 @@ class Interrupted(Exception):
     """Raised by run() after Ctrl-C, once the futures are cancelled and the manifest is written."""
 
 
+class _IgnoreInterrupt:
+    """Worker plugin of the LocalCluster: its worker processes ignore SIGINT. Ctrl-C reaches the whole
+    foreground process group; the client alone handles it (cancels, saves, closes the cluster)."""
+    name = "graspq-dataset-ignore-sigint"
+
+    def setup(self, worker) -> None:
+        import signal
+        with contextlib.suppress(ValueError):  # not the main thread: nothing to do
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _start_cluster(workers: Optional[int], threads: int):
     import dask
     from distributed import LocalCluster
@@ -539,9 +552,11 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         else:
             cluster = _start_cluster(workers, threads)
             client = Client(cluster, set_as_default=False)
+            client.register_worker_plugin(_IgnoreInterrupt())
         run_record["workers"] = len(client.scheduler_info()["workers"])
         run_record["cluster_seconds"] = time.perf_counter() - wall_start
         progress.start = time.monotonic()
+        processing_start = time.perf_counter()
         progress.message(f"{len(todo)} objects x {settings['grasps']} grasps on {run_record['workers']} workers "
                          f"({'scheduler ' + scheduler if scheduler else 'LocalCluster'}), chunk {chunk}")
         # Earlier objects first (higher priority), so files complete one after another.
@@ -588,6 +603,7 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
                 writer.write(result)
                 timing["evaluation_seconds"] += result["evaluation_seconds"]
                 timing["task_seconds"] += result["task_seconds"]
+                timing["evaluation_cpu_seconds"] += result["evaluation_cpu_seconds"]
                 pids.add(result["pid"])
                 o["evaluation_seconds"] += result["evaluation_seconds"]
                 if writer.complete:
@@ -612,8 +628,11 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         for o in objects:
             o.pop("started", None)
         wall = time.perf_counter() - wall_start
+        if "cluster_seconds" in run_record:
+            run_record["processing_seconds"] = time.perf_counter() - processing_start
         run_record.update(wall_seconds=wall, evaluation_seconds=timing["evaluation_seconds"],
-                          task_seconds=timing["task_seconds"], write_seconds=timing["write_seconds"],
+                          task_seconds=timing["task_seconds"],
+                          evaluation_cpu_seconds=timing["evaluation_cpu_seconds"], write_seconds=timing["write_seconds"],
                           worker_processes=len(pids))
         save()
         progress.close()
