@@ -234,12 +234,13 @@ def evaluate_chunk(path: str, sha256: str, settings: Dict[str, Any], start: int,
                    threads: int = 1) -> Dict[str, Any]:
     """Task: evaluates grasps [start, stop) of an object; returns them with their qualities and the
     time spent inside graspq's evaluation."""
-    began = time.perf_counter()
+    began, cpu_began = time.perf_counter(), time.process_time()
     entry = _prepared(path, sha256, settings)
     positions, normals = entry.positions[start:stop], entry.normals[start:stop]
     result = _evaluate(entry.obj, positions, normals, settings, threads)
     result.update(start=start, stop=stop, positions=positions, normals=normals,
-                  task_seconds=time.perf_counter() - began, pid=os.getpid())
+                  task_seconds=time.perf_counter() - began, task_cpu_seconds=time.process_time() - cpu_began,
+                  pid=os.getpid())
     return result
 
 
@@ -557,6 +558,9 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         run_record["cluster_seconds"] = time.perf_counter() - wall_start
         progress.start = time.monotonic()
         processing_start = time.perf_counter()
+        client_cpu_start = time.process_time()  # with a LocalCluster, this process also runs the scheduler
+        client_thread_cpu_start = time.thread_time()  # this thread: results, HDF5, manifest
+        worker_cpu_start = client.run(time.process_time)
         progress.message(f"{len(todo)} objects x {settings['grasps']} grasps on {run_record['workers']} workers "
                          f"({'scheduler ' + scheduler if scheduler else 'LocalCluster'}), chunk {chunk}")
         # Earlier objects first (higher priority), so files complete one after another.
@@ -565,7 +569,7 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         token = uuid.uuid4().hex[:12]  # keys unique to this run (a shared cluster may run others)
         for rank, i in enumerate(todo):
             o = objects[i]
-            future = client.submit(describe_object, o["mesh"], o["sha256"], settings, key=f"graspq-describe-{i}-{token}",
+            future = _submit(client, describe_object, o["mesh"], o["sha256"], settings, key=f"graspq-describe-{i}-{token}",
                                    priority=len(todo) - rank + 1_000_000, retries=retries)
             meta[future.key] = ("describe", i, rank)
             futures.add(future)
@@ -587,11 +591,13 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
                 writers[i] = _ObjectWriter(out / o["file"], o["mesh"], o["sha256"], settings, result, graspq.__version__)
                 timing["write_seconds"] += time.perf_counter() - began
                 o.update(started=time.perf_counter() - wall_start, evaluation_seconds=0.0)
-                for start in range(0, settings["grasps"], chunk):
-                    stop = min(start + chunk, settings["grasps"])
-                    f = client.submit(evaluate_chunk, o["mesh"], o["sha256"], settings, start, stop, threads,
-                                      key=f"graspq-chunk-{i}-{start}-{token}", priority=len(todo) - rank,
-                                      retries=retries)
+                starts = list(range(0, settings["grasps"], chunk))
+                stops = [min(start + chunk, settings["grasps"]) for start in starts]
+                n = len(starts)
+                chunk_futures = _map(client, evaluate_chunk, [o["mesh"]] * n, [o["sha256"]] * n, [settings] * n, starts,
+                                     stops, [threads] * n, key=[f"graspq-chunk-{i}-{start}-{token}" for start in starts],
+                                     priority=len(todo) - rank, retries=retries)
+                for f in chunk_futures:
                     meta[f.key] = ("chunk", i, rank)
                     futures.add(f)
                 progress.update(tasks=1)
@@ -604,6 +610,7 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
                 timing["evaluation_seconds"] += result["evaluation_seconds"]
                 timing["task_seconds"] += result["task_seconds"]
                 timing["evaluation_cpu_seconds"] += result["evaluation_cpu_seconds"]
+                timing["task_cpu_seconds"] += result["task_cpu_seconds"]
                 pids.add(result["pid"])
                 o["evaluation_seconds"] += result["evaluation_seconds"]
                 if writer.complete:
@@ -630,9 +637,16 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         wall = time.perf_counter() - wall_start
         if "cluster_seconds" in run_record:
             run_record["processing_seconds"] = time.perf_counter() - processing_start
+            run_record["client_cpu_seconds"] = time.process_time() - client_cpu_start
+            run_record["client_thread_cpu_seconds"] = time.thread_time() - client_thread_cpu_start
+            with contextlib.suppress(Exception):  # CPU time of the worker processes that lived throughout
+                worker_cpu_end = client.run(time.process_time)
+                run_record["worker_cpu_seconds"] = sum(worker_cpu_end[a] - worker_cpu_start[a]
+                                                       for a in worker_cpu_end if a in worker_cpu_start)
         run_record.update(wall_seconds=wall, evaluation_seconds=timing["evaluation_seconds"],
                           task_seconds=timing["task_seconds"],
-                          evaluation_cpu_seconds=timing["evaluation_cpu_seconds"], write_seconds=timing["write_seconds"],
+                          evaluation_cpu_seconds=timing["evaluation_cpu_seconds"],
+                          task_cpu_seconds=timing["task_cpu_seconds"], write_seconds=timing["write_seconds"],
                           worker_processes=len(pids))
         save()
         progress.close()
@@ -645,6 +659,24 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
     progress.message(f"{manifest['complete']} objects complete, {manifest['failed']} failed, "
                      f"{wall:.1f} s; {manifest_path}")
     return manifest
+
+
+# Client.submit and Client.map record the source code of their caller (for the dashboard's
+# "computations") with inspect.getsource: 10 to 20 ms a call here, as much as evaluating 200 grasps.
+# Ignoring every module skips it. The chunks of an object are also submitted by one map.
+_NO_CODE = {"distributed.diagnostics.computations.ignore-modules": [".*"]}
+
+
+def _submit(client, function, *args, **options):
+    import dask
+    with dask.config.set(_NO_CODE):
+        return client.submit(function, *args, **options)
+
+
+def _map(client, function, *iterables, **options):
+    import dask
+    with dask.config.set(_NO_CODE):
+        return client.map(function, *iterables, **options)
 
 
 def _results(futures):
