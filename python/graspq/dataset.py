@@ -177,27 +177,20 @@ def sha256_file(path: str) -> str:
     return digest.hexdigest()
 
 
-@dataclasses.dataclass
-class _Prepared:
-    obj: Any
-    positions: np.ndarray
-    normals: np.ndarray
+# Per worker process: the objects loaded so far (a GraspedObject keeps its OWS and support index
+# once built), keyed by (mesh path, SHA-256, loading options).
+_OBJECTS: "collections.OrderedDict[tuple, Any]" = collections.OrderedDict()
+_OBJECTS_LIMIT = 4
+_OBJECTS_STATS = {"loads": 0, "hits": 0}
 
 
-# Per worker process: the objects loaded so far (the GraspedObject keeps its OWS and support index)
-# with their sampled grasps, keyed by (mesh path, SHA-256, sampling and loading options).
-_PREPARED: "collections.OrderedDict[tuple, _Prepared]" = collections.OrderedDict()
-_PREPARED_LIMIT = 4
-_PREPARED_STATS = {"loads": 0, "hits": 0}
-
-
-def _prepared(path: str, sha256: str, settings: Dict[str, Any]) -> _Prepared:
-    key = (path, sha256, settings["grasps"], settings["contacts"], settings["seed"], settings["lenient_stl"])
-    entry = _PREPARED.get(key)
-    if entry is not None:
-        _PREPARED.move_to_end(key)
-        _PREPARED_STATS["hits"] += 1
-        return entry
+def _prepared(path: str, sha256: str, settings: Dict[str, Any]):
+    key = (path, sha256, settings["lenient_stl"])
+    obj = _OBJECTS.get(key)
+    if obj is not None:
+        _OBJECTS.move_to_end(key)
+        _OBJECTS_STATS["hits"] += 1
+        return obj
     import warnings
     import graspq
     found = sha256_file(path)
@@ -207,20 +200,22 @@ def _prepared(path: str, sha256: str, settings: Dict[str, Any]) -> _Prepared:
     with warnings.catch_warnings():  # graspq.MeshWarning: the file keeps them (obj.warnings)
         warnings.simplefilter("ignore", graspq.MeshWarning)
         obj = graspq.GraspedObject(path, lenient_stl=settings["lenient_stl"])
-    positions, normals = _sample(obj, settings["grasps"], settings["contacts"], settings["seed"])
-    entry = _Prepared(obj, positions, normals)
-    _PREPARED[key] = entry
-    _PREPARED_STATS["loads"] += 1
-    while len(_PREPARED) > _PREPARED_LIMIT:
-        _PREPARED.popitem(last=False)
-    return entry
+    _OBJECTS[key] = obj
+    _OBJECTS_STATS["loads"] += 1
+    while len(_OBJECTS) > _OBJECTS_LIMIT:
+        _OBJECTS.popitem(last=False)
+    return obj
 
 
 def describe_object(path: str, sha256: str, settings: Dict[str, Any]) -> Dict[str, Any]:
-    """Task: loads the object (once per worker) and returns its properties for the file."""
-    obj = _prepared(path, sha256, settings).obj
+    """Task: loads the object (once per worker) and returns its properties for the file and its
+    sampled grasps (positions, normals: K x n x 3), drawn once here rather than on every worker."""
+    obj = _prepared(path, sha256, settings)
+    began = time.process_time()
+    positions, normals = _sample(obj, settings["grasps"], settings["contacts"], settings["seed"])
+    sample_cpu_seconds = time.process_time() - began
     p = obj.properties
-    return {
+    return {"positions": positions, "normals": normals, "sample_cpu_seconds": sample_cpu_seconds,
         "format": obj.format, "warnings": list(obj.warnings),
         "vertices": int(obj.mesh.vertices.shape[0]), "triangles": int(obj.mesh.triangles.shape[0]),
         "volume": float(p.volume), "area": float(p.area), "center_of_mass": np.asarray(p.center_of_mass, float),
@@ -230,15 +225,14 @@ def describe_object(path: str, sha256: str, settings: Dict[str, Any]) -> Dict[st
     }
 
 
-def evaluate_chunk(path: str, sha256: str, settings: Dict[str, Any], start: int, stop: int,
-                   threads: int = 1) -> Dict[str, Any]:
-    """Task: evaluates grasps [start, stop) of an object; returns them with their qualities and the
-    time spent inside graspq's evaluation."""
+def evaluate_chunk(path: str, sha256: str, settings: Dict[str, Any], positions: np.ndarray, normals: np.ndarray,
+                   start: int, threads: int = 1) -> Dict[str, Any]:
+    """Task: evaluates grasps [start, start + len(positions)) of an object; returns their qualities
+    and the time spent inside graspq's evaluation."""
     began, cpu_began = time.perf_counter(), time.process_time()
-    entry = _prepared(path, sha256, settings)
-    positions, normals = entry.positions[start:stop], entry.normals[start:stop]
-    result = _evaluate(entry.obj, positions, normals, settings, threads)
-    result.update(start=start, stop=stop, positions=positions, normals=normals,
+    obj = _prepared(path, sha256, settings)
+    result = _evaluate(obj, positions, normals, settings, threads)
+    result.update(start=start, stop=start + len(positions),
                   task_seconds=time.perf_counter() - began, task_cpu_seconds=time.process_time() - cpu_began,
                   pid=os.getpid())
     return result
@@ -258,10 +252,10 @@ def _file_name(path: str, taken: Dict[str, int]) -> str:
 class _ObjectWriter:
     """The HDF5 file of one object, written under NAME.h5.partial and renamed when complete. Every
     dataset is created at full size (filled with NaN, 0) before any chunk is written, so the file's
-    bytes do not depend on the order in which chunks arrive."""
+    bytes do not depend on the order in which chunks arrive. The grasps are written at creation."""
 
     def __init__(self, final: pathlib.Path, mesh: str, sha256: str, settings: Dict[str, Any],
-                 info: Dict[str, Any], version: str):
+                 info: Dict[str, Any], positions: np.ndarray, normals: np.ndarray, version: str):
         import h5py
         self.final = final
         self.partial = final.with_name(final.name + PARTIAL_SUFFIX)
@@ -285,8 +279,9 @@ class _ObjectWriter:
             m.attrs[key] = json.dumps(value) if key == "warnings" else value
         n, K = settings["contacts"], self.count
         g = f.create_group("grasps")
-        self.positions = g.create_dataset("positions", data=np.full((K, n, 3), np.nan), track_times=False)
-        self.normals = g.create_dataset("normals", data=np.full((K, n, 3), np.nan), track_times=False)
+        assert positions.shape == normals.shape == (K, n, 3)
+        g.create_dataset("positions", data=positions, track_times=False)
+        g.create_dataset("normals", data=normals, track_times=False)
         q = f.create_group("quality")
         self.metrics = {name: q.create_dataset(name, data=np.full(K, np.nan), track_times=False)
                         for name in settings["metrics"]}
@@ -299,8 +294,6 @@ class _ObjectWriter:
         a, b = chunk["start"], chunk["stop"]
         if self.done[a:b].all():
             return  # a task that ran twice (a retried worker) writes the same values: keep the first
-        self.positions[a:b] = chunk["positions"]
-        self.normals[a:b] = chunk["normals"]
         for name, dataset in self.metrics.items():
             dataset[a:b] = chunk[name]
         self.status[a:b] = chunk["status"]
@@ -586,16 +579,19 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
                     save()
                 progress.update(tasks=1 + (chunks_per_object if kind == "describe" else 0))
             elif kind == "describe":
+                positions, normals = result.pop("positions"), result.pop("normals")
+                timing["sample_cpu_seconds"] += result.pop("sample_cpu_seconds")
                 o["properties"] = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in result.items()}
                 began = time.perf_counter()
-                writers[i] = _ObjectWriter(out / o["file"], o["mesh"], o["sha256"], settings, result, graspq.__version__)
+                writers[i] = _ObjectWriter(out / o["file"], o["mesh"], o["sha256"], settings, result, positions, normals,
+                                           graspq.__version__)
                 timing["write_seconds"] += time.perf_counter() - began
                 o.update(started=time.perf_counter() - wall_start, evaluation_seconds=0.0)
                 starts = list(range(0, settings["grasps"], chunk))
-                stops = [min(start + chunk, settings["grasps"]) for start in starts]
                 n = len(starts)
-                chunk_futures = _map(client, evaluate_chunk, [o["mesh"]] * n, [o["sha256"]] * n, [settings] * n, starts,
-                                     stops, [threads] * n, key=[f"graspq-chunk-{i}-{start}-{token}" for start in starts],
+                chunk_futures = _map(client, evaluate_chunk, [o["mesh"]] * n, [o["sha256"]] * n, [settings] * n,
+                                     [positions[a:a + chunk] for a in starts], [normals[a:a + chunk] for a in starts],
+                                     starts, [threads] * n, key=[f"graspq-chunk-{i}-{start}-{token}" for start in starts],
                                      priority=len(todo) - rank, retries=retries)
                 for f in chunk_futures:
                     meta[f.key] = ("chunk", i, rank)
@@ -646,7 +642,8 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         run_record.update(wall_seconds=wall, evaluation_seconds=timing["evaluation_seconds"],
                           task_seconds=timing["task_seconds"],
                           evaluation_cpu_seconds=timing["evaluation_cpu_seconds"],
-                          task_cpu_seconds=timing["task_cpu_seconds"], write_seconds=timing["write_seconds"],
+                          task_cpu_seconds=timing["task_cpu_seconds"],
+                          sample_cpu_seconds=timing["sample_cpu_seconds"], write_seconds=timing["write_seconds"],
                           worker_processes=len(pids))
         save()
         progress.close()
