@@ -186,3 +186,24 @@ def test_command_line_with_a_toml_config(clusters, meshes, reference, tmp_path):
     help_text = subprocess.run([sys.executable, "-m", "graspq.dataset", "--help"], capture_output=True, text=True,
                                env=env, timeout=60).stdout
     assert "--scheduler" in help_text and "--workers" in help_text
+
+
+def test_ctrl_c_on_the_command_line(clusters, meshes, tmp_path):
+    """SIGINT (what Ctrl-C sends) stops the client cleanly: status 130, the finished objects kept, the
+    rest pending in the manifest, no partial file left."""
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(graspq.__file__)))
+    process = subprocess.Popen([sys.executable, "-m", "graspq.dataset", "--meshes", *meshes, "--out", str(out),
+                                "--grasps", "20000", "--chunk", "500", "--scheduler", clusters[2]],
+                               stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 60
+    while not list(out.glob("*.h5")) and process.poll() is None:
+        assert time.monotonic() < deadline, "no object completed"
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr
+    manifest = json.loads((out / dataset.MANIFEST).read_text())
+    assert manifest["complete"] >= 1 and manifest["pending"] >= 1 and manifest["failed"] == 0
+    assert not list(out.glob("*.partial"))
