@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import collections
 import contextlib
-import dataclasses
 import hashlib
 import json
 import logging
