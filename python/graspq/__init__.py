@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import os
 from functools import lru_cache
-from typing import Optional, Union
+from typing import List, Optional, Union
 
 try:
     from . import _graspq
@@ -43,8 +43,58 @@ from ._graspq import *  # noqa: F401,F403  (the bound library)
 from ._graspq import GraspedObject, InputError  # noqa: F401  (for readers and linters)
 from ._graspq import __version__  # noqa: F401  (GRASPQ_VERSION, from CMake's project(VERSION))
 from .viewer import View, view  # noqa: F401  (graspq view: the HTML page, docs/viewer.md)
+from .names import (AdmissibleCone, ConeConvention, EllipsoidStatus, HullStatus, Method, Metric,  # noqa: F401
+                    OwsModel, OwsVertices, RankingMetric, Sampler, Status)
+from .results import DiscordantPair, KendallTau, LimitingDisturbance  # noqa: F401
+from . import _batch
+from . import names as _names
+from . import results as _results
 
-__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "view", "View", "__version__"]
+__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + [
+    "q1", "q_ows", "load_object", "view", "View", "__version__", "KendallTau", "DiscordantPair",
+    "LimitingDisturbance"] + list(_names.__all__)
+
+
+# ---- the Python layer over the compiled module ------------------------------------------------
+# GraspedObject.evaluate_batch takes arrays (graspq/_batch.py); the compiled batch stays reachable
+# as _evaluate_grasps, which the array form calls with every evaluation keyword passed through.
+if not hasattr(_graspq.GraspedObject, "_evaluate_grasps"):
+    _graspq.GraspedObject._evaluate_grasps = _graspq.GraspedObject.evaluate_batch
+    _graspq.GraspedObject.evaluate_batch = _batch.evaluate_batch
+    _compiled_limiting_disturbance = _graspq.GraspedObject.limiting_disturbance
+
+    def _limiting_disturbance(self, grasp, normals=None, *, friction=0.5, cone_edges=8, **options):
+        """limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8) -> LimitingDisturbance | None
+
+        The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015), as
+        `graspq compare` reports it: every unit disturbance force (any vertex, any cone edge) is
+        resisted up to intensity Q_OWS, and this one, pushing at `position` along `direction`,
+        reaches the GWS boundary exactly there. `grasp`: a Grasp, or contact positions (n x 3, mesh
+        units) with `normals` (n x 3 outward unit normals; None: snapped to the surface). friction:
+        mu > 0; cone_edges: d >= 3. None unless the grasp is force closure.
+        """
+        return _results.limiting_disturbance_from(
+            _compiled_limiting_disturbance(self, grasp, normals, friction=friction, cone_edges=cone_edges, **options))
+
+    _graspq.GraspedObject.limiting_disturbance = _limiting_disturbance
+
+_compiled_kendall_tau = _graspq.kendall_tau
+_compiled_most_discordant_pairs = _graspq.most_discordant_pairs
+
+
+def kendall_tau(x, y) -> KendallTau:
+    """Kendall's tau-b of paired values x and y (sequences of floats of equal length), with ties,
+    by Knight's O(n log n) algorithm; `graspq compare` ranks Q1 (x) against Q_OWS (y) with it.
+    Returns a KendallTau (n, pairs, ties_x, ties_y, ties_both, concordant, discordant, tau_b;
+    tau_b None when n < 2 or a variable is constant)."""
+    return KendallTau(**_compiled_kendall_tau(x, y))
+
+
+def most_discordant_pairs(x, y, count: int = 5) -> List[DiscordantPair]:
+    """The `count` pairs of items that two positive metrics x and y (sequences of floats of equal
+    length) order most oppositely, largest discordance sqrt(ln(x_a/x_b) ln(y_b/y_a)) first, as
+    DiscordantPair objects (indices into x and y)."""
+    return [DiscordantPair(**pair) for pair in _compiled_most_discordant_pairs(x, y, count)]
 
 PathLike = Union[str, "os.PathLike[str]"]
 

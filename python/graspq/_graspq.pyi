@@ -3,16 +3,31 @@ module itself (help(graspq.GraspedObject.evaluate), ...) say the same in more wo
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
+
+from .results import LimitingDisturbance
+from .names import (AdmissibleCone, ConeConvention, Method, Metric, OwsModel, OwsVertices, RankingMetric,
+                    Sampler)
 
 __version__: str
 PathLike = Union[str, os.PathLike[str]]
 ArrayN3 = npt.ArrayLike  # N x 3 float
 ArrayN6 = npt.ArrayLike  # N x 6 float
-Metrics = Union[None, str, Sequence[str]]  # "q1,qows" or ["q1", "qows"]
+MetricName = Literal["q1", "qows", "qellipsoid", "qtws"]
+Metrics = Union[None, str, Sequence[Union[MetricName, Metric]]]  # "q1,qows" or ["q1", "qows"]
+MethodArg = Union[Literal["support", "pqh", "paper", "brute", "ellipsoid-qhull", "ellipsoid-partial"], Method]
+ConeConventionArg = Union[Literal["unit-edges", "unit-normal"], ConeConvention]
+OwsVerticesArg = Union[Literal["all", "hull"], OwsVertices]
+OwsModelArg = Union[Literal["vertex", "face"], OwsModel]
+SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
+RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
+AdmissibleConeArg = Union[Literal["polyhedral", "circular"], AdmissibleCone]
+StatusName = Literal["ok", "not_force_closure", "degenerate_input", "numerical_failure"]
+#: positions / normals of a batch: B x n x 3, or B arrays of n_i x 3 (ragged)
+BatchContacts = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
 
 class InputError(ValueError):
@@ -63,15 +78,15 @@ def mesh_properties(mesh: Mesh) -> MeshProperties: ...
 
 # ---- wrenches, hulls, ellipsoids ----------------------------------------------------------------
 def friction_cone_edges(normal: npt.ArrayLike, friction: float = 0.5, cone_edges: int = 8,
-                        cone_convention: str = "unit-edges") -> np.ndarray: ...
+                        cone_convention: ConeConventionArg = "unit-edges") -> np.ndarray: ...
 def tangent_basis(axis: npt.ArrayLike) -> Tuple[np.ndarray, np.ndarray]: ...
 def grasp_wrench_points(positions: ArrayN3, normals: ArrayN3, center: npt.ArrayLike, friction: float = 0.5,
-                        cone_edges: int = 8, cone_convention: str = "unit-edges",
+                        cone_edges: int = 8, cone_convention: ConeConventionArg = "unit-edges",
                         torque_scale: float = 1.0) -> np.ndarray: ...
 
 
 class ConvexHull:
-    status: str  # 'ok', 'rank_deficient', 'qhull_error'
+    status: Literal["ok", "rank_deficient", "qhull_error"]  # graspq.HullStatus
     message: str
     options: str
     rank: int
@@ -87,7 +102,7 @@ def support_function(points: ArrayN6, directions: ArrayN6) -> np.ndarray: ...
 
 
 class Ellipsoid:
-    status: str  # 'converged', 'iteration limit', 'rank deficient', 'numerical failure'
+    status: Literal["converged", "iteration_limit", "rank_deficient", "numerical_failure"]  # graspq.EllipsoidStatus
     message: str
     rank: int
     shape: np.ndarray
@@ -125,7 +140,8 @@ class ObjectWrenchSpace:
 
 # ---- grasps and their quality ------------------------------------------------------------------
 def methods() -> List[str]: ...
-def method_metrics(method: str) -> str: ...
+def method_metrics(method: MethodArg) -> Tuple[str, ...]: ...
+def _name_tables() -> Dict[str, Tuple[str, ...]]: ...
 
 
 class Quality:
@@ -136,7 +152,7 @@ class Quality:
     qellipsoid: Optional[float]
     qtws: Optional[float]
     method: str
-    status: str  # 'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure'
+    status: StatusName  # graspq.Status[status] is its code
     time_us: float
     facets_built: int
     full_hull_facets: int
@@ -146,6 +162,44 @@ class Quality:
     snapped: List[Dict[str, Any]]  # contacts given without a normal: contact, distance, position, normal
     def to_dict(self) -> Dict[str, Any]: ...
     def to_json(self) -> str: ...
+
+
+class BatchQuality:
+    """Many evaluated grasps: numpy arrays of length B per record field."""
+    def __init__(self, qualities: Sequence[Quality]) -> None: ...
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> Quality: ...
+    def __iter__(self) -> Iterator[Quality]: ...
+    @property
+    def id(self) -> List[str]: ...
+    @property
+    def force_closure(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def q1(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def qows(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def qellipsoid(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def qtws(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def status(self) -> npt.NDArray[np.int8]: ...  # graspq.Status codes
+    @property
+    def time_us(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def facets_built(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def full_hull_facets(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def friction(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def cone_edges(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def method(self) -> List[str]: ...
+    @property
+    def message(self) -> List[Optional[str]]: ...
+    def to_dicts(self) -> List[Dict[str, Any]]: ...
+    def to_records(self) -> List[str]: ...
 
 
 class Grasp:
@@ -200,34 +254,51 @@ class GraspedObject:
     def format(self) -> str: ...
     @property
     def warnings(self) -> List[str]: ...
-    def object_wrench_space(self, friction: float = 0.5, cone_edges: int = 8, cone_convention: str = "unit-edges",
+    def object_wrench_space(self, friction: float = 0.5, cone_edges: int = 8, cone_convention: ConeConventionArg = "unit-edges",
                             torque_scale: Optional[float] = None) -> ObjectWrenchSpace: ...
-    def ows_points(self, friction: float = 0.5, cone_edges: int = 8, cone_convention: str = "unit-edges",
+    def ows_points(self, friction: float = 0.5, cone_edges: int = 8, cone_convention: ConeConventionArg = "unit-edges",
                    torque_scale: Optional[float] = None) -> np.ndarray: ...
     def evaluate(self, positions: Union[ArrayN3, Grasp], normals: Optional[ArrayN3] = None, *,
-                 method: str = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
-                 torque_scale: Optional[float] = None, cone_convention: str = "unit-edges",
-                 task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: str = "all",
-                 memory_budget_mib: int = 8192, ows_model: str = "vertex", id: str = "") -> Quality: ...
-    def evaluate_batch(self, grasps: Sequence[GraspLike], *, method: str = "support", metrics: Metrics = None,
-                       friction: float = 0.5, cone_edges: int = 8, torque_scale: Optional[float] = None,
-                       cone_convention: str = "unit-edges", task_wrenches: Union[None, ArrayN6, PathLike] = None,
-                       ows_vertices: str = "all", memory_budget_mib: int = 8192, ows_model: str = "vertex",
-                       threads: Optional[int] = None) -> List[Quality]: ...
+                 method: MethodArg = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
+                 torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
+                 task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
+                 memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", id: str = "") -> Quality: ...
+    @overload
+    def evaluate_batch(self, positions: BatchContacts, normals: Optional[BatchContacts] = None, *,
+                       friction: Union[float, npt.ArrayLike] = 0.5, cone_edges: Union[int, npt.ArrayLike] = 8,
+                       ids: Optional[Sequence[str]] = None, threads: Optional[int] = None,
+                       method: MethodArg = "support", metrics: Metrics = None, torque_scale: Optional[float] = None,
+                       cone_convention: ConeConventionArg = "unit-edges",
+                       task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
+                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex") -> BatchQuality: ...
+    @overload
+    def evaluate_batch(self, positions: Sequence[GraspLike], normals: None = None, *, friction: float = 0.5,
+                       cone_edges: int = 8, threads: Optional[int] = None, method: MethodArg = "support",
+                       metrics: Metrics = None, torque_scale: Optional[float] = None,
+                       cone_convention: ConeConventionArg = "unit-edges",
+                       task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
+                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex") -> List[Quality]: ...
+    # the compiled batch of Grasp objects that evaluate_batch calls (graspq/_batch.py)
+    def _evaluate_grasps(self, grasps: Sequence[GraspLike], *, method: MethodArg = "support",
+                         metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
+                         torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
+                         task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
+                         memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex",
+                         threads: Optional[int] = None) -> List[Quality]: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...
     # (positions, normals, distances, triangles)
     def closest_points(self, points: ArrayN3) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
     def ray_hits(self, origin: npt.ArrayLike, direction: npt.ArrayLike,
                  min_distance: float = 0.0) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
-    def plan(self, contacts: int, *, samples: int = 1000, top: int = 10, metric: str = "qows", seed: int = 1,
-             threads: Optional[int] = None, min_separation: float = 0.0, sampler: str = "uniform",
+    def plan(self, contacts: int, *, samples: int = 1000, top: int = 10, metric: RankingMetricArg = "qows", seed: int = 1,
+             threads: Optional[int] = None, min_separation: float = 0.0, sampler: SamplerArg = "uniform",
              friction: float = 0.5, cone_edges: int = 8) -> PlanResult: ...
     def disturbance_surface(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
                             directions: int = 2562, friction: float = 0.5, cone_edges: int = 8,
-                            cone: str = "polyhedral", angular_tolerance: float = 1e-9) -> DisturbanceSurface: ...
+                            cone: AdmissibleConeArg = "polyhedral", angular_tolerance: float = 1e-9) -> DisturbanceSurface: ...
     def limiting_disturbance(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
-                             friction: float = 0.5, cone_edges: int = 8) -> Optional[Dict[str, Any]]: ...
+                             friction: float = 0.5, cone_edges: int = 8) -> Optional[LimitingDisturbance]: ...
 
 
 # ---- metrics on raw wrench point sets ----------------------------------------------------------
@@ -267,10 +338,12 @@ class DisturbanceSurface:
     status: str
     message: Optional[str]
     volume: Optional[float]
-    q_ows: Optional[float]
+    qows: Optional[float]
+    q_ows: Optional[float]  # deprecated alias of qows (DeprecationWarning)
     directions: np.ndarray  # N x 3 unit force directions
-    intensity: np.ndarray  # N, NaN where no vertex admits the direction
-    points: np.ndarray  # N x 3, I(u) u
+    admitted: npt.NDArray[np.bool_]  # N: some vertex admits the direction
+    intensity: np.ma.MaskedArray[Any, Any]  # N, I(u); masked (data 0.0) where not admitted
+    points: np.ma.MaskedArray[Any, Any]  # N x 3, I(u) u; rows masked where not admitted
     triangles: np.ndarray  # complete triangles, into points
     sphere_triangles: np.ndarray
     vertex: np.ndarray
@@ -278,7 +351,7 @@ class DisturbanceSurface:
     def to_dict(self) -> Dict[str, Any]: ...
 
 
-def kendall_tau(x: Sequence[float], y: Sequence[float]) -> Dict[str, Any]: ...
+def kendall_tau(x: Sequence[float], y: Sequence[float]) -> Dict[str, Any]: ...  # graspq.kendall_tau wraps it
 def descending_ranks(values: Sequence[float]) -> List[int]: ...
 def most_discordant_pairs(x: Sequence[float], y: Sequence[float], count: int = 5) -> List[Dict[str, Any]]: ...
 def icosphere_directions(count: int = 2562) -> Tuple[np.ndarray, np.ndarray]: ...

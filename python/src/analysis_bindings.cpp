@@ -156,6 +156,37 @@ PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t 
   return s;
 }
 
+std::optional<double> surfaceQows(const PySurface& s) {
+  return s.summary.contains("q_ows") ? std::optional<double>(s.summary["q_ows"].get<double>()) : std::nullopt;
+}
+
+py::array_t<bool> admittedMask(const PySurface& s) {
+  py::array_t<bool> out(static_cast<py::ssize_t>(s.intensity.size()));
+  auto view = out.mutable_unchecked<1>();
+  for (Eigen::Index i = 0; i < s.intensity.size(); ++i) view(i) = std::isfinite(s.intensity[i]);
+  return out;
+}
+
+/// numpy.ma.MaskedArray of `rows` (one row per direction; one column: a vector), masked (data
+/// 0.0) where the direction is not admitted.
+py::object maskedRows(const PySurface& s, Eigen::MatrixXd rows) {
+  py::array_t<bool> admitted = admittedMask(s);
+  const auto ok = admitted.unchecked<1>();
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    if (!ok(i)) rows.row(i).setZero();
+  }
+  py::module_ numpy = py::module_::import("numpy");
+  py::object mask = numpy.attr("logical_not")(admitted);
+  py::object data;
+  if (rows.cols() == 1) {
+    data = py::cast(Eigen::VectorXd(rows.col(0)));
+  } else {
+    data = py::cast(rows);
+    mask = numpy.attr("repeat")(mask.attr("reshape")(-1, 1), rows.cols(), py::arg("axis") = 1);
+  }
+  return py::module_::import("numpy.ma").attr("MaskedArray")(data, py::arg("mask") = mask);
+}
+
 // ---- the surface locator ---------------------------------------------------------------------
 
 py::tuple surfacePoints(const std::vector<SurfacePoint>& points, const std::vector<double>& distances) {
@@ -277,16 +308,36 @@ void bindAnalysis(py::module_& m) {
       .def_property_readonly("volume", [](const PySurface& s) {
         return s.summary.contains("volume") ? std::optional<double>(s.summary["volume"].get<double>()) : std::nullopt;
       }, "the enclosed volume (the larger, the more robust the grasp); None unless force closure")
+      .def_property_readonly("qows", [](const PySurface& s) { return surfaceQows(s); },
+                             "Q_OWS of the grasp (the minimum of I over the OWS edge directions); None unless "
+                             "force closure")
       .def_property_readonly("q_ows", [](const PySurface& s) {
-        return s.summary.contains("q_ows") ? std::optional<double>(s.summary["q_ows"].get<double>()) : std::nullopt;
-      })
+        if (PyErr_WarnEx(PyExc_DeprecationWarning,
+                         "DisturbanceSurface.q_ows is deprecated: use .qows (the name of Quality.qows)", 1) != 0) {
+          throw py::error_already_set();
+        }
+        return surfaceQows(s);
+      }, "deprecated alias of qows (kept for one release)")
       .def_readonly("directions", &PySurface::directions, "the unit force directions u (N x 3)")
-      .def_readonly("intensity", &PySurface::intensity, "I(u) per direction; NaN where no vertex admits u")
-      .def_readonly("points", &PySurface::points, "I(u) u per direction (N x 3; NaN rows where I is not finite)")
-      .def_readonly("triangles", &PySurface::triangles, "the triangles whose three corners are finite (into points)")
-      .def_readonly("sphere_triangles", &PySurface::sphere_triangles, "every icosphere triangle")
-      .def_readonly("vertex", &PySurface::vertex, "the mesh vertex whose wrench attains I(u) (-1 if none)")
-      .def_readonly("admitting", &PySurface::admitting, "how many vertices admit u")
+      .def_property_readonly("admitted", [](const PySurface& s) { return admittedMask(s); },
+                             "(N,) bool: True where some mesh vertex's friction cone admits the direction u. "
+                             "Elsewhere no surface force pushes along u and I(u) is undefined.")
+      .def_property_readonly("intensity", [](const PySurface& s) {
+        return maskedRows(s, Eigen::MatrixXd(s.intensity));
+      }, "(N,) numpy.ma.MaskedArray of I(u) (force units of the OWS: unit contact forces), masked where "
+         "not admitted (the data there is 0.0, never NaN): .min(), .max(), .mean() ignore those directions. "
+         ".filled(numpy.nan) gives the old NaN form.")
+      .def_property_readonly("points", [](const PySurface& s) { return maskedRows(s, Eigen::MatrixXd(s.points)); },
+                             "(N, 3) numpy.ma.MaskedArray of I(u) u, rows masked where u is not admitted (data 0)")
+      .def_readonly("triangles", &PySurface::triangles,
+                    "(T, 3) int32: the triangles whose three corners are admitted (into points)")
+      .def_readonly("sphere_triangles", &PySurface::sphere_triangles, "(F, 3) int32: every icosphere triangle")
+      .def_readonly("vertex", &PySurface::vertex, "(N,) int32: the mesh vertex whose wrench attains I(u) (-1 if none)")
+      .def_readonly("admitting", &PySurface::admitting, "(N,) int32: how many vertices admit u")
+      .def("__repr__", [](const PySurface& s) {
+        return "DisturbanceSurface(status='" + s.summary["status"].get<std::string>() + "', " +
+               std::to_string(s.intensity.size()) + " directions)";
+      })
       .def("to_dict", [](const PySurface& s) { return toPython(s.summary); },
            "The JSON `graspq surface` prints ('ply' is None: no file is written here).");
 

@@ -28,6 +28,7 @@ void bindMesh(py::module_& module);
 void bindWrench(py::module_& module);
 void bindEvaluation(py::module_& module);
 void bindAnalysis(py::module_& module);
+void bindBatch(py::module_& module);
 
 /// An N x 3 array (positions, normals, vertices). @throws InputError naming `name` otherwise.
 Points3 toPoints3(const py::handle& value, const std::string& name);

@@ -253,12 +253,16 @@ void bindEvaluation(py::module_& m) {
   m.def(
       "method_metrics",
       [](const std::string& method) {
-        for (const NamedValue<Method>& known : methodNames()) {
-          if (known.name == method) return metricList(methodMetrics(known.value));
+        py::list names;
+        const MetricSelection metrics = methodMetrics(parseMethod(method));  // InputError for an unknown method
+        for (const NamedValue<Metric>& metric : metricNames()) {
+          if (metrics.has(metric.value)) names.append(py::str(std::string(metric.name)));
         }
-        return std::string();
+        return py::tuple(names);
       },
-      py::arg("method"), "The metrics a method can compute, comma-separated ('' for an unknown method).");
+      py::arg("method"),
+      "method_metrics(method) -> tuple[str, ...]\n\nThe metrics a method can compute, in record order (for "
+      "example ('q1', 'qows', 'qtws') for 'support'). Raises InputError (a ValueError) for an unknown method.");
 
   py::class_<QualityResult>(m, "Quality",
                             "One evaluated grasp: the fields of a `graspq eval` JSON record. A metric that was "

@@ -27,5 +27,6 @@ PYBIND11_MODULE(_graspq, module) {
   graspq::python::bindWrench(module);
   graspq::python::bindEvaluation(module);
   graspq::python::bindAnalysis(module);  // after bindEvaluation: it adds methods to GraspedObject
+  graspq::python::bindBatch(module);  // after bindEvaluation: it holds Quality objects
   graspq::python::bindView(module);
 }

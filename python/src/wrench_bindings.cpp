@@ -1,6 +1,6 @@
 // Friction cones, wrench point sets, full hulls, the OWS ellipsoid and the object wrench space.
 #include "bindings.h"
-#include "graspq/hull/convex_hull.h"
+#include "graspq/hull/convex_hull_names.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/ellipsoid.h"
 #include "graspq/wrench/object_wrench_space.h"
@@ -61,13 +61,8 @@ void bindWrench(py::module_& m) {
       "for the Q1 convention.");
 
   py::class_<ConvexHull>(m, "ConvexHull", "The facets of a full 6-D hull by qhull: normals[j] . x <= offsets[j] inside.")
-      .def_property_readonly("status", [](const ConvexHull& h) {
-        switch (h.status) {
-          case ConvexHullStatus::kOk: return "ok";
-          case ConvexHullStatus::kRankDeficient: return "rank_deficient";
-          default: return "qhull_error";
-        }
-      }, "'ok', 'rank_deficient' or 'qhull_error'")
+      .def_property_readonly("status", [](const ConvexHull& h) { return std::string(toString(h.status)); },
+                             "'ok', 'rank_deficient' or 'qhull_error' (graspq.HullStatus)")
       .def_readonly("message", &ConvexHull::message)
       .def_readonly("options", &ConvexHull::options, "the qhull options actually used")
       .def_readonly("rank", &ConvexHull::rank)
@@ -108,7 +103,9 @@ void bindWrench(py::module_& m) {
 
   py::class_<OriginEllipsoid>(m, "Ellipsoid",
                               "An origin-centred ellipsoid E = {x : x^T A x <= 1} enclosing a point set (Borst et al.).")
-      .def_property_readonly("status", [](const OriginEllipsoid& e) { return std::string(toString(e.status)); })
+      .def_property_readonly("status", [](const OriginEllipsoid& e) { return std::string(toString(e.status)); },
+                             "'converged', 'iteration_limit', 'rank_deficient' or 'numerical_failure' "
+                             "(graspq.EllipsoidStatus)")
       .def_readonly("message", &OriginEllipsoid::message)
       .def_readonly("rank", &OriginEllipsoid::rank)
       .def_readonly("shape", &OriginEllipsoid::shape, "A (6 x 6)")

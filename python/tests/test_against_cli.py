@@ -12,8 +12,10 @@ METHODS = ["support", "pqh", "paper", "brute", "ellipsoid-qhull", "ellipsoid-par
 
 def test_methods_are_the_cli_methods():
     assert graspq.methods() == METHODS
-    assert graspq.method_metrics("support") == "q1,qows,qtws"
-    assert graspq.method_metrics("paper") == "qows"
+    assert graspq.method_metrics("support") == ("q1", "qows", "qtws")
+    assert graspq.method_metrics(graspq.Method.PAPER) == ("qows",)
+    with pytest.raises(ValueError, match=r"unknown method 'nope' \(available: support, pqh"):
+        graspq.method_metrics("nope")
 
 
 @pytest.mark.parametrize("method", METHODS)

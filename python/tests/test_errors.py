@@ -149,8 +149,11 @@ def test_bad_arrays(ellipsoid):
         ellipsoid.evaluate(*TRIPOD, metrics="q1,q2")
     with pytest.raises(graspq.InputError, match="threads must be >= 0"):
         ellipsoid.evaluate_batch([TRIPOD], threads=-1)
-    with pytest.raises(graspq.InputError, match="a grasp must be a graspq.Grasp"):
+    with pytest.raises(graspq.InputError, match=r"positions\[0\] must be an n x 3 array, got shape \(\) \(evaluate_batch takes .* a list of "
+                       "Grasp objects"):
         ellipsoid.evaluate_batch([42])
+    with pytest.raises(graspq.InputError, match="a grasp must be a graspq.Grasp"):
+        ellipsoid.evaluate_batch([TRIPOD, 42])
 
 
 def test_memory_budget_error_names_the_estimate(ellipsoid):

@@ -4,6 +4,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -270,15 +271,17 @@ class WorkingSet {
 
 }  // namespace
 
-std::string_view toString(EllipsoidStatus status) {
-  switch (status) {
-    case EllipsoidStatus::kConverged: return "converged";
-    case EllipsoidStatus::kIterationLimit: return "iteration limit";
-    case EllipsoidStatus::kRankDeficient: return "rank deficient";
-    case EllipsoidStatus::kNumericalFailure: return "numerical failure";
-  }
-  return "unknown";
-}
+namespace {
+constexpr std::array<NamedValue<EllipsoidStatus>, 4> kEllipsoidStatusNames{{
+    {EllipsoidStatus::kConverged, "converged"},
+    {EllipsoidStatus::kIterationLimit, "iteration_limit"},
+    {EllipsoidStatus::kRankDeficient, "rank_deficient"},
+    {EllipsoidStatus::kNumericalFailure, "numerical_failure"},
+}};
+}  // namespace
+
+std::span<const NamedValue<EllipsoidStatus>> ellipsoidStatusNames() { return kEllipsoidStatusNames; }
+std::string_view toString(EllipsoidStatus status) { return nameOf(ellipsoidStatusNames(), status); }
 
 double OriginEllipsoid::supportFunction(const Wrench& direction) const {
   return std::sqrt(std::max(0.0, direction.dot(shape_inverse * direction)));

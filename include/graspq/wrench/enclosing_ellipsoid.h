@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "graspq/names.h"
 #include "graspq/types.h"
 
 namespace graspq {
@@ -49,6 +50,9 @@ enum class EllipsoidStatus {
   kNumericalFailure,  ///< M(u) could not be factorized (message says where): no A
 };
 
+/// The status names ("converged", "iteration_limit", "rank_deficient", "numerical_failure"): the
+/// spelling of QualityStatus's table, words joined by underscores.
+std::span<const NamedValue<EllipsoidStatus>> ellipsoidStatusNames();
 std::string_view toString(EllipsoidStatus status);
 
 /// An origin-centred ellipsoid E = {x : x^T A x <= 1} enclosing a point set.
