@@ -69,12 +69,12 @@ def test_surface_equals_cli(ellipsoid, ellipsoid_grasps, cli, tmp_path):
         got.pop(key), expected.pop(key)
     assert got == expected
     assert surface.force_closure and surface.volume == expected["volume"] > 0
-    assert got["ows_edge_check"]["holds"] and got["ows_edge_check"]["q_ows_own_edges"] == pytest.approx(surface.q_ows, rel=1e-9)
+    assert got["ows_edge_check"]["holds"] and got["ows_edge_check"]["q_ows_own_edges"] == pytest.approx(surface.qows, rel=1e-9)
     # the PLY holds the finite points, in direction order, and the complete triangles
     written = plots.read_ply(ply)
-    finite = np.isfinite(surface.intensity)
-    np.testing.assert_allclose(written.vertices, surface.points[finite], rtol=1e-15, atol=0)
-    np.testing.assert_allclose(written.intensity, surface.intensity[finite], rtol=1e-15, atol=0)
+    finite = surface.admitted
+    np.testing.assert_allclose(written.vertices, surface.points.data[finite], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(written.intensity, surface.intensity.data[finite], rtol=1e-15, atol=0)
     renumber = np.cumsum(finite) - 1
     np.testing.assert_array_equal(written.faces, renumber[surface.triangles])
     np.testing.assert_allclose(np.linalg.norm(surface.directions, axis=1), 1.0, rtol=1e-14)
@@ -101,7 +101,7 @@ def test_symmetric_grasp_gives_a_symmetric_surface(ellipsoid):
     mirrored = directions * [1, 1, -1]
     index = {tuple(np.round(d, 12)): i for i, d in enumerate(directions)}
     partner = np.array([index[tuple(np.round(d, 12))] for d in mirrored])
-    both = np.isfinite(surface.intensity) & np.isfinite(surface.intensity[partner])
+    both = surface.admitted & surface.admitted[partner]
     assert both.mean() > 0.5
     np.testing.assert_allclose(surface.intensity[both], surface.intensity[partner][both], rtol=1e-9)
 
