@@ -163,13 +163,15 @@ def shaded_mesh(vertices: np.ndarray, triangles: np.ndarray, color=(0.72, 0.74, 
     return collection
 
 
-def _equal_axes(ax, points: np.ndarray, margin: float = 0.05) -> None:
+def _equal_axes(ax, points: np.ndarray, margin: float = 0.05, zoom: float = 1.25) -> None:
+    """Equal scales on the three axes around `points` (the box zoomed by `zoom`: 1.25 for a grasp
+    drawn without axes, less when the axes' tick labels must stay inside the figure)."""
     lo, hi = points.min(axis=0), points.max(axis=0)
     centre, half = (lo + hi) / 2, (hi - lo).max() / 2 * (1 + margin)
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_box_aspect((1, 1, 1), zoom=1.25)
+    ax.set_box_aspect((1, 1, 1), zoom=zoom)
 
 
 def _grasp_arrays(grasp) -> Tuple[np.ndarray, np.ndarray]:
@@ -220,9 +222,10 @@ def draw_grasp(ax, obj, grasp, friction: Optional[float] = None, cone_edges: Opt
 
 
 def draw_disturbance(ax, disturbance, length: float, color: str = "#ff7f0e") -> None:
-    """Draws a disturbance force as an arrow pushing on the surface: ``disturbance`` has 'position'
-    and 'direction' (a unit force), as GraspedObject.limiting_disturbance() returns it."""
-    p = np.asarray(disturbance["position"], float)
+    """Draws a disturbance force as an arrow of `length` (mesh units) pushing on the surface:
+    ``disturbance`` has 'position' and 'direction' (a unit force), as the LimitingDisturbance of
+    GraspedObject.limiting_disturbance() (or its to_dict())."""
+    p = np.asarray(disturbance["position"], float)  # a LimitingDisturbance or its dict
     u = np.asarray(disturbance["direction"], float)
     tail = p - length * u
     ax.quiver(*tail, *(length * u), color=color, linewidth=2.5, arrow_length_ratio=0.3, zorder=8)
@@ -236,6 +239,7 @@ def plot_grasp(obj, grasp, png: Optional[Union[str, os.PathLike]] = None, title:
     """A grasp on its mesh with contacts and friction cones. `obj` is a graspq.GraspedObject;
     `grasp` a graspq.Grasp, a (positions, normals) pair or a grasp-file dict. `vertical_axis`:
     the mesh axis drawn upwards ('y' for elephant.off and the bunny)."""
+    _check_vertical_axis(vertical_axis)
     fig = _figure("grasp")
     ax = fig.add_subplot(projection="3d")
     draw_grasp(ax, obj, grasp, friction=friction, cone_edges=cone_edges, cone_length=cone_length, title=title)
@@ -312,8 +316,12 @@ def _surface_arrays(surface) -> Tuple[np.ndarray, np.ndarray, Optional[np.ndarra
     if isinstance(surface, PlySurface):
         return surface.vertices, surface.faces, surface.colors, surface.intensity
     if hasattr(surface, "points") and hasattr(surface, "triangles"):
-        return (np.asarray(surface.points), np.asarray(surface.triangles), None,
-                np.asarray(getattr(surface, "intensity")))
+        if getattr(surface, "force_closure", True) is False:
+            raise ValueError(f"no disturbance surface to draw: the grasp is not force closure "
+                             f"(status {getattr(surface, 'status', 'not_force_closure')})")
+        # the bound surface: masked where no vertex admits the direction (NaN here, left out)
+        return (np.ma.filled(np.ma.asarray(surface.points, dtype=float), np.nan), np.asarray(surface.triangles),
+                None, np.ma.filled(np.ma.asarray(surface.intensity, dtype=float), np.nan))
     vertices, faces, *rest = surface
     return np.asarray(vertices, float), np.asarray(faces, int), None, (np.asarray(rest[0], float) if rest else None)
 
@@ -337,16 +345,17 @@ def draw_surface(ax, surface, title: Optional[str] = None, colorbar_figure: Opti
     reach = np.nanmax(np.abs(vertices[np.all(np.isfinite(vertices), axis=1)])) * 1.15
     for axis in np.eye(3):
         ax.plot(*np.stack([-reach * axis, reach * axis]).T, color="0.35", linewidth=0.6)
-    _equal_axes(ax, np.vstack([vertices[np.all(np.isfinite(vertices), axis=1)], [[0, 0, 0]]]))
-    ax.set_xlabel("$f_x$")
-    ax.set_ylabel("$f_y$")
-    ax.set_zlabel("$f_z$")
-    ax.tick_params(labelsize=7)
+    _equal_axes(ax, np.vstack([vertices[np.all(np.isfinite(vertices), axis=1)], [[0, 0, 0]]]), zoom=1.05)
+    ax.set_xlabel("$f_x$", labelpad=2)
+    ax.set_ylabel("$f_y$", labelpad=2)
+    ax.set_zlabel("$f_z$", labelpad=2)
+    ax.tick_params(labelsize=7, pad=1)
     if title:
         ax.set_title(title, fontsize=10)
     if colorbar_figure is not None:
         mappable = cm.ScalarMappable(norm=norm, cmap=cm.viridis)
-        colorbar_figure.colorbar(mappable, ax=ax, shrink=0.6, pad=0.08, label="disturbance intensity I(u)")
+        # pad: clear of the z tick labels and the z label, which a 3-D axes draws outside its box
+        colorbar_figure.colorbar(mappable, ax=ax, shrink=0.55, pad=0.06, label="disturbance intensity I(u)")
 
 
 def plot_surface(surface, png: Optional[Union[str, os.PathLike]] = None, title: Optional[str] = None,
@@ -354,6 +363,7 @@ def plot_surface(surface, png: Optional[Union[str, os.PathLike]] = None, title: 
     """The disturbance-force surface I(u) u of a grasp (Figs. 7 and 8): `surface` is the PLY of
     ``graspq surface --ply`` (path), a PlySurface, the bound surface object, or (vertices, faces,
     intensity). The larger the enclosed volume, the more robust the grasp."""
+    _check_vertical_axis(vertical_axis)
     fig = _figure("surface")
     ax = fig.add_subplot(projection="3d")
     draw_surface(ax, surface, title=title, colorbar_figure=fig)
@@ -366,19 +376,64 @@ def plot_surface(surface, png: Optional[Union[str, os.PathLike]] = None, title: 
 # Two grasps side by side
 
 
+def _pair(value, name: str) -> list:
+    """A sequence of two (one per grasp), or a ValueError naming the argument."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ValueError(f"plot_pair: {name} must be two values, one per grasp (or True / None), got {value!r}")
+    return list(value)
+
+
+def _check_vertical_axis(vertical_axis: str) -> None:
+    if vertical_axis not in ("x", "y", "z"):
+        raise ValueError(f"vertical_axis must be 'x', 'y' or 'z', got {vertical_axis!r}")
+
+
 def plot_pair(obj, grasp_a, grasp_b, png: Optional[Union[str, os.PathLike]] = None,
-              titles: Optional[Sequence[str]] = None, surfaces: Optional[Sequence] = None,
+              titles: Optional[Sequence[str]] = None, surfaces: Union[None, bool, Sequence] = None,
               friction: Optional[float] = None, cone_edges: Optional[int] = None,
               suptitle: Optional[str] = None, elevation: float = 25.0, azimuth: float = -60.0,
-              vertical_axis: str = "z", disturbances: Optional[Sequence] = None) -> Figure:
+              vertical_axis: str = "z", disturbances: Union[None, bool, Sequence] = None,
+              directions: int = 642) -> Figure:
     """Two grasps of one object side by side (Fig. 6), each above its disturbance surface when
-    `surfaces` (two PLY paths or surface objects) is given (Figs. 7 and 8). The surfaces are drawn
-    in the object's frame (force directions), viewed like the object. `disturbances`: for each grasp
-    a disturbance to draw as an arrow (GraspedObject.limiting_disturbance()), or None."""
-    titles = list(titles) if titles is not None else ["", ""]
+    `surfaces` is given (Figs. 7 and 8).
+
+    Arguments:
+      obj: the graspq.GraspedObject; grasp_a, grasp_b: Grasp objects, (positions, normals) pairs
+          or grasp-file dicts.
+      png: where to save the figure (SIZES['pair'] or SIZES['pair_surfaces'] at DPI), or None.
+      titles: two titles (default: none).
+      surfaces: None or False (no surfaces), True (computed here by obj.disturbance_surface with
+          `directions`, friction and cone_edges), or two surfaces (PLY paths, DisturbanceSurface
+          objects or (vertices, faces[, intensity]) tuples). The surfaces are drawn in the object's
+          frame (force directions), viewed like the object.
+      friction, cone_edges: the friction model of the cones drawn (and of surfaces=True); default
+          each grasp's own, else 0.5 and 8.
+      disturbances: None, True (each grasp's LimitingDisturbance, computed here) or two
+          disturbances (LimitingDisturbance, its dict, or None) drawn as arrows.
+      elevation, azimuth: the view in degrees; vertical_axis: 'x', 'y' or 'z', the mesh axis drawn up.
+
+    Raises ValueError for an argument that is not one of these.
+    """
+    _check_vertical_axis(vertical_axis)
+    titles = _pair(titles, "titles") if titles is not None else ["", ""]
+    grasps = (grasp_a, grasp_b)
+    if surfaces is True:
+        surfaces = [obj.disturbance_surface(g, **_model_keywords(friction, cone_edges), directions=directions)
+                    for g in map(_as_grasp, grasps)]
+    elif surfaces is False:
+        surfaces = None
+    elif surfaces is not None:
+        surfaces = _pair(surfaces, "surfaces")
+    if disturbances is True:
+        disturbances = [obj.limiting_disturbance(g, **_model_keywords(friction, cone_edges))
+                        for g in map(_as_grasp, grasps)]
+    elif disturbances is False:
+        disturbances = None
+    elif disturbances is not None:
+        disturbances = _pair(disturbances, "disturbances")
     fig = _figure("pair_surfaces" if surfaces is not None else "pair")
     rows = 2 if surfaces is not None else 1
-    for k, grasp in enumerate((grasp_a, grasp_b)):
+    for k, grasp in enumerate(grasps):
         ax = fig.add_subplot(rows, 2, k + 1, projection="3d")
         draw_grasp(ax, obj, grasp, friction=friction, cone_edges=cone_edges, title=titles[k])
         if disturbances is not None and disturbances[k] is not None:
@@ -395,21 +450,57 @@ def plot_pair(obj, grasp_a, grasp_b, png: Optional[Union[str, os.PathLike]] = No
     return _save(fig, png)
 
 
+def _as_grasp(grasp):
+    """A graspq.Grasp of any form _grasp_arrays reads (a Grasp is returned as is)."""
+    from . import Grasp
+
+    if isinstance(grasp, Grasp):
+        return grasp
+    if isinstance(grasp, dict):
+        return Grasp.from_dict(grasp)
+    positions, normals = _grasp_arrays(grasp)
+    return Grasp(positions, normals)
+
+
+def _model_keywords(friction: Optional[float], cone_edges: Optional[int]) -> Dict[str, Union[float, int]]:
+    """friction= and cone_edges= of a computation (a grasp's own values override them)."""
+    out: Dict[str, Union[float, int]] = {}
+    if friction is not None:
+        out["friction"] = friction
+    if cone_edges is not None:
+        out["cone_edges"] = cone_edges
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # Command line
 
 
 def _pick_grasps(path: str, ids: Optional[Iterable[str]]):
-    from . import read_grasps
+    """The grasps of a grasp file with these ids (all of them when None). Malformed lines are
+    skipped with a warning on stderr, as `graspq eval` skips them, unless a requested id is on one
+    (then its line's error is raised)."""
+    from . import read_grasp_file
 
-    grasps = read_grasps(path)
-    if not ids:
-        return grasps
-    by_id = {g.id: g for g in grasps}
-    missing = [i for i in ids if i not in by_id]
-    if missing:
-        raise SystemExit(f"graspq.plots: error: {path}: no grasp with id {', '.join(missing)}")
-    return [by_id[i] for i in ids]
+    lines = read_grasp_file(path)
+    good = [line.grasp for line in lines if line.grasp is not None]
+    bad = [line for line in lines if line.grasp is None]
+    wanted = list(ids) if ids else None
+    for line in bad:
+        if wanted is None or line.id not in wanted:
+            print(f"graspq.plots: warning: skipped {line.error}", file=sys.stderr)
+    if wanted is None:
+        if not good:
+            raise ValueError(f"{path}: no valid grasp in the file")
+        return good
+    by_id = {g.id: g for g in good}
+    for i in wanted:
+        if i not in by_id:
+            broken = [line.error for line in bad if line.id == i]
+            if broken:
+                raise ValueError(broken[0])
+            raise ValueError(f"{path}: no grasp with id {i}")
+    return [by_id[i] for i in wanted]
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

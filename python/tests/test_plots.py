@@ -149,3 +149,49 @@ def test_two_grasps_side_by_side(ellipsoid, ellipsoid_grasps, tmp_path):
                              str(tmp_path / "b.ply"), "--png", str(png)], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     check_png(png, "pair_surfaces")
+
+
+def test_pair_with_computed_surfaces_and_disturbances(ellipsoid, ellipsoid_grasps, tmp_path):
+    """surfaces=True and disturbances=True compute them (a TypeError once)."""
+    png = tmp_path / "pair_true.png"
+    fig = plots.plot_pair(ellipsoid, ellipsoid_grasps[1], ellipsoid_grasps[5], png, titles=["tripod", "power"],
+                          surfaces=True, disturbances=True, directions=162)
+    check_png(png, "pair_surfaces")
+    assert len([ax for ax in fig.axes if ax.name == "3d"]) == 4
+    plots.plot_surface(ellipsoid.disturbance_surface(ellipsoid_grasps[1], directions=162))  # masked arrays
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(surfaces=["only-one.ply"]), r"surfaces must be two values, one per grasp"),
+    (dict(titles="ab"), r"titles must be two values"),
+    (dict(disturbances=[None]), r"disturbances must be two values"),
+    (dict(vertical_axis="w"), r"vertical_axis must be 'x', 'y' or 'z', got 'w'"),
+])
+def test_pair_arguments_are_checked(ellipsoid, ellipsoid_grasps, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        plots.plot_pair(ellipsoid, ellipsoid_grasps[1], ellipsoid_grasps[5], **kwargs)
+
+
+def test_surface_of_a_grasp_without_force_closure_is_a_clear_error(ellipsoid, ellipsoid_grasps):
+    surface = ellipsoid.disturbance_surface(ellipsoid_grasps[0], directions=162)  # a pinch
+    with pytest.raises(ValueError, match="not force closure"):
+        plots.plot_surface(surface)
+
+
+def test_grasp_command_skips_unrelated_bad_lines(tmp_path):
+    """python3 -m graspq.plots grasp --id X reads the file as eval does: bad lines are skipped."""
+    from conftest import ELLIPSOID, ELLIPSOID_GRASPS
+    lines = ELLIPSOID_GRASPS.read_text().splitlines()
+    grasps = tmp_path / "g.jsonl"
+    grasps.write_text("\n".join([lines[0], "{not json", '{"id": "bad", "contacts": []}', *lines[1:]]) + "\n")
+    png = tmp_path / "grasp.png"
+    run = [sys.executable, "-m", "graspq.plots", "grasp", "--mesh", str(ELLIPSOID), "--grasps", str(grasps)]
+    result = subprocess.run(run + ["--id", "tripod", "--png", str(png)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert "warning: skipped" in result.stderr and ":2:" in result.stderr
+    check_png(png, "grasp")
+    result = subprocess.run(run + ["--id", "bad", "--png", str(png)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1 and "graspq.plots: error:" in result.stderr and ":3:" in result.stderr
+    with pytest.raises(ValueError, match="no grasp with id nope"):
+        plots._pick_grasps(str(grasps), ["nope"])
+    assert [g.id for g in plots._pick_grasps(str(grasps), None)] == [line.split('"')[3] for line in lines]
