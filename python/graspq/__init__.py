@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import os
 from functools import lru_cache
-from typing import List, Optional, Union
+from typing import TYPE_CHECKING, List, Optional, Sequence, Union
 
 try:
     from . import _graspq
@@ -52,15 +52,15 @@ from . import results as _results
 
 __all__ = [name for name in dir(_graspq) if not name.startswith("_")] + [
     "q1", "q_ows", "load_object", "view", "View", "__version__", "KendallTau", "DiscordantPair",
-    "LimitingDisturbance"] + list(_names.__all__)
+    "LimitingDisturbance", "kendall_tau", "most_discordant_pairs"] + list(_names.__all__)
 
 
 # ---- the Python layer over the compiled module ------------------------------------------------
 # GraspedObject.evaluate_batch takes arrays (graspq/_batch.py); the compiled batch stays reachable
 # as _evaluate_grasps, which the array form calls with every evaluation keyword passed through.
 if not hasattr(_graspq.GraspedObject, "_evaluate_grasps"):
-    _graspq.GraspedObject._evaluate_grasps = _graspq.GraspedObject.evaluate_batch
-    _graspq.GraspedObject.evaluate_batch = _batch.evaluate_batch
+    _graspq.GraspedObject._evaluate_grasps = _graspq.GraspedObject.evaluate_batch  # type: ignore[assignment,method-assign]
+    _graspq.GraspedObject.evaluate_batch = _batch.evaluate_batch  # type: ignore[assignment,method-assign]
     _compiled_limiting_disturbance = _graspq.GraspedObject.limiting_disturbance
 
     def _limiting_disturbance(self, grasp, normals=None, *, friction=0.5, cone_edges=8, **options):
@@ -76,27 +76,27 @@ if not hasattr(_graspq.GraspedObject, "_evaluate_grasps"):
         return _results.limiting_disturbance_from(
             _compiled_limiting_disturbance(self, grasp, normals, friction=friction, cone_edges=cone_edges, **options))
 
-    _graspq.GraspedObject.limiting_disturbance = _limiting_disturbance
-
-_compiled_kendall_tau = _graspq.kendall_tau
-_compiled_most_discordant_pairs = _graspq.most_discordant_pairs
+    _graspq.GraspedObject.limiting_disturbance = _limiting_disturbance  # type: ignore[assignment,method-assign]
 
 
-def kendall_tau(x, y) -> KendallTau:
+
+def kendall_tau(x: Sequence[float], y: Sequence[float]) -> KendallTau:
     """Kendall's tau-b of paired values x and y (sequences of floats of equal length), with ties,
     by Knight's O(n log n) algorithm; `graspq compare` ranks Q1 (x) against Q_OWS (y) with it.
     Returns a KendallTau (n, pairs, ties_x, ties_y, ties_both, concordant, discordant, tau_b;
     tau_b None when n < 2 or a variable is constant)."""
-    return KendallTau(**_compiled_kendall_tau(x, y))
+    return KendallTau(**_graspq._kendall_tau(x, y))
 
 
-def most_discordant_pairs(x, y, count: int = 5) -> List[DiscordantPair]:
+def most_discordant_pairs(x: Sequence[float], y: Sequence[float], count: int = 5) -> List[DiscordantPair]:
     """The `count` pairs of items that two positive metrics x and y (sequences of floats of equal
     length) order most oppositely, largest discordance sqrt(ln(x_a/x_b) ln(y_b/y_a)) first, as
     DiscordantPair objects (indices into x and y)."""
-    return [DiscordantPair(**pair) for pair in _compiled_most_discordant_pairs(x, y, count)]
+    return [DiscordantPair(**pair) for pair in _graspq._most_discordant_pairs(x, y, count)]
 
-PathLike = Union[str, "os.PathLike[str]"]
+if TYPE_CHECKING:
+    from ._graspq import ConeConventionArg, MethodArg
+PathLike = Union[str, "os.PathLike[str]"]  # type: ignore[misc]  (the stub has the same alias)
 
 
 @lru_cache(maxsize=8)
@@ -120,7 +120,8 @@ def load_object(source: Union[PathLike, GraspedObject], lenient_stl: bool = Fals
 
 
 def q1(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: float = 0.5, cone_edges: int = 8,
-       torque_scale: Optional[float] = None, cone_convention: str = "unit-edges", method: str = "pqh") -> float:
+       torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
+       method: MethodArg = "pqh") -> float:
     """Ferrari-Canny Q1 of one grasp: the radius of the largest origin-centred ball inside the grasp
     wrench space, torques divided by ``torque_scale`` (default: the object's rho, GraspIt!'s
     convention). 0.0 when the grasp is not force closure.
@@ -139,11 +140,11 @@ def q1(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: flo
     quality = load_object(obj).evaluate(positions, normals, method=method, metrics="q1", friction=friction,
                                         cone_edges=cone_edges, torque_scale=torque_scale,
                                         cone_convention=cone_convention)
-    return quality.q1
+    return float(quality.q1 or 0.0)
 
 
 def q_ows(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: float = 0.5, cone_edges: int = 8,
-          cone_convention: str = "unit-edges", method: str = "support") -> float:
+          cone_convention: ConeConventionArg = "unit-edges", method: MethodArg = "support") -> float:
     """Q_OWS of one grasp (Strandberg & Wahlberg 2006; Eq. 3 of Liu & Carpin): how far the object
     wrench space can be inflated inside the grasp wrench space, i.e. the largest disturbance force
     that, pushing anywhere on the object's surface (within the friction cone there), the grasp
@@ -165,4 +166,4 @@ def q_ows(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: 
     """
     quality = load_object(obj).evaluate(positions, normals, method=method, metrics="qows", friction=friction,
                                         cone_edges=cone_edges, cone_convention=cone_convention)
-    return quality.qows
+    return float(quality.qows or 0.0)

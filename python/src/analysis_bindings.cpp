@@ -209,7 +209,7 @@ py::tuple surfacePoints(const std::vector<SurfacePoint>& points, const std::vect
 void bindAnalysis(py::module_& m) {
   // ---- rankings (graspq compare)
   m.def(
-      "kendall_tau",
+      "_kendall_tau",  // graspq.kendall_tau wraps it in a KendallTau
       [](const std::vector<double>& x, const std::vector<double>& y) {
         const KendallTau tau = kendallTau(x, y);
         const nlohmann::ordered_json out = {
@@ -230,7 +230,7 @@ void bindAnalysis(py::module_& m) {
   m.def("descending_ranks", [](const std::vector<double>& values) { return descendingRanks(values); }, py::arg("values"),
         "descending_ranks(values) -> list[int]: competition ranks, 1 for the largest, ties share the smallest rank.");
   m.def(
-      "most_discordant_pairs",
+      "_most_discordant_pairs",  // graspq.most_discordant_pairs wraps each in a DiscordantPair
       [](const std::vector<double>& x, const std::vector<double>& y, std::size_t count) {
         nlohmann::ordered_json out = nlohmann::ordered_json::array();
         for (const DiscordantPair& p : mostDiscordantPairs(x, y, count)) {
@@ -271,18 +271,18 @@ void bindAnalysis(py::module_& m) {
 
   py::class_<PyPlanResult>(m, "PlanResult", "What a planning run found and did (the counts `graspq plan` prints).")
       .def_readonly("ranking", &PyPlanResult::ranking, "at most `top` force-closure grasps, best first")
-      .def_property_readonly("candidates", [](const PyPlanResult& r) { return r.result.candidates; })
-      .def_property_readonly("evaluated", [](const PyPlanResult& r) { return r.result.evaluated; })
-      .def_property_readonly("force_closure", [](const PyPlanResult& r) { return r.result.force_closure; })
-      .def_property_readonly("not_force_closure", [](const PyPlanResult& r) { return r.result.not_force_closure; })
-      .def_property_readonly("failed", [](const PyPlanResult& r) { return r.result.failed; })
-      .def_property_readonly("rejected_too_close", [](const PyPlanResult& r) { return r.result.rejected_too_close; })
-      .def_property_readonly("rejected_ray_missed", [](const PyPlanResult& r) { return r.result.rejected_ray_missed; })
+      .def_property_readonly("candidates", [](const PyPlanResult& r) { return r.result.candidates; }, "candidates drawn")
+      .def_property_readonly("evaluated", [](const PyPlanResult& r) { return r.result.evaluated; }, "candidates evaluated (the others were rejected before evaluation)")
+      .def_property_readonly("force_closure", [](const PyPlanResult& r) { return r.result.force_closure; }, "evaluated candidates that are force closure")
+      .def_property_readonly("not_force_closure", [](const PyPlanResult& r) { return r.result.not_force_closure; }, "evaluated candidates that are not force closure")
+      .def_property_readonly("failed", [](const PyPlanResult& r) { return r.result.failed; }, "evaluated candidates with status numerical_failure or degenerate_input")
+      .def_property_readonly("rejected_too_close", [](const PyPlanResult& r) { return r.result.rejected_too_close; }, "candidates rejected: two contacts closer than min_separation")
+      .def_property_readonly("rejected_ray_missed", [](const PyPlanResult& r) { return r.result.rejected_ray_missed; }, "antipodal candidates rejected: the ray left the object nowhere")
       .def_property_readonly("stopped", [](const PyPlanResult& r) { return r.result.stopped; },
                              "True when Ctrl-C ended the run early (the ranking is of what was evaluated)")
       .def_property_readonly("seconds", [](const PyPlanResult& r) { return r.result.seconds; },
                              "wall time of the parallel loop (object set-up excluded)")
-      .def_property_readonly("threads", [](const PyPlanResult& r) { return r.result.threads; })
+      .def_property_readonly("threads", [](const PyPlanResult& r) { return r.result.threads; }, "worker threads used")
       .def("records", [](const PyPlanResult& r) {
         py::list out;
         for (const PlannedRecord& record : r.ranking) out.append(toPython(record.record));
@@ -299,12 +299,12 @@ void bindAnalysis(py::module_& m) {
   py::class_<PySurface>(m, "DisturbanceSurface",
                         "The disturbance-force surface I(u) u of a grasp over an icosphere of force directions u "
                         "(Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015), with the JSON `graspq surface` prints.")
-      .def_readonly("force_closure", &PySurface::force_closure)
-      .def_property_readonly("status", [](const PySurface& s) { return s.summary["status"].get<std::string>(); })
+      .def_readonly("force_closure", &PySurface::force_closure, "True when the grasp is force closure (only then is there a surface)")
+      .def_property_readonly("status", [](const PySurface& s) { return s.summary["status"].get<std::string>(); }, "the support method's status of the grasp: 'ok', 'not_force_closure', ...")
       .def_property_readonly("message", [](const PySurface& s) {
         return s.summary.contains("message") ? std::optional<std::string>(s.summary["message"].get<std::string>())
                                              : std::nullopt;
-      })
+      }, "detail for a status other than ok (None when there is none)")
       .def_property_readonly("volume", [](const PySurface& s) {
         return s.summary.contains("volume") ? std::optional<double>(s.summary["volume"].get<double>()) : std::nullopt;
       }, "the enclosed volume (the larger, the more robust the grasp); None unless force closure")

@@ -267,8 +267,8 @@ void bindEvaluation(py::module_& m) {
   py::class_<QualityResult>(m, "Quality",
                             "One evaluated grasp: the fields of a `graspq eval` JSON record. A metric that was "
                             "not selected is None (and absent from to_dict()).")
-      .def_property_readonly("id", [](const QualityResult& r) { return r.evaluation.id; })
-      .def_property_readonly("force_closure", [](const QualityResult& r) { return r.quality().force_closure; })
+      .def_property_readonly("id", [](const QualityResult& r) { return r.evaluation.id; }, "the grasp id ('' when none was given)")
+      .def_property_readonly("force_closure", [](const QualityResult& r) { return r.quality().force_closure; }, "True when the origin is strictly inside the GWS")
       .def_property_readonly("q1", [](const QualityResult& r) { return metricValue(r.metrics.q1, r.quality().q1); },
                              "Ferrari-Canny Q1 (torques / torque_scale), 0 unless force closure")
       .def_property_readonly("qows", [](const QualityResult& r) { return metricValue(r.metrics.qows, r.quality().qows); },
@@ -278,18 +278,18 @@ void bindEvaluation(py::module_& m) {
                              "the ellipsoid approximation of Q_OWS (approximate; <= qows)")
       .def_property_readonly("qtws", [](const QualityResult& r) { return metricValue(r.metrics.qtws, r.quality().qtws); },
                              "Q_TWS for the task wrenches given")
-      .def_property_readonly("method", [](const QualityResult& r) { return std::string(toString(r.quality().method)); })
+      .def_property_readonly("method", [](const QualityResult& r) { return std::string(toString(r.quality().method)); }, "the method name (graspq.Method)")
       .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality().status)); },
                              "'ok', 'not_force_closure', 'degenerate_input' or 'numerical_failure'")
       .def_property_readonly("time_us", [](const QualityResult& r) { return r.evaluation.time_us; }, "this grasp's compute time (object set-up excluded)")
-      .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality().facets_built; })
-      .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality().full_hull_facets; })
+      .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality().facets_built; }, "hull facets the method built")
+      .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality().full_hull_facets; }, "facets of the full hull (methods that build it; 0 otherwise)")
       .def_property_readonly("friction", [](const QualityResult& r) {
         return r.has_model ? std::optional<double>(r.evaluation.model.friction) : std::nullopt;
-      })
+      }, "the friction coefficient mu the grasp was evaluated with (None for raw wrench points)")
       .def_property_readonly("cone_edges", [](const QualityResult& r) {
         return r.has_model ? std::optional<int>(r.evaluation.model.cone_edges) : std::nullopt;
-      })
+      }, "the friction cone edges d it was evaluated with (None for raw wrench points)")
       .def_property_readonly("message", [](const QualityResult& r) {
         return r.quality().message.empty() ? std::nullopt : std::optional<std::string>(r.quality().message);
       }, "detail for a status other than 'ok' (None when there is none)")
@@ -319,11 +319,11 @@ void bindEvaluation(py::module_& m) {
            "moved to the closest surface point and takes that triangle's normal when evaluated (as a grasp "
            "file's contact without \"normal\"). Raises InputError for a non-finite coordinate or a zero "
            "normal (the library's messages).")
-      .def_readwrite("id", &GraspSpec::id)
+      .def_readwrite("id", &GraspSpec::id, "the grasp id (the records' \"id\")")
       .def_property_readonly("positions", [](const GraspSpec& g) { return contactColumn(g, false); }, "N x 3 (a copy)")
       .def_property_readonly("normals", [](const GraspSpec& g) { return contactColumn(g, true); }, "N x 3 (a copy)")
-      .def_readonly("friction", &GraspSpec::friction)
-      .def_readonly("cone_edges", &GraspSpec::cone_edges)
+      .def_readonly("friction", &GraspSpec::friction, "its own friction coefficient mu, or None (the evaluation's applies)")
+      .def_readonly("cone_edges", &GraspSpec::cone_edges, "its own friction cone edges d, or None (the evaluation's apply)")
       .def_readonly("contacts_without_normal", &GraspSpec::contacts_without_normal,
                     "indices of the contacts given without a normal (snapped to the surface when evaluated)")
       .def("__len__", [](const GraspSpec& g) { return g.contacts.size(); })
@@ -349,7 +349,7 @@ void bindEvaluation(py::module_& m) {
 
   py::class_<GraspLine>(m, "GraspLine", "One line of a grasp file: a grasp, or the error that line produced.")
       .def_readonly("line", &GraspLine::line, "1-based line number")
-      .def_readonly("id", &GraspLine::id)
+      .def_readonly("id", &GraspLine::id, "the grasp's id (or the line's, when it is malformed)")
       .def_readonly("grasp", &GraspLine::grasp, "the Grasp, or None when the line is malformed")
       .def_property_readonly("error", [](const GraspLine& l) {
         return l.error.empty() ? std::nullopt : std::optional<std::string>(l.error);
@@ -404,16 +404,16 @@ void bindEvaluation(py::module_& m) {
            ".warnings. Raises InputError for a bad file.")
       .def_property_readonly(
           "mesh", [](const PyGraspedObject& o) -> const TriangleMesh& { return o.object().mesh(); },
-          py::return_value_policy::reference_internal)
+          py::return_value_policy::reference_internal, "the graspq.Mesh (vertices V x 3, triangles T x 3)")
       .def_property_readonly(
           "properties", [](const PyGraspedObject& o) -> const MeshProperties& { return o.object().properties(); },
           py::return_value_policy::reference_internal, "MeshProperties (centre of mass, rho, normals, ...)")
-      .def_property_readonly("rho", [](const PyGraspedObject& o) { return o.object().properties().rho; })
+      .def_property_readonly("rho", [](const PyGraspedObject& o) { return o.object().properties().rho; }, "rho: the largest distance from the centre of mass to a vertex (mesh units), the default torque scale")
       .def_property_readonly("center_of_mass",
-                             [](const PyGraspedObject& o) { return Eigen::Vector3d(o.object().properties().center_of_mass); })
+                             [](const PyGraspedObject& o) { return Eigen::Vector3d(o.object().properties().center_of_mass); }, "(3,) centre of mass of the solid (mesh units; the area centroid for an open mesh)")
       .def_property_readonly("source", &PyGraspedObject::source, "the file it was read from, or 'mesh'")
-      .def_property_readonly("format", &PyGraspedObject::format)
-      .def_property_readonly("warnings", &PyGraspedObject::warnings)
+      .def_property_readonly("format", &PyGraspedObject::format, "the mesh format read ('off', 'stl-binary', ...; 'arrays' for a Mesh)")
+      .def_property_readonly("warnings", &PyGraspedObject::warnings, "the MeshWarning texts issued when it was made (list of str)")
       .def(
           "object_wrench_space",
           [](const PyGraspedObject& o, double friction, int cone_edges, const std::string& cone_convention,

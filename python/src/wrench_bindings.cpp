@@ -63,9 +63,9 @@ void bindWrench(py::module_& m) {
   py::class_<ConvexHull>(m, "ConvexHull", "The facets of a full 6-D hull by qhull: normals[j] . x <= offsets[j] inside.")
       .def_property_readonly("status", [](const ConvexHull& h) { return std::string(toString(h.status)); },
                              "'ok', 'rank_deficient' or 'qhull_error' (graspq.HullStatus)")
-      .def_readonly("message", &ConvexHull::message)
+      .def_readonly("message", &ConvexHull::message, "why, when status is not ok (qhull's text); empty otherwise")
       .def_readonly("options", &ConvexHull::options, "the qhull options actually used")
-      .def_readonly("rank", &ConvexHull::rank)
+      .def_readonly("rank", &ConvexHull::rank, "numerical affine rank of the points (6 for a full hull)")
       .def_readonly("normals", &ConvexHull::normals, "F x 6 unit outward facet normals")
       .def_readonly("offsets", &ConvexHull::offsets, "F facet offsets")
       .def_readonly("vertices", &ConvexHull::vertices, "indices of the hull's vertices (when asked for)")
@@ -106,20 +106,20 @@ void bindWrench(py::module_& m) {
       .def_property_readonly("status", [](const OriginEllipsoid& e) { return std::string(toString(e.status)); },
                              "'converged', 'iteration_limit', 'rank_deficient' or 'numerical_failure' "
                              "(graspq.EllipsoidStatus)")
-      .def_readonly("message", &OriginEllipsoid::message)
-      .def_readonly("rank", &OriginEllipsoid::rank)
+      .def_readonly("message", &OriginEllipsoid::message, "why, when the status is not converged; empty otherwise")
+      .def_readonly("rank", &OriginEllipsoid::rank, "numerical rank of the points")
       .def_readonly("shape", &OriginEllipsoid::shape, "A (6 x 6)")
       .def_readonly("shape_inverse", &OriginEllipsoid::shape_inverse, "A^-1 (6 x 6)")
-      .def_readonly("log_det_shape", &OriginEllipsoid::log_det_shape)
-      .def_readonly("log_volume", &OriginEllipsoid::log_volume)
+      .def_readonly("log_det_shape", &OriginEllipsoid::log_det_shape, "ln det A")
+      .def_readonly("log_volume", &OriginEllipsoid::log_volume, "ln of the ellipsoid's 6-D volume")
       .def_readonly("volume_ratio_bound", &OriginEllipsoid::volume_ratio_bound,
                     "certified bound on vol(E) / vol(minimum-volume ellipsoid)")
-      .def_readonly("max_mahalanobis", &OriginEllipsoid::max_mahalanobis)
-      .def_readonly("iterations", &OriginEllipsoid::iterations)
-      .def_readonly("newton_steps", &OriginEllipsoid::newton_steps)
+      .def_readonly("max_mahalanobis", &OriginEllipsoid::max_mahalanobis, "max over the points of x^T A x (<= 1 up to rounding: E encloses them)")
+      .def_readonly("iterations", &OriginEllipsoid::iterations, "Wolfe-Atwood iterations run")
+      .def_readonly("newton_steps", &OriginEllipsoid::newton_steps, "Newton steps taken")
       .def_readonly("support", &OriginEllipsoid::support, "indices of the points with positive weight")
-      .def_readonly("weights", &OriginEllipsoid::weights)
-      .def_property_readonly("valid", &OriginEllipsoid::valid)
+      .def_readonly("weights", &OriginEllipsoid::weights, "the weights of the points in `support` (they sum to 1)")
+      .def_property_readonly("valid", &OriginEllipsoid::valid, "True when shape is defined (converged or iteration_limit)")
       .def(
           "support_function",
           [](const OriginEllipsoid& e, const py::handle& directions) {
@@ -155,7 +155,7 @@ void bindWrench(py::module_& m) {
           py::return_value_policy::reference_internal,
           "the m*d x 6 OWS points (torques divided by the torque scale), a read-only view")
       .def("__len__", [](const ObjectWrenchSpace& ows) { return ows.points().rows(); })
-      .def_property_readonly("empty", &ObjectWrenchSpace::empty)
+      .def_property_readonly("empty", &ObjectWrenchSpace::empty, "True when the OWS has no points (no vertex with a usable normal)")
       .def(
           "build_support_index",
           [](const ObjectWrenchSpace& ows) {
