@@ -96,7 +96,7 @@ def most_discordant_pairs(x: Sequence[float], y: Sequence[float], count: int = 5
 
 if TYPE_CHECKING:
     from ._graspq import ConeConventionArg, MethodArg
-PathLike = Union[str, "os.PathLike[str]"]  # type: ignore[misc]  (the stub has the same alias)
+PathLike = Union[str, "os.PathLike[str]"]  # type: ignore[misc]  # the stub has the same alias
 
 
 @lru_cache(maxsize=8)
