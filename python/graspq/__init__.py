@@ -13,9 +13,16 @@ basis, centre of mass, torque scale, what a non-force-closure grasp returns) are
     >>> q = obj.evaluate(p, n)                                   # method 'support': q1 and qows
     >>> q.force_closure, q.q1, q.qows, q.to_dict()["status"]
 
+Batches of arrays: ``obj.evaluate_batch(P, N)`` with P and N of shape B x n x 3 (or lists of
+n_i x 3 arrays) returns a BatchQuality of numpy arrays (q1, qows, force_closure, status, ...) and
+the CLI's records (to_dicts(), to_records()). Names: the enums of graspq.names (Method, Metric,
+ConeConvention, OwsModel, OwsVertices, AdmissibleCone, Sampler, RankingMetric, Status,
+HullStatus, EllipsoidStatus) hold exactly the names the keywords take and the results return.
+
 Functions and classes: GraspedObject (evaluate, evaluate_batch, object_wrench_space, ows_points,
 sample_surface, sample_grasps, closest_points, ray_hits, plan, disturbance_surface,
-limiting_disturbance), Grasp, Quality, PlanResult, DisturbanceSurface, q1, q_ows, load_mesh, Mesh,
+limiting_disturbance), Grasp, Quality, BatchQuality, PlanResult, DisturbanceSurface, KendallTau,
+DiscordantPair, LimitingDisturbance, q1, q_ows, load_mesh, Mesh,
 mesh_properties, read_grasps, read_grasp_file, read_task_wrenches, friction_cone_edges,
 grasp_wrench_points, convex_hull, support_function, brute_force_quality, partial_hull_q1,
 support_quality, paper_qows, minimum_volume_enclosing_ellipsoid, kendall_tau, descending_ranks,
