@@ -41,9 +41,9 @@ def main():
     qows = np.array([q.qows for _, q in kept])
     tau = graspq.kendall_tau(q1, qows)
     pair = graspq.most_discordant_pairs(q1, qows, 1)[0]
-    a, b = pair["preferred_by_x"], pair["preferred_by_y"]  # a: preferred by Q1, b: by Q_OWS
+    a, b = pair.preferred_by_x, pair.preferred_by_y  # a: preferred by Q1, b: by Q_OWS
     rank_q1, rank_qows = graspq.descending_ranks(q1), graspq.descending_ranks(qows)
-    print(f"{len(kept)} force-closure grasps of {args.samples}; Kendall tau-b (Q1 vs Q_OWS) = {tau['tau_b']:.3f}",
+    print(f"{len(kept)} force-closure grasps of {args.samples}; Kendall tau-b (Q1 vs Q_OWS) = {tau.tau_b:.3f}",
           file=sys.stderr)
 
     fig = Figure(figsize=plots.SIZES["ranking"], dpi=plots.DPI)
@@ -55,7 +55,7 @@ def main():
     ax.set_xlabel("Q1 (torques / rho)")
     ax.set_ylabel("Q_OWS")
     ax.set_title(f"{mesh.name if hasattr(mesh, 'name') else mesh}: {len(kept)} grasps, Kendall tau-b = "
-                 f"{tau['tau_b']:.3f}", fontsize=10)
+                 f"{tau.tau_b:.3f}", fontsize=10)
     ax.grid(True, linewidth=0.3)
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
@@ -66,15 +66,16 @@ def main():
     for k, who in ((a, "Q1"), (b, "Q_OWS")):
         g, q = kept[k]
         limit = obj.limiting_disturbance(g)
+        assert limit is not None  # a force-closure grasp
         limits.append(limit)
         titles.append(f"{g.id}, preferred by {who}\nQ1 = {q.q1:.4f} (rank {rank_q1[k]}), "
                       f"Q_OWS = {q.qows:.4f} (rank {rank_qows[k]})\nresists any disturbance up to "
-                      f"{limit['intensity']:.4f} (arrow: the limiting one)")
+                      f"{limit.intensity:.4f} (arrow: the limiting one)")
         print(titles[-1].replace("\n", "; "), file=sys.stderr)
     pair_png = f"{args.out}/ranking-pair.png"
     plots.plot_pair(obj, kept[a][0], kept[b][0], pair_png, titles=titles, disturbances=limits,
                     vertical_axis=vertical_axis(mesh),
-                    suptitle=f"Q1 and Q_OWS disagree (discordance {pair['discordance']:.2f})")
+                    suptitle=f"Q1 and Q_OWS disagree (discordance {pair.discordance:.2f})")
     print(f"wrote {scatter_png} and {pair_png}", file=sys.stderr)
 
 

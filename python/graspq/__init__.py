@@ -87,7 +87,7 @@ if not hasattr(_graspq.GraspedObject, "_evaluate_grasps"):
 
 
 
-def kendall_tau(x: Sequence[float], y: Sequence[float]) -> KendallTau:
+def kendall_tau(x: Union[Sequence[float], "np.ndarray"], y: Union[Sequence[float], "np.ndarray"]) -> KendallTau:
     """Kendall's tau-b of paired values x and y (sequences of floats of equal length), with ties,
     by Knight's O(n log n) algorithm; `graspq compare` ranks Q1 (x) against Q_OWS (y) with it.
     Returns a KendallTau (n, pairs, ties_x, ties_y, ties_both, concordant, discordant, tau_b;
@@ -95,13 +95,16 @@ def kendall_tau(x: Sequence[float], y: Sequence[float]) -> KendallTau:
     return KendallTau(**_graspq._kendall_tau(x, y))
 
 
-def most_discordant_pairs(x: Sequence[float], y: Sequence[float], count: int = 5) -> List[DiscordantPair]:
+def most_discordant_pairs(x: Union[Sequence[float], "np.ndarray"], y: Union[Sequence[float], "np.ndarray"],
+                          count: int = 5) -> List[DiscordantPair]:
     """The `count` pairs of items that two positive metrics x and y (sequences of floats of equal
     length) order most oppositely, largest discordance sqrt(ln(x_a/x_b) ln(y_b/y_a)) first, as
     DiscordantPair objects (indices into x and y)."""
     return [DiscordantPair(**pair) for pair in _graspq._most_discordant_pairs(x, y, count)]
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from ._graspq import ConeConventionArg, MethodArg
 PathLike = Union[str, "os.PathLike[str]"]  # type: ignore[misc]  # the stub has the same alias
 
