@@ -166,3 +166,15 @@ def test_bad_mesh_arrays():
         graspq.Mesh(np.eye(3), [[0, 1, 3]])
     with pytest.raises(graspq.InputError, match="every triangle of the mesh has zero area"):
         graspq.Mesh(np.zeros((3, 3)), [[0, 1, 2]])
+
+
+@pytest.mark.parametrize("read", [graspq.load_mesh, graspq.GraspedObject])
+def test_strict_stl_error_names_the_python_keyword(read, data_dir):
+    """An input given from Python is named as Python spells it: the keyword, not the CLI flag."""
+    with pytest.raises(graspq.InputError) as error:
+        read(data_dir / "bad-inputs" / "solidNameMismatch.ascii.stl")
+    assert str(error.value).endswith("; pass lenient_stl=True to read it anyway")
+    assert "--lenient-stl" not in str(error.value)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", graspq.MeshWarning)  # GraspedObject reports the leniency
+        read(data_dir / "bad-inputs" / "solidNameMismatch.ascii.stl", lenient_stl=True)
