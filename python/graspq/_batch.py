@@ -67,9 +67,9 @@ def _grasp(positions: np.ndarray, normals: Optional[np.ndarray], grasp_id: str, 
            cone_edges: Optional[int]) -> _graspq.Grasp:
     if normals is None:
         return _graspq.Grasp(positions, None, id=grasp_id, friction=friction, cone_edges=cone_edges)
-    missing = np.all(np.isnan(normals), axis=1)
-    if not missing.any():
+    if not np.isnan(normals).any():  # the usual case, kept cheap
         return _graspq.Grasp(positions, normals, id=grasp_id, friction=friction, cone_edges=cone_edges)
+    missing = np.all(np.isnan(normals), axis=1)
     # rows of NaN normals: those contacts are snapped, as a grasp file's contacts without "normal"
     contacts = []
     for k, (p, n) in enumerate(zip(positions, normals)):
