@@ -175,14 +175,27 @@ def _equal_axes(ax, points: np.ndarray, margin: float = 0.05, zoom: float = 1.25
 
 
 def _grasp_arrays(grasp) -> Tuple[np.ndarray, np.ndarray]:
-    """(positions, normals) of a graspq.Grasp, a (positions, normals) pair or a grasp-file dict."""
+    """(positions, normals), n x 3 each, of a graspq.Grasp, a (positions, normals) pair or a
+    grasp-file dict whose contacts all have normals; a ValueError says what is wrong otherwise."""
     if hasattr(grasp, "positions") and hasattr(grasp, "normals"):
-        return np.asarray(grasp.positions, float), np.asarray(grasp.normals, float)
-    if isinstance(grasp, dict):
-        contacts = grasp["contacts"]
-        return (np.array([c["position"] for c in contacts], float), np.array([c["normal"] for c in contacts], float))
-    positions, normals = grasp
-    return np.asarray(positions, float), np.asarray(normals, float)
+        positions, normals = grasp.positions, grasp.normals
+    elif isinstance(grasp, dict):
+        contacts = grasp.get("contacts")
+        if not isinstance(contacts, list) or not all(isinstance(c, dict) and "position" in c and "normal" in c
+                                                     for c in contacts):
+            raise ValueError("a grasp dict must have \"contacts\": [{\"position\": [x, y, z], \"normal\": [x, y, z]}, "
+                             "...] (to draw a contact without a normal, make a graspq.Grasp and evaluate it first)")
+        positions, normals = [c["position"] for c in contacts], [c["normal"] for c in contacts]
+    elif isinstance(grasp, (tuple, list)) and len(grasp) == 2:
+        positions, normals = grasp
+    else:
+        raise ValueError(f"a grasp to draw must be a graspq.Grasp, a (positions, normals) pair or a grasp-file dict, "
+                         f"got {type(grasp).__name__}")
+    positions, normals = np.asarray(positions, float), np.asarray(normals, float)
+    if positions.ndim != 2 or positions.shape[1] != 3 or normals.shape != positions.shape or len(positions) == 0:
+        raise ValueError(f"a grasp to draw needs positions and normals of shape n x 3 (n >= 1), got "
+                         f"{positions.shape} and {normals.shape}")
+    return positions, normals
 
 
 def draw_grasp(ax, obj, grasp, friction: Optional[float] = None, cone_edges: Optional[int] = None,

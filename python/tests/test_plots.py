@@ -195,3 +195,13 @@ def test_grasp_command_skips_unrelated_bad_lines(tmp_path):
     with pytest.raises(ValueError, match="no grasp with id nope"):
         plots._pick_grasps(str(grasps), ["nope"])
     assert [g.id for g in plots._pick_grasps(str(grasps), None)] == [line.split('"')[3] for line in lines]
+
+
+@pytest.mark.parametrize("grasp, match", [
+    (42, "must be a graspq.Grasp, a \\(positions, normals\\) pair or a grasp-file dict, got int"),
+    ((np.zeros((3, 3)), np.zeros((2, 3))), r"shape n x 3 \(n >= 1\), got \(3, 3\) and \(2, 3\)"),
+    ({"contacts": [{"position": [0, 0, 0]}]}, "a grasp dict must have"),
+])
+def test_grasp_arguments_are_checked(ellipsoid, grasp, match):
+    with pytest.raises(ValueError, match=match):
+        plots.plot_grasp(ellipsoid, grasp)
