@@ -13,9 +13,16 @@ basis, centre of mass, torque scale, what a non-force-closure grasp returns) are
     >>> q = obj.evaluate(p, n)                                   # method 'support': q1 and qows
     >>> q.force_closure, q.q1, q.qows, q.to_dict()["status"]
 
+Batches of arrays: ``obj.evaluate_batch(P, N)`` with P and N of shape B x n x 3 (or lists of
+n_i x 3 arrays) returns a BatchQuality of numpy arrays (q1, qows, force_closure, status, ...) and
+the CLI's records (to_dicts(), to_records()). Names: the enums of graspq.names (Method, Metric,
+ConeConvention, OwsModel, OwsVertices, AdmissibleCone, Sampler, RankingMetric, Status,
+HullStatus, EllipsoidStatus) hold exactly the names the keywords take and the results return.
+
 Functions and classes: GraspedObject (evaluate, evaluate_batch, object_wrench_space, ows_points,
 sample_surface, sample_grasps, closest_points, ray_hits, plan, disturbance_surface,
-limiting_disturbance), Grasp, Quality, PlanResult, DisturbanceSurface, q1, q_ows, load_mesh, Mesh,
+limiting_disturbance), Grasp, Quality, BatchQuality, PlanResult, DisturbanceSurface, KendallTau,
+DiscordantPair, LimitingDisturbance, q1, q_ows, load_mesh, Mesh,
 mesh_properties, read_grasps, read_grasp_file, read_task_wrenches, friction_cone_edges,
 grasp_wrench_points, convex_hull, support_function, brute_force_quality, partial_hull_q1,
 support_quality, paper_qows, minimum_volume_enclosing_ellipsoid, kendall_tau, descending_ranks,
@@ -29,7 +36,7 @@ from __future__ import annotations
 
 import os
 from functools import lru_cache
-from typing import Optional, Union
+from typing import TYPE_CHECKING, List, Optional, Sequence, Union
 
 try:
     from . import _graspq
@@ -43,10 +50,63 @@ from ._graspq import *  # noqa: F401,F403  (the bound library)
 from ._graspq import GraspedObject, InputError  # noqa: F401  (for readers and linters)
 from ._graspq import __version__  # noqa: F401  (GRASPQ_VERSION, from CMake's project(VERSION))
 from .viewer import View, view  # noqa: F401  (graspq view: the HTML page, docs/viewer.md)
+from .names import (AdmissibleCone, ConeConvention, EllipsoidStatus, HullStatus, Method, Metric,  # noqa: F401
+                    OwsModel, OwsVertices, RankingMetric, Sampler, Status)
+from .results import DiscordantPair, KendallTau, LimitingDisturbance  # noqa: F401
+from . import _batch
+from . import names as _names
+from . import results as _results
 
-__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + ["q1", "q_ows", "load_object", "view", "View", "__version__"]
+__all__ = [name for name in dir(_graspq) if not name.startswith("_")] + [
+    "q1", "q_ows", "load_object", "view", "View", "__version__", "KendallTau", "DiscordantPair",
+    "LimitingDisturbance", "kendall_tau", "most_discordant_pairs"] + list(_names.__all__)
 
-PathLike = Union[str, "os.PathLike[str]"]
+
+# ---- the Python layer over the compiled module ------------------------------------------------
+# GraspedObject.evaluate_batch takes arrays (graspq/_batch.py); the compiled batch stays reachable
+# as _evaluate_grasps, which the array form calls with every evaluation keyword passed through.
+if not hasattr(_graspq.GraspedObject, "_evaluate_grasps"):
+    _graspq.GraspedObject._evaluate_grasps = _graspq.GraspedObject.evaluate_batch  # type: ignore[assignment,method-assign]
+    _graspq.GraspedObject.evaluate_batch = _batch.evaluate_batch  # type: ignore[assignment,method-assign]
+    _compiled_limiting_disturbance = _graspq.GraspedObject.limiting_disturbance
+
+    def _limiting_disturbance(self, grasp, normals=None, *, friction=0.5, cone_edges=8, **options):
+        """limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8) -> LimitingDisturbance | None
+
+        The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015), as
+        `graspq compare` reports it: every unit disturbance force (any vertex, any cone edge) is
+        resisted up to intensity Q_OWS, and this one, pushing at `position` along `direction`,
+        reaches the GWS boundary exactly there. `grasp`: a Grasp, or contact positions (n x 3, mesh
+        units) with `normals` (n x 3 outward unit normals; None: snapped to the surface). friction:
+        mu > 0; cone_edges: d >= 3. None unless the grasp is force closure.
+        """
+        return _results.limiting_disturbance_from(
+            _compiled_limiting_disturbance(self, grasp, normals, friction=friction, cone_edges=cone_edges, **options))
+
+    _graspq.GraspedObject.limiting_disturbance = _limiting_disturbance  # type: ignore[assignment,method-assign]
+
+
+
+def kendall_tau(x: Union[Sequence[float], "np.ndarray"], y: Union[Sequence[float], "np.ndarray"]) -> KendallTau:
+    """Kendall's tau-b of paired values x and y (sequences of floats of equal length), with ties,
+    by Knight's O(n log n) algorithm; `graspq compare` ranks Q1 (x) against Q_OWS (y) with it.
+    Returns a KendallTau (n, pairs, ties_x, ties_y, ties_both, concordant, discordant, tau_b;
+    tau_b None when n < 2 or a variable is constant)."""
+    return KendallTau(**_graspq._kendall_tau(x, y))
+
+
+def most_discordant_pairs(x: Union[Sequence[float], "np.ndarray"], y: Union[Sequence[float], "np.ndarray"],
+                          count: int = 5) -> List[DiscordantPair]:
+    """The `count` pairs of items that two positive metrics x and y (sequences of floats of equal
+    length) order most oppositely, largest discordance sqrt(ln(x_a/x_b) ln(y_b/y_a)) first, as
+    DiscordantPair objects (indices into x and y)."""
+    return [DiscordantPair(**pair) for pair in _graspq._most_discordant_pairs(x, y, count)]
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ._graspq import ConeConventionArg, MethodArg
+PathLike = Union[str, "os.PathLike[str]"]  # type: ignore[misc]  # the stub has the same alias
 
 
 @lru_cache(maxsize=8)
@@ -70,7 +130,8 @@ def load_object(source: Union[PathLike, GraspedObject], lenient_stl: bool = Fals
 
 
 def q1(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: float = 0.5, cone_edges: int = 8,
-       torque_scale: Optional[float] = None, cone_convention: str = "unit-edges", method: str = "pqh") -> float:
+       torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
+       method: MethodArg = "pqh") -> float:
     """Ferrari-Canny Q1 of one grasp: the radius of the largest origin-centred ball inside the grasp
     wrench space, torques divided by ``torque_scale`` (default: the object's rho, GraspIt!'s
     convention). 0.0 when the grasp is not force closure.
@@ -89,11 +150,11 @@ def q1(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: flo
     quality = load_object(obj).evaluate(positions, normals, method=method, metrics="q1", friction=friction,
                                         cone_edges=cone_edges, torque_scale=torque_scale,
                                         cone_convention=cone_convention)
-    return quality.q1
+    return float(quality.q1 or 0.0)
 
 
 def q_ows(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: float = 0.5, cone_edges: int = 8,
-          cone_convention: str = "unit-edges", method: str = "support") -> float:
+          cone_convention: ConeConventionArg = "unit-edges", method: MethodArg = "support") -> float:
     """Q_OWS of one grasp (Strandberg & Wahlberg 2006; Eq. 3 of Liu & Carpin): how far the object
     wrench space can be inflated inside the grasp wrench space, i.e. the largest disturbance force
     that, pushing anywhere on the object's surface (within the friction cone there), the grasp
@@ -115,4 +176,4 @@ def q_ows(obj: Union[PathLike, GraspedObject], positions, normals, *, friction: 
     """
     quality = load_object(obj).evaluate(positions, normals, method=method, metrics="qows", friction=friction,
                                         cone_edges=cone_edges, cone_convention=cone_convention)
-    return quality.qows
+    return float(quality.qows or 0.0)

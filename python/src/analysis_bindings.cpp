@@ -156,6 +156,37 @@ PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t 
   return s;
 }
 
+std::optional<double> surfaceQows(const PySurface& s) {
+  return s.summary.contains("q_ows") ? std::optional<double>(s.summary["q_ows"].get<double>()) : std::nullopt;
+}
+
+py::array_t<bool> admittedMask(const PySurface& s) {
+  py::array_t<bool> out(static_cast<py::ssize_t>(s.intensity.size()));
+  auto view = out.mutable_unchecked<1>();
+  for (Eigen::Index i = 0; i < s.intensity.size(); ++i) view(i) = std::isfinite(s.intensity[i]);
+  return out;
+}
+
+/// numpy.ma.MaskedArray of `rows` (one row per direction; one column: a vector), masked (data
+/// 0.0) where the direction is not admitted.
+py::object maskedRows(const PySurface& s, Eigen::MatrixXd rows) {
+  py::array_t<bool> admitted = admittedMask(s);
+  const auto ok = admitted.unchecked<1>();
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    if (!ok(i)) rows.row(i).setZero();
+  }
+  py::module_ numpy = py::module_::import("numpy");
+  py::object mask = numpy.attr("logical_not")(admitted);
+  py::object data;
+  if (rows.cols() == 1) {
+    data = py::cast(Eigen::VectorXd(rows.col(0)));
+  } else {
+    data = py::cast(rows);
+    mask = numpy.attr("repeat")(mask.attr("reshape")(-1, 1), rows.cols(), py::arg("axis") = 1);
+  }
+  return py::module_::import("numpy.ma").attr("MaskedArray")(data, py::arg("mask") = mask);
+}
+
 // ---- the surface locator ---------------------------------------------------------------------
 
 py::tuple surfacePoints(const std::vector<SurfacePoint>& points, const std::vector<double>& distances) {
@@ -178,7 +209,7 @@ py::tuple surfacePoints(const std::vector<SurfacePoint>& points, const std::vect
 void bindAnalysis(py::module_& m) {
   // ---- rankings (graspq compare)
   m.def(
-      "kendall_tau",
+      "_kendall_tau",  // graspq.kendall_tau wraps it in a KendallTau
       [](const std::vector<double>& x, const std::vector<double>& y) {
         const KendallTau tau = kendallTau(x, y);
         const nlohmann::ordered_json out = {
@@ -199,7 +230,7 @@ void bindAnalysis(py::module_& m) {
   m.def("descending_ranks", [](const std::vector<double>& values) { return descendingRanks(values); }, py::arg("values"),
         "descending_ranks(values) -> list[int]: competition ranks, 1 for the largest, ties share the smallest rank.");
   m.def(
-      "most_discordant_pairs",
+      "_most_discordant_pairs",  // graspq.most_discordant_pairs wraps each in a DiscordantPair
       [](const std::vector<double>& x, const std::vector<double>& y, std::size_t count) {
         nlohmann::ordered_json out = nlohmann::ordered_json::array();
         for (const DiscordantPair& p : mostDiscordantPairs(x, y, count)) {
@@ -240,18 +271,18 @@ void bindAnalysis(py::module_& m) {
 
   py::class_<PyPlanResult>(m, "PlanResult", "What a planning run found and did (the counts `graspq plan` prints).")
       .def_readonly("ranking", &PyPlanResult::ranking, "at most `top` force-closure grasps, best first")
-      .def_property_readonly("candidates", [](const PyPlanResult& r) { return r.result.candidates; })
-      .def_property_readonly("evaluated", [](const PyPlanResult& r) { return r.result.evaluated; })
-      .def_property_readonly("force_closure", [](const PyPlanResult& r) { return r.result.force_closure; })
-      .def_property_readonly("not_force_closure", [](const PyPlanResult& r) { return r.result.not_force_closure; })
-      .def_property_readonly("failed", [](const PyPlanResult& r) { return r.result.failed; })
-      .def_property_readonly("rejected_too_close", [](const PyPlanResult& r) { return r.result.rejected_too_close; })
-      .def_property_readonly("rejected_ray_missed", [](const PyPlanResult& r) { return r.result.rejected_ray_missed; })
+      .def_property_readonly("candidates", [](const PyPlanResult& r) { return r.result.candidates; }, "candidates drawn")
+      .def_property_readonly("evaluated", [](const PyPlanResult& r) { return r.result.evaluated; }, "candidates evaluated (the others were rejected before evaluation)")
+      .def_property_readonly("force_closure", [](const PyPlanResult& r) { return r.result.force_closure; }, "evaluated candidates that are force closure")
+      .def_property_readonly("not_force_closure", [](const PyPlanResult& r) { return r.result.not_force_closure; }, "evaluated candidates that are not force closure")
+      .def_property_readonly("failed", [](const PyPlanResult& r) { return r.result.failed; }, "evaluated candidates with status numerical_failure or degenerate_input")
+      .def_property_readonly("rejected_too_close", [](const PyPlanResult& r) { return r.result.rejected_too_close; }, "candidates rejected: two contacts closer than min_separation")
+      .def_property_readonly("rejected_ray_missed", [](const PyPlanResult& r) { return r.result.rejected_ray_missed; }, "antipodal candidates rejected: the ray left the object nowhere")
       .def_property_readonly("stopped", [](const PyPlanResult& r) { return r.result.stopped; },
                              "True when Ctrl-C ended the run early (the ranking is of what was evaluated)")
       .def_property_readonly("seconds", [](const PyPlanResult& r) { return r.result.seconds; },
                              "wall time of the parallel loop (object set-up excluded)")
-      .def_property_readonly("threads", [](const PyPlanResult& r) { return r.result.threads; })
+      .def_property_readonly("threads", [](const PyPlanResult& r) { return r.result.threads; }, "worker threads used")
       .def("records", [](const PyPlanResult& r) {
         py::list out;
         for (const PlannedRecord& record : r.ranking) out.append(toPython(record.record));
@@ -268,25 +299,45 @@ void bindAnalysis(py::module_& m) {
   py::class_<PySurface>(m, "DisturbanceSurface",
                         "The disturbance-force surface I(u) u of a grasp over an icosphere of force directions u "
                         "(Figs. 7 and 8 of Liu and Carpin's OWS paper, CASE 2015), with the JSON `graspq surface` prints.")
-      .def_readonly("force_closure", &PySurface::force_closure)
-      .def_property_readonly("status", [](const PySurface& s) { return s.summary["status"].get<std::string>(); })
+      .def_readonly("force_closure", &PySurface::force_closure, "True when the grasp is force closure (only then is there a surface)")
+      .def_property_readonly("status", [](const PySurface& s) { return s.summary["status"].get<std::string>(); }, "the support method's status of the grasp: 'ok', 'not_force_closure', ...")
       .def_property_readonly("message", [](const PySurface& s) {
         return s.summary.contains("message") ? std::optional<std::string>(s.summary["message"].get<std::string>())
                                              : std::nullopt;
-      })
+      }, "detail for a status other than ok (None when there is none)")
       .def_property_readonly("volume", [](const PySurface& s) {
         return s.summary.contains("volume") ? std::optional<double>(s.summary["volume"].get<double>()) : std::nullopt;
       }, "the enclosed volume (the larger, the more robust the grasp); None unless force closure")
+      .def_property_readonly("qows", [](const PySurface& s) { return surfaceQows(s); },
+                             "Q_OWS of the grasp (the minimum of I over the OWS edge directions); None unless "
+                             "force closure")
       .def_property_readonly("q_ows", [](const PySurface& s) {
-        return s.summary.contains("q_ows") ? std::optional<double>(s.summary["q_ows"].get<double>()) : std::nullopt;
-      })
+        if (PyErr_WarnEx(PyExc_DeprecationWarning,
+                         "DisturbanceSurface.q_ows is deprecated: use .qows (the name of Quality.qows)", 1) != 0) {
+          throw py::error_already_set();
+        }
+        return surfaceQows(s);
+      }, "deprecated alias of qows (kept for one release)")
       .def_readonly("directions", &PySurface::directions, "the unit force directions u (N x 3)")
-      .def_readonly("intensity", &PySurface::intensity, "I(u) per direction; NaN where no vertex admits u")
-      .def_readonly("points", &PySurface::points, "I(u) u per direction (N x 3; NaN rows where I is not finite)")
-      .def_readonly("triangles", &PySurface::triangles, "the triangles whose three corners are finite (into points)")
-      .def_readonly("sphere_triangles", &PySurface::sphere_triangles, "every icosphere triangle")
-      .def_readonly("vertex", &PySurface::vertex, "the mesh vertex whose wrench attains I(u) (-1 if none)")
-      .def_readonly("admitting", &PySurface::admitting, "how many vertices admit u")
+      .def_property_readonly("admitted", [](const PySurface& s) { return admittedMask(s); },
+                             "(N,) bool: True where some mesh vertex's friction cone admits the direction u. "
+                             "Elsewhere no surface force pushes along u and I(u) is undefined.")
+      .def_property_readonly("intensity", [](const PySurface& s) {
+        return maskedRows(s, Eigen::MatrixXd(s.intensity));
+      }, "(N,) numpy.ma.MaskedArray of I(u) (force units of the OWS: unit contact forces), masked where "
+         "not admitted (the data there is 0.0, never NaN): .min(), .max(), .mean() ignore those directions. "
+         ".filled(numpy.nan) gives the old NaN form.")
+      .def_property_readonly("points", [](const PySurface& s) { return maskedRows(s, Eigen::MatrixXd(s.points)); },
+                             "(N, 3) numpy.ma.MaskedArray of I(u) u, rows masked where u is not admitted (data 0)")
+      .def_readonly("triangles", &PySurface::triangles,
+                    "(T, 3) int32: the triangles whose three corners are admitted (into points)")
+      .def_readonly("sphere_triangles", &PySurface::sphere_triangles, "(F, 3) int32: every icosphere triangle")
+      .def_readonly("vertex", &PySurface::vertex, "(N,) int32: the mesh vertex whose wrench attains I(u) (-1 if none)")
+      .def_readonly("admitting", &PySurface::admitting, "(N,) int32: how many vertices admit u")
+      .def("__repr__", [](const PySurface& s) {
+        return "DisturbanceSurface(status='" + s.summary["status"].get<std::string>() + "', " +
+               std::to_string(s.intensity.size()) + " directions)";
+      })
       .def("to_dict", [](const PySurface& s) { return toPython(s.summary); },
            "The JSON `graspq surface` prints ('ply' is None: no file is written here).");
 

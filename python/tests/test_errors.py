@@ -149,8 +149,11 @@ def test_bad_arrays(ellipsoid):
         ellipsoid.evaluate(*TRIPOD, metrics="q1,q2")
     with pytest.raises(graspq.InputError, match="threads must be >= 0"):
         ellipsoid.evaluate_batch([TRIPOD], threads=-1)
-    with pytest.raises(graspq.InputError, match="a grasp must be a graspq.Grasp"):
+    with pytest.raises(graspq.InputError, match=r"positions\[0\] must be an n x 3 array, got shape \(\) \(evaluate_batch takes .* a list of "
+                       "Grasp objects"):
         ellipsoid.evaluate_batch([42])
+    with pytest.raises(graspq.InputError, match="a grasp must be a graspq.Grasp"):
+        ellipsoid.evaluate_batch([TRIPOD, 42])
 
 
 def test_memory_budget_error_names_the_estimate(ellipsoid):
@@ -163,3 +166,15 @@ def test_bad_mesh_arrays():
         graspq.Mesh(np.eye(3), [[0, 1, 3]])
     with pytest.raises(graspq.InputError, match="every triangle of the mesh has zero area"):
         graspq.Mesh(np.zeros((3, 3)), [[0, 1, 2]])
+
+
+@pytest.mark.parametrize("read", [graspq.load_mesh, graspq.GraspedObject])
+def test_strict_stl_error_names_the_python_keyword(read, data_dir):
+    """An input given from Python is named as Python spells it: the keyword, not the CLI flag."""
+    with pytest.raises(graspq.InputError) as error:
+        read(data_dir / "bad-inputs" / "solidNameMismatch.ascii.stl")
+    assert str(error.value).endswith("; pass lenient_stl=True to read it anyway")
+    assert "--lenient-stl" not in str(error.value)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", graspq.MeshWarning)  # GraspedObject reports the leniency
+        read(data_dir / "bad-inputs" / "solidNameMismatch.ascii.stl", lenient_stl=True)
