@@ -1,6 +1,8 @@
 #include "graspq/grasp/grasp_file.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -94,7 +96,64 @@ Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const
   return v;
 }
 
+// The keys a grasp line may set, those of a contact, and the keys graspq's own records add (eval,
+// plan), which a grasp line read back may carry and which are ignored without a word.
+constexpr std::array<std::string_view, 4> kGraspKeys{"id", "contacts", "friction", "cone_edges"};
+constexpr std::array<std::string_view, 2> kContactKeys{"position", "normal"};
+constexpr std::array<std::string_view, 16> kRecordKeys{
+    "force_closure", "q1",        "qows",          "qellipsoid",   "qtws",   "method",    "status",   "message",
+    "time_us",       "facets_built", "full_hull_facets", "ows_model", "snapped", "warnings", "rank", "candidate"};
+
+std::size_t levenshtein(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// A warning for every key of `object` outside `known` and `also_known`.
+void warnUnknownKeys(const nlohmann::json& object, std::span<const std::string_view> known,
+                     std::span<const std::string_view> also_known, const std::string& where,
+                     std::vector<std::string>& warnings) {
+  for (const auto& item : object.items()) {
+    const std::string& key = item.key();
+    if (std::find(known.begin(), known.end(), key) != known.end() ||
+        std::find(also_known.begin(), also_known.end(), key) != also_known.end()) {
+      continue;
+    }
+    std::string warning = where + ": unknown key \"" + printable(key) + "\" ignored";
+    if (const std::string suggestion = closestKey(key, known); !suggestion.empty()) {
+      warning += " (did you mean \"" + suggestion + "\"?)";
+    }
+    warnings.push_back(std::move(warning));
+  }
+}
+
 }  // namespace
+
+std::string closestKey(std::string_view key, std::span<const std::string_view> known) {
+  // A key far longer than every known one is no typo of them (and is not worth the quadratic cost).
+  if (key.size() > 64) return {};
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (std::string_view candidate : known) {
+    const std::size_t limit = std::max<std::size_t>(1, std::min<std::size_t>(2, candidate.size() / 2));
+    const std::size_t distance = levenshtein(key, candidate);
+    if (distance <= limit && distance < best_distance) {
+      best = std::string(candidate);
+      best_distance = distance;
+    }
+  }
+  return best;
+}
 
 GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, const std::string& default_id) {
   if (!object.is_object()) throw InputError(where + ": a grasp must be a JSON object");
@@ -110,6 +169,7 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
     }
   }
   const std::string at = where + ": grasp " + grasp.id;
+  warnUnknownKeys(object, kGraspKeys, kRecordKeys, where, grasp.warnings);
   const auto contacts = object.find("contacts");
   if (contacts == object.end() || !contacts->is_array()) throw InputError(at + ": missing \"contacts\" array");
   if (contacts->empty()) throw InputError(at + ": a grasp needs at least 1 contact");
@@ -117,6 +177,7 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
     const nlohmann::json& c = (*contacts)[i];
     const std::string contact_where = at + ": contact " + std::to_string(i);
     if (!c.is_object()) throw InputError(contact_where + ": must be an object with \"position\" and \"normal\"");
+    warnUnknownKeys(c, kContactKeys, {}, where + ": contact " + std::to_string(i), grasp.warnings);
     if (!c.contains("normal")) {  // to be snapped to the surface: the position must still be valid
       grasp.contacts.push_back({readVector3(c, "position", contact_where), Eigen::Vector3d::Zero()});
       grasp.contacts_without_normal.push_back(i);

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -31,11 +33,22 @@ struct GraspSpec {
   std::vector<std::size_t> contacts_without_normal;
   std::optional<double> friction;   ///< overrides the default friction coefficient
   std::optional<int> cone_edges;    ///< overrides the default cone discretisation
+  /// What reading the grasp found worth telling but not refusing (an unknown key, with a
+  /// suggestion when it is close to a known one), each naming where ("file.jsonl:3: ..."). The
+  /// evaluation layer adds its own (GraspEvaluation::warnings) and front ends print them.
+  std::vector<std::string> warnings;
 };
 
-/// Parses one grasp object. `where` names the source ("file.jsonl:3") for messages.
+/// Parses one grasp object. `where` names the source ("file.jsonl:3") for messages. A key it does
+/// not know (at the top level or in a contact) is ignored with a warning in GraspSpec::warnings,
+/// "did you mean" the known key within Levenshtein distance 2 (1 for "id"); the keys graspq writes
+/// in its own records (q1, status, rank, ...) are known, so that records read back silently.
 /// @throws InputError naming `where` and the offending field.
 GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, const std::string& default_id);
+
+/// The known key closest to `key` by Levenshtein distance, if within max(1, min(2, |known| / 2))
+/// edits of one of `known` (the first of equally close ones), else empty.
+std::string closestKey(std::string_view key, std::span<const std::string_view> known);
 
 /// One line of a grasp file: a grasp, or the error that line produced.
 struct GraspLine {
