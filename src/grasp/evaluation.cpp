@@ -4,13 +4,26 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <set>
 #include <tuple>
 
 #include "graspq/grasp/quality_record.h"
 
 namespace graspq {
+namespace {
+
+/// %.6g
+std::string formatNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+}  // namespace
 
 std::vector<std::string> objectWarnings(const GraspedObject& object, const std::string& source) {
   std::vector<std::string> warnings;
@@ -59,15 +72,133 @@ std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object)
   return out;
 }
 
-GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults) {
+double defaultDistanceTolerance(const GraspedObject& object) {
+  const Eigen::MatrixX3d& v = object.mesh().vertices;
+  if (v.rows() == 0) return 0.0;
+  return 0.01 * (v.colwise().maxCoeff() - v.colwise().minCoeff()).norm();
+}
+
+void validateContactCheckOptions(const ContactCheckOptions& options) {
+  if (!(options.normal_tolerance_deg >= 0.0 && options.normal_tolerance_deg <= 90.0)) {
+    throw InputError("the normal tolerance must be in [0, 90] degrees, got " + formatNumber(options.normal_tolerance_deg));
+  }
+  if (options.distance_tolerance && !(*options.distance_tolerance >= 0.0 && std::isfinite(*options.distance_tolerance))) {
+    throw InputError("the distance tolerance must be finite and >= 0, got " + formatNumber(*options.distance_tolerance));
+  }
+}
+
+namespace {
+
+constexpr double kRadiansToDegrees = 180.0 / 3.14159265358979323846;
+
+double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {  // unit vectors
+  return kRadiansToDegrees * std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// The angle between unit `n` and the nearest direction of the great-circle arc from unit a to
+/// unit b (the shorter one; a and b not opposite).
+double angleToArcDeg(const Eigen::Vector3d& n, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double ends = std::min(angleDeg(n, a), angleDeg(n, b));
+  const Eigen::Vector3d axis = a.cross(b);
+  if (axis.norm() < 1e-12) return ends;
+  const Eigen::Vector3d in_plane = n - axis * (axis.dot(n) / axis.squaredNorm());
+  if (in_plane.norm() < 1e-15) return ends;
+  const Eigen::Vector3d u = in_plane.normalized();
+  if (a.cross(u).dot(axis) < 0.0 || u.cross(b).dot(axis) < 0.0) return ends;  // outside the arc
+  return std::min(ends, angleDeg(n, u));
+}
+
+/// The check with the bounding-box diagonal of the object already known.
+struct ResolvedCheck {
+  bool enabled = true;
+  double normal_tolerance_deg = 30.0;
+  double distance_tolerance = 0.0;
+  double radius = 0.0;  // triangles within this of a closest point meet there
+};
+
+ResolvedCheck resolveCheck(const GraspedObject& object, const ContactCheckOptions& options) {
+  validateContactCheckOptions(options);
+  const double tolerance = defaultDistanceTolerance(object);
+  return {options.enabled, options.normal_tolerance_deg, options.distance_tolerance.value_or(tolerance),
+          1e-7 * tolerance};
+}
+
+std::string vectorText(const Eigen::Vector3d& v) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g, %.6g)", v.x(), v.y(), v.z());
+  return buffer;
+}
+
+std::string angleText(double degrees) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", degrees);
+  return buffer;
+}
+
+std::vector<std::string> checkContacts(const GraspedObject& object, const GraspSpec& grasp, const ResolvedCheck& check) {
+  std::vector<std::string> warnings;
+  if (!check.enabled) return warnings;
+  const SurfaceLocator* locator = nullptr;
+  std::size_t next_without = 0;
+  const auto& without = grasp.contacts_without_normal;
+  for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+    if (next_without < without.size() && without[next_without] == i) {
+      ++next_without;  // snapped: its distance is checked after snapping
+      continue;
+    }
+    if (locator == nullptr) locator = &object.surfaceLocator();
+    const Contact& c = grasp.contacts[i];
+    const std::string at = "contact " + std::to_string(i);
+    const ClosestPoint closest = locator->closest(c.position);
+    const double length = c.normal.norm();
+    if (!(length > 0.0) || !c.normal.allFinite()) throw InputError(at + ": contact normal has zero length");
+    const Eigen::Vector3d n = c.normal / length;
+    std::vector<SurfacePoint> faces = locator->trianglesNear(closest.point.position, check.radius);
+    if (faces.empty()) faces.push_back(closest.point);
+    double angle = 180.0;
+    Eigen::Vector3d nearest = closest.point.normal;
+    for (std::size_t a = 0; a < faces.size(); ++a) {
+      const double to_face = angleDeg(n, faces[a].normal);
+      if (to_face < angle) {
+        angle = to_face;
+        nearest = faces[a].normal;
+      }
+      for (std::size_t b = a + 1; b < faces.size(); ++b) angle = std::min(angle, angleToArcDeg(n, faces[a].normal, faces[b].normal));
+    }
+    if (angle > 90.0) {
+      throw InputError(at + ": normal " + vectorText(c.normal) + " points into the object: " + angleText(angle) +
+                       " degrees from the outward surface normal " + vectorText(nearest) +
+                       " at the closest surface point " + vectorText(closest.point.position) + " (more than 90)");
+    }
+    const std::string where = "grasp " + grasp.id + ": " + at + ": ";
+    if (angle > check.normal_tolerance_deg) {
+      warnings.push_back(where + "normal is " + angleText(angle) + " degrees from the surface normal " +
+                         vectorText(nearest) + " at the closest surface point (normal tolerance " +
+                         formatNumber(check.normal_tolerance_deg) + " degrees)");
+    }
+    if (closest.distance > check.distance_tolerance) {
+      warnings.push_back(where + "position is " + formatNumber(closest.distance) +
+                         " from the surface (distance tolerance " + formatNumber(check.distance_tolerance) + ")");
+    }
+  }
+  return warnings;
+}
+
+GraspEvaluation evaluateChecked(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults,
+                                const ResolvedCheck& check) {
   GraspEvaluation out;
   out.id = grasp.id;
+  out.warnings = grasp.warnings;
   const EvaluationOptions options = resolveGraspOptions(grasp, defaults);
   out.model = options.friction;
   out.ows_model = options.ows_model;
+  for (std::string& w : checkContacts(object, grasp, check)) out.warnings.push_back(std::move(w));  // not timed
   object.prepare(options);  // object set-up, not timed
   GraspSpec snapped = grasp;
   out.snapped = snapGrasp(snapped, object);  // not timed either
+  if (check.enabled) {
+    for (std::string& w : snapWarnings(grasp.id, out.snapped, check.distance_tolerance)) out.warnings.push_back(std::move(w));
+  }
   out.contacts = std::move(snapped.contacts);
   const auto start = std::chrono::steady_clock::now();
   out.quality = object.evaluate(out.contacts, options);
@@ -75,10 +206,41 @@ GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& gras
   return out;
 }
 
+}  // namespace
+
+std::vector<std::string> snapWarnings(const std::string& id, std::span<const SnapRecord> snapped,
+                                      double distance_tolerance) {
+  std::vector<std::string> warnings;
+  for (const SnapRecord& s : snapped) {
+    if (s.distance <= distance_tolerance) continue;
+    warnings.push_back("grasp " + id + ": contact " + std::to_string(s.contact) + ": given without a normal, moved " +
+                       formatNumber(s.distance) + " onto the surface (distance tolerance " +
+                       formatNumber(distance_tolerance) + ")");
+  }
+  return warnings;
+}
+
+std::vector<std::string> checkGivenContacts(const GraspedObject& object, const GraspSpec& grasp,
+                                            const ContactCheckOptions& options) {
+  return checkContacts(object, grasp, resolveCheck(object, options));
+}
+
+GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults,
+                              const ContactCheckOptions& check) {
+  return evaluateChecked(object, grasp, defaults, resolveCheck(object, check));
+}
+
 std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::span<const GraspSpec> grasps,
-                                            const EvaluationOptions& defaults, int threads) {
+                                            const EvaluationOptions& defaults, int threads,
+                                            const ContactCheckOptions& check_options) {
   if (threads < 0) throw InputError("threads must be >= 0 (0: every core), got " + std::to_string(threads));
   validateEvaluationOptions(defaults);
+  const ResolvedCheck check = resolveCheck(object, check_options);
+  // The surface locator, before the parallel loop, when a contact will need it.
+  const bool locate = std::any_of(grasps.begin(), grasps.end(), [&](const GraspSpec& g) {
+    return !g.contacts_without_normal.empty() || (check.enabled && !g.contacts.empty());
+  });
+  if (locate) object.surfaceLocator();
   // Object set-up for every friction model of the batch, once, before the parallel loop: the
   // loop then only reads the shared structures.
   std::set<std::tuple<double, int>> models;
@@ -99,9 +261,11 @@ std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::sp
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t i = range.begin(); i != range.end(); ++i) {
                           try {
-                            results[i] = evaluateGrasp(object, grasps[i], defaults);
+                            results[i] = evaluateChecked(object, grasps[i], defaults, check);
                           } catch (const InputError& e) {
+                            results[i] = GraspEvaluation{};
                             results[i].id = grasps[i].id;
+                            results[i].warnings = grasps[i].warnings;
                             results[i].model = resolveGraspOptions(grasps[i], defaults).friction;
                             results[i].error = "grasp " + grasps[i].id + ": " + e.what();
                           }
@@ -152,13 +316,18 @@ nlohmann::ordered_json errorRecord(const std::string& id, const std::string& mes
 }
 
 nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const MetricSelection& metrics) {
-  if (!evaluation.ok()) return errorRecord(evaluation.id, evaluation.error);
+  if (!evaluation.ok()) {
+    nlohmann::ordered_json record = errorRecord(evaluation.id, evaluation.error);
+    if (!evaluation.warnings.empty()) record["warnings"] = evaluation.warnings;
+    return record;
+  }
   nlohmann::ordered_json record =
       qualityRecord(evaluation.id, evaluation.quality, metrics, evaluation.model, evaluation.time_us);
   if (evaluation.ows_model != OwsModel::kVertex && (metrics.qows || metrics.qellipsoid)) {
     record["ows_model"] = std::string(toString(evaluation.ows_model));
   }
   if (!evaluation.snapped.empty()) record["snapped"] = snappedJson(evaluation.snapped);
+  if (!evaluation.warnings.empty()) record["warnings"] = evaluation.warnings;
   return record;
 }
 

@@ -79,6 +79,25 @@ ClosestPoint SurfaceLocator::closest(const Eigen::Vector3d& query) const {
   return {tree_->surfacePoint(tree_->local(id), position), (query - position).norm()};
 }
 
+std::vector<SurfacePoint> SurfaceLocator::trianglesNear(const Eigen::Vector3d& point, double radius) const {
+  if (!isFinite(point)) throw InputError("surface locator: the query point is not finite");
+  if (!(radius >= 0.0) || !std::isfinite(radius)) throw InputError("surface locator: the radius must be finite and >= 0");
+  const CGAL::Bbox_3 box(point.x() - radius, point.y() - radius, point.z() - radius, point.x() + radius,
+                         point.y() + radius, point.z() + radius);
+  std::vector<TriangleIterator> near;
+  tree_->tree.all_intersected_primitives(box, std::back_inserter(near));
+  std::vector<SurfacePoint> out;
+  const CgalPoint p = toCgal(point);
+  for (TriangleIterator id : near) {
+    const std::size_t i = tree_->local(id);
+    if (CGAL::squared_distance(p, *id) > radius * radius) continue;
+    const CgalPoint q = id->supporting_plane().projection(p);
+    out.push_back(tree_->surfacePoint(i, Eigen::Vector3d(q.x(), q.y(), q.z())));
+  }
+  std::sort(out.begin(), out.end(), [](const SurfacePoint& a, const SurfacePoint& b) { return a.triangle < b.triangle; });
+  return out;
+}
+
 std::vector<RayHit> SurfaceLocator::rayHits(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                             double min_distance) const {
   if (!isFinite(origin) || !isFinite(direction)) throw InputError("surface locator: the ray is not finite");

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <span>
@@ -59,6 +60,41 @@ struct SnapRecord {
 /// returns what moved; a grasp whose normals are all given is left unchanged.
 std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object);
 
+/// How the contacts of a grasp given by a user are compared with the surface (docs/inputs.md).
+/// A contact with a normal is compared with the surface at its closest point: a normal more than
+/// 90 degrees from the outward surface normal there (it points into the object) makes the grasp
+/// invalid; more than `normal_tolerance_deg`, or a position farther from the surface than
+/// `distance_tolerance`, is a warning. A contact without a normal that snapping moved farther than
+/// `distance_tolerance` is a warning too. At an edge or a vertex of the mesh, the angle is the
+/// smallest to the normals of the triangles that meet there and to the arcs between two of them.
+struct ContactCheckOptions {
+  /// false skips the check (contacts on the surface by construction, e.g. sampled ones).
+  bool enabled = true;
+  double normal_tolerance_deg = 30.0;  ///< in [0, 90]
+  /// In the mesh's length unit, >= 0; default: defaultDistanceTolerance() (1% of the
+  /// bounding-box diagonal).
+  std::optional<double> distance_tolerance;
+};
+
+/// 1% of the diagonal of the bounding box of the object's vertices.
+double defaultDistanceTolerance(const GraspedObject& object);
+
+/// @throws InputError for a normal tolerance outside [0, 90] or a distance tolerance that is
+/// negative or not finite (the messages name the parameters).
+void validateContactCheckOptions(const ContactCheckOptions& options);
+
+/// Checks the contacts of `grasp` (as read: before snapping) with a normal against the surface and
+/// returns the warnings, each "grasp <id>: contact <i>: ...". Builds the surface locator on first
+/// use. @throws InputError "contact <i>: ..." naming the angle for a normal more than 90 degrees
+/// from the surface normal.
+std::vector<std::string> checkGivenContacts(const GraspedObject& object, const GraspSpec& grasp,
+                                            const ContactCheckOptions& options);
+
+/// The warnings of the contacts that snapping moved farther than `distance_tolerance`, each
+/// "grasp <id>: contact <i>: ...".
+std::vector<std::string> snapWarnings(const std::string& id, std::span<const SnapRecord> snapped,
+                                      double distance_tolerance);
+
 /// One evaluated grasp.
 struct GraspEvaluation {
   std::string id;
@@ -68,23 +104,29 @@ struct GraspEvaluation {
   double time_us = 0.0;            ///< the metrics' own compute time (object set-up excluded)
   std::vector<SnapRecord> snapped;  ///< contacts moved onto the surface before evaluation
   std::vector<Contact> contacts;   ///< the contacts as evaluated (after snapping)
+  /// The grasp's own (GraspSpec::warnings: unknown keys), then the contact check's, each naming
+  /// where; kept with an error record too.
+  std::vector<std::string> warnings;
   /// Set by evaluateGrasps() when the grasp itself was invalid ("grasp <id>: <the InputError's
   /// message>"): the record is then an error record and `quality` is meaningless.
   std::string error;
   bool ok() const { return error.empty(); }
 };
 
-/// One grasp: resolves its options, snaps contacts without a normal, prepares the object (not
-/// timed), evaluates and times. @throws InputError for invalid contacts or options.
-GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults);
+/// One grasp: resolves its options, checks its contacts against the surface (`check`; not timed),
+/// snaps contacts without a normal, prepares the object (not timed), evaluates and times.
+/// @throws InputError for invalid contacts or options, a normal pointing into the object.
+GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults,
+                              const ContactCheckOptions& check = {});
 
 /// Many grasps in parallel (TBB, `threads` workers; 0: every core). Results are in input order
 /// and, but for time_us, identical for any thread count. The object set-up of every friction
 /// model of the batch is built first, so the parallel loop only reads shared structures. An
-/// invalid grasp gets its `error` and stops nothing else.
+/// invalid grasp gets its `error` (and keeps its file's warnings) and stops nothing else.
 /// @throws InputError for invalid options (before any grasp is evaluated).
 std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::span<const GraspSpec> grasps,
-                                            const EvaluationOptions& defaults, int threads = 0);
+                                            const EvaluationOptions& defaults, int threads = 0,
+                                            const ContactCheckOptions& check = {});
 
 // ---- sampled grasps -------------------------------------------------------------------------
 
@@ -105,8 +147,8 @@ std::vector<Contact> sampleUniformGrasp(const SurfaceSampler& sampler, int conta
 nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped);
 
 /// The `graspq eval` record of an evaluation (qualityRecord(), "ows_model" when it is not the
-/// default vertex model and an OWS metric was computed, "snapped"), or its error record when the
-/// grasp was invalid.
+/// default vertex model and an OWS metric was computed, "snapped", "warnings" when there are
+/// any), or its error record (with its "warnings") when the grasp was invalid.
 nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const MetricSelection& metrics);
 
 /// {"id", "status": "error", "message"}: the record of a grasp that could not be read or used.

@@ -59,6 +59,12 @@ class SurfaceLocator {
   std::vector<RayHit> rayHits(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                               double min_distance = 0.0) const;
 
+  /// Every triangle within `radius` of `point` (the projection of `point` on its plane, its outward
+  /// unit normal, its index), in mesh triangle order: the triangles that meet at an edge or a vertex
+  /// where closest() landed, with a small radius.
+  /// @throws InputError if `point` is not finite or radius is negative or not finite.
+  std::vector<SurfacePoint> trianglesNear(const Eigen::Vector3d& point, double radius) const;
+
   /// Number of triangles in the tree (the mesh's triangles of non-zero area).
   std::size_t triangleCount() const;
 
