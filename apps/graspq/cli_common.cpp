@@ -21,6 +21,37 @@ CLI::App* addMeshCommand(CLI::App& app, const std::string& name, const std::stri
 
 void warn(const std::string& message) { std::cerr << "graspq: warning: " << message << "\n"; }
 
+void GraspWarnings::add(const std::string& message) {
+  if (count_++ < limit_) warn(message);
+}
+
+void GraspWarnings::finish(const std::string& where) {
+  if (count_ > limit_) {
+    warn(std::to_string(count_ - limit_) + " more warnings about grasps not shown (" + std::to_string(count_) +
+         " in all; " + where + ")");
+  }
+}
+
+void addContactCheckOptions(CLI::App* command, ContactCheckArguments& arguments) {
+  command
+      ->add_option("--normal-tolerance-deg", arguments.normal_tolerance_deg,
+                   "warn when a contact's normal is farther than this from the surface normal at the closest surface "
+                   "point (more than 90: the grasp is an error)")
+      ->default_val(30.0);
+  command->add_option("--distance-tolerance", arguments.distance_tolerance,
+                      "warn when a contact is farther than this from the surface, or snapping moved it farther (mesh "
+                      "units; default: 1% of the bounding-box diagonal)");
+}
+
+void addOwsModelOption(CLI::App* command, std::string& ows_model) {
+  command
+      ->add_option("--ows-model", ows_model,
+                   "OWS: vertex (cones of the vertex normals, Liu and Carpin) or face (cones of each triangle's own "
+                   "normal at its corners: independent of how flat faces are tessellated; docs/ows-model.md)")
+      ->check(CLI::IsMember({"vertex", "face"}))
+      ->default_val("vertex");
+}
+
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {
   LoadedObject loaded;
   try {

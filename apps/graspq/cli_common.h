@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -22,6 +23,30 @@ CLI::App* addMeshCommand(CLI::App& app, const std::string& name, const std::stri
 
 /// Prints "graspq: warning: <message>" on stderr.
 void warn(const std::string& message);
+
+/// Prints the warnings of many grasps on stderr without flooding it: the first `limit` in full,
+/// then, at finish(), one line with how many more there were (they are all in the records).
+class GraspWarnings {
+ public:
+  explicit GraspWarnings(std::size_t limit = 10) : limit_(limit) {}
+  void add(const std::string& message);
+  void add(const std::vector<std::string>& messages) {
+    for (const std::string& m : messages) add(m);
+  }
+  /// "N more warnings (...)" when some were not printed; `where` says where they all are.
+  void finish(const std::string& where);
+  std::size_t count() const { return count_; }
+
+ private:
+  std::size_t limit_;
+  std::size_t count_ = 0;
+};
+
+/// Adds --normal-tolerance-deg and --distance-tolerance (docs/inputs.md).
+void addContactCheckOptions(CLI::App* command, ContactCheckArguments& arguments);
+
+/// Adds --ows-model vertex|face (docs/ows-model.md), one definition for every subcommand.
+void addOwsModelOption(CLI::App* command, std::string& ows_model);
 
 /// Loads the mesh and prints its warnings (the loader's and the library's objectWarnings()).
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments);

@@ -77,6 +77,8 @@ int runEval(const EvalArguments& arguments) {
   options.torque_scale = arguments.torque_scale;
   if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);
+  const ContactCheckOptions check = arguments.contact_check.options();
+  validateContactCheckOptions(check);
   const std::vector<GraspLine> lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
@@ -85,7 +87,7 @@ int runEval(const EvalArguments& arguments) {
   for (const GraspLine& line : lines) {
     if (line.grasp) grasps.push_back(*line.grasp);
   }
-  const std::vector<GraspEvaluation> evaluations = evaluateGrasps(object, grasps, options, arguments.threads);
+  const std::vector<GraspEvaluation> evaluations = evaluateGrasps(object, grasps, options, arguments.threads, check);
 
   const bool table = arguments.format == "table";
   std::vector<std::string> header = {"id", "fc"};
@@ -94,6 +96,8 @@ int runEval(const EvalArguments& arguments) {
   }
   header.insert(header.end(), {"mu", "d", "status", "facets", "time_us"});
   std::vector<std::vector<std::string>> rows = {header};
+  std::vector<std::string> notes;  // a table's last column: snapped contacts, warnings
+  GraspWarnings warnings;
   std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0, next = 0;
   double total_us = 0.0;
   for (const GraspLine& line : lines) {
@@ -106,6 +110,7 @@ int runEval(const EvalArguments& arguments) {
     } else {
       const GraspEvaluation& evaluation = evaluations[next++];
       record = evaluationRecord(evaluation, options.metrics);
+      warnings.add(evaluation.warnings);
       if (!evaluation.ok()) {
         ++errors;
         warn(evaluation.error);
@@ -130,11 +135,30 @@ int runEval(const EvalArguments& arguments) {
       }
       row.insert(row.end(), {value("friction"), value("cone_edges"), status, value("facets_built"), value("time_us")});
       rows.push_back(row);
+      std::string note;
+      if (record.contains("snapped")) note = "snapped";
+      if (record.contains("warnings")) {
+        const std::size_t n = record["warnings"].size();
+        note += std::string(note.empty() ? "" : ", ") + std::to_string(n) + (n == 1 ? " warning" : " warnings");
+      }
+      notes.push_back(note);
     } else {
       std::cout << record.dump() << "\n";
     }
   }
-  if (table) printTable(rows);
+  if (table) {
+    // The notes column only when a grasp has a note, and what the notes mean under the table.
+    if (std::any_of(notes.begin(), notes.end(), [](const std::string& n) { return !n.empty(); })) {
+      rows.front().push_back("notes");
+      for (std::size_t r = 0; r < notes.size(); ++r) rows[r + 1].push_back(notes[r]);
+    }
+    printTable(rows);
+    if (rows.front().back() == "notes") {
+      std::cout << "\nsnapped: contacts without a normal were moved onto the surface; warnings: the contact check "
+                   "or the grasp line (printed on stderr; --format jsonl has them in each record)\n";
+    }
+  }
+  warnings.finish("every record has its own \"warnings\"");
   std::cout.flush();
   std::cerr << "graspq: " << lines.size() << " grasps: " << ok << " force closure, " << not_closure
             << " not force closure, " << failed << " numerical failures, " << errors << " malformed; method "

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "graspq/grasp/evaluation.h"
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
 
@@ -12,6 +13,15 @@ namespace graspq::cli {
 struct MeshArguments {
   std::string mesh;
   bool lenient_stl = false;
+};
+
+/// Arguments of the check of user-given contacts against the surface (ContactCheckOptions).
+struct ContactCheckArguments {
+  double normal_tolerance_deg = 30.0;
+  std::optional<double> distance_tolerance;  // default: 1% of the bounding-box diagonal
+  ContactCheckOptions options() const {
+    return {.enabled = true, .normal_tolerance_deg = normal_tolerance_deg, .distance_tolerance = distance_tolerance};
+  }
 };
 
 struct InfoArguments {
@@ -34,6 +44,7 @@ struct EvalArguments {
   std::string cone_convention = "unit-edges";
   std::string format = "jsonl";
   int threads = 1;
+  ContactCheckArguments contact_check;
 };
 
 int runInfo(const InfoArguments& arguments);

@@ -40,11 +40,8 @@ int main(int argc, char** argv) {
                            "paper: associate all OWS points (exact) or hull = V(CH(OWS)) by qhull, as in the paper")
       ->check(CLI::IsMember({"all", "hull"}))
       ->default_val("all");
-  eval_command->add_option("--ows-model", eval.ows_model,
-                           "OWS: vertex (cones of the vertex normals, Liu and Carpin) or face (cones of each triangle's "
-                           "own normal at its corners: independent of how flat faces are tessellated; docs/ows-model.md)")
-      ->check(CLI::IsMember({"vertex", "face"}))
-      ->default_val("vertex");
+  addOwsModelOption(eval_command, eval.ows_model);
+  addContactCheckOptions(eval_command, eval.contact_check);
   eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for CH(OWS) with --ows-vertices hull")
       ->default_val(8192);
   eval_command->add_option("--tws", eval.tws,
@@ -78,6 +75,11 @@ int main(int argc, char** argv) {
                             "comma-separated: brute, paper, support (Q_OWS); ellipsoid-qhull, ellipsoid-partial "
                             "(Borst et al.); qhull-q1, pqh, support-q1 (Q1)")
       ->default_val(bench.methods);
+  bench_command
+      ->add_option("--ows-model", bench.ows_models,
+                   "OWS models of the OWS methods, comma-separated: vertex, face or vertex,face (each OWS method is "
+                   "timed once per model, the face rows named method/face; docs/ows-model.md)")
+      ->default_val("vertex");
   bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")->default_val(1);
   bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);
   bench_command->add_option("--csv", bench.csv, "write one row per grasp and method");
