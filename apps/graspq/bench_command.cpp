@@ -42,7 +42,13 @@ struct BenchMethod {
   std::string_view label;  // as given to --methods
   Method method;
   Metric metric;
+  OwsModel ows_model = OwsModel::kVertex;  // of the OWS metrics (--ows-model)
 };
+
+/// The method's name in the output: its label, with "/face" for the face OWS model.
+std::string nameOf(const BenchMethod& m) {
+  return std::string(m.label) + (m.ows_model == OwsModel::kVertex ? "" : "/" + std::string(toString(m.ows_model)));
+}
 
 /// The labels --methods accepts. Q_OWS by brute, paper and support; the ellipsoid of Borst et al.
 /// by full and partial hull; Q1 by qhull's full hull (qhull-q1), the partial QuickHull (pqh) and
@@ -78,11 +84,34 @@ std::vector<BenchMethod> parseMethods(const std::string& text) {
   return chosen;
 }
 
+/// Every method of `methods` once per OWS model of `models` (comma-separated) when it uses the
+/// OWS; the Q1 methods once.
+std::vector<BenchMethod> withOwsModels(const std::vector<BenchMethod>& methods, const std::string& models) {
+  std::vector<OwsModel> chosen;
+  std::stringstream stream(models);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    const OwsModel model = parseOwsModel(name);
+    if (std::find(chosen.begin(), chosen.end(), model) == chosen.end()) chosen.push_back(model);
+  }
+  if (chosen.empty()) throw InputError("--ows-model is empty");
+  std::vector<BenchMethod> out;
+  for (OwsModel model : chosen) {
+    for (BenchMethod m : methods) {
+      if (m.metric == Metric::kQ1 && model != chosen.front()) continue;
+      m.ows_model = m.metric == Metric::kQ1 ? OwsModel::kVertex : model;
+      out.push_back(m);
+    }
+  }
+  return out;
+}
+
 EvaluationOptions optionsOf(const BenchMethod& m, const FrictionModel& model) {
   EvaluationOptions options;
   options.method = m.method;
   options.metrics = MetricSelection::only(m.metric);
   options.friction = model;
+  options.ows_model = m.ows_model;
   return options;
 }
 
@@ -337,7 +366,8 @@ std::vector<double> agreement(const std::vector<Cell>& cells, const std::vector<
     std::ptrdiff_t reference = -1;
     for (std::string_view candidate : {"brute", "qhull-q1", "ellipsoid-qhull", "paper", "support", "pqh"}) {
       for (std::size_t c = 0; c < width && reference < 0; ++c) {
-        if (methods[c].label == candidate && methods[c].metric == methods[j].metric) reference = static_cast<std::ptrdiff_t>(c);
+        if (methods[c].label == candidate && methods[c].metric == methods[j].metric &&
+            methods[c].ows_model == methods[j].ows_model) reference = static_cast<std::ptrdiff_t>(c);
       }
       if (reference >= 0) break;
     }
@@ -402,7 +432,7 @@ int runBench(const BenchArguments& a) {
   if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
   const FrictionModel model{a.friction, a.cone_edges};
   validateFrictionModel(model);
-  const std::vector<BenchMethod> methods = parseMethods(a.methods);
+  const std::vector<BenchMethod> methods = withOwsModels(parseMethods(a.methods), a.ows_models);
   const auto owned = loadObject(a.mesh);
   const GraspedObject& object = *owned;
   nlohmann::ordered_json report;
@@ -415,6 +445,7 @@ int runBench(const BenchArguments& a) {
   report["cone_edges"] = a.cone_edges;
   report["seed"] = a.seed;
   report["threads"] = a.threads;
+  report["ows_models"] = a.ows_models;
 
   const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) { return m.metric != Metric::kQ1; });
   if (a.setup && any_ows) report["setup"] = compareSetup(object, model, a);
@@ -431,17 +462,18 @@ int runBench(const BenchArguments& a) {
   const bool disagree = std::any_of(worst.begin(), worst.end(), [](double w) { return w > 1e-9; });
 
   // Phase 5: medians and 90th percentiles, and the median of grasp-by-grasp time ratios.
-  auto column = [&](std::string_view label) -> std::ptrdiff_t {
+  auto column = [&](std::string_view label, OwsModel model = OwsModel::kVertex) -> std::ptrdiff_t {
     for (std::size_t j = 0; j < width; ++j) {
-      if (methods[j].label == label) return static_cast<std::ptrdiff_t>(j);
+      if (methods[j].label == label && methods[j].ows_model == model) return static_cast<std::ptrdiff_t>(j);
     }
     return -1;
   };
-  const std::ptrdiff_t brute = column("brute"), paper = column("paper"), qhull_q1 = column("qhull-q1");
+  const std::ptrdiff_t qhull_q1 = column("qhull-q1");
   std::vector<std::vector<std::string>> rows = {
       {"method", "metric", "median_us", "p90_us", "facets", "x_brute", "x_paper", "x_qhull_q1", "max_rel_diff"}};
   nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
   for (std::size_t j = 0; j < width; ++j) {
+    const std::ptrdiff_t brute = column("brute", methods[j].ows_model), paper = column("paper", methods[j].ows_model);
     std::vector<double> times, facets, over_brute, over_paper, over_qhull;
     for (std::size_t g = 0; g < count; ++g) {
       const Cell& c = cells[g * width + j];
@@ -462,8 +494,8 @@ int runBench(const BenchArguments& a) {
     if (!over_paper.empty()) m["median_speedup_vs_paper"] = quantile(over_paper, 0.5);
     if (!over_qhull.empty()) m["median_speedup_vs_qhull_q1"] = quantile(over_qhull, 0.5);
     m["max_rel_diff"] = worst[j];
-    per_method[std::string(methods[j].label)] = m;
-    rows.push_back({std::string(methods[j].label), metric, fixed(quantile(times, 0.5), 1), fixed(quantile(times, 0.9), 1),
+    per_method[nameOf(methods[j])] = m;
+    rows.push_back({nameOf(methods[j]), metric, fixed(quantile(times, 0.5), 1), fixed(quantile(times, 0.9), 1),
                     fixed(quantile(facets, 0.5), 0), fixed(over_brute.empty() ? NAN : quantile(over_brute, 0.5), 2),
                     fixed(over_paper.empty() ? NAN : quantile(over_paper, 0.5), 2),
                     fixed(over_qhull.empty() ? NAN : quantile(over_qhull, 0.5), 2), formatValue(worst[j])});
@@ -490,6 +522,7 @@ int runBench(const BenchArguments& a) {
   // Per partial-hull method: support queries per grasp, index nodes per query (medians), and the
   // worst grasp-by-grasp time ratio against brute over the force-closure grasps.
   for (std::size_t j = 0; j < width; ++j) {
+    const std::ptrdiff_t brute = column("brute", methods[j].ows_model);
     std::vector<double> exact, bounds, nodes, slowest;
     for (std::size_t g = 0; g < count; ++g) {
       const Cell& c = cells[g * width + j];
@@ -502,16 +535,16 @@ int runBench(const BenchArguments& a) {
     }
     if (exact.empty()) continue;
     const double worst_ratio = slowest.empty() ? NAN : *std::max_element(slowest.begin(), slowest.end());
-    std::cout << methods[j].label << ": ";
+    std::cout << nameOf(methods[j]) << ": ";
     if (!nodes.empty()) {
       std::cout << "per grasp (medians) " << fixed(quantile(exact, 0.5), 0) << " exact and " << fixed(quantile(bounds, 0.5), 0)
                 << " bound support queries, " << fixed(quantile(nodes, 0.5), 1) << " index nodes per query; ";
     }
     std::cout << "worst grasp " << (slowest.empty() ? "-" : fixed(1.0 / worst_ratio, 2) + "x brute") << "\n";
-    per_method[std::string(methods[j].label)]["median_exact_queries"] = quantile(exact, 0.5);
-    per_method[std::string(methods[j].label)]["median_bound_queries"] = quantile(bounds, 0.5);
-    if (!nodes.empty()) per_method[std::string(methods[j].label)]["median_nodes_per_query"] = quantile(nodes, 0.5);
-    if (!slowest.empty()) per_method[std::string(methods[j].label)]["worst_speedup_vs_brute"] = 1.0 / worst_ratio;
+    per_method[nameOf(methods[j])]["median_exact_queries"] = quantile(exact, 0.5);
+    per_method[nameOf(methods[j])]["median_bound_queries"] = quantile(bounds, 0.5);
+    if (!nodes.empty()) per_method[nameOf(methods[j])]["median_nodes_per_query"] = quantile(nodes, 0.5);
+    if (!slowest.empty()) per_method[nameOf(methods[j])]["worst_speedup_vs_brute"] = 1.0 / worst_ratio;
   }
   report["methods"] = per_method;
   if (disagree) std::cout << "WARNING: exact methods disagree beyond 1e-9 (max_rel_diff)\n";
@@ -532,7 +565,7 @@ int runBench(const BenchArguments& a) {
     for (std::size_t g = 0; g < count; ++g) {
       for (std::size_t j = 0; j < width; ++j) {
         const Cell& c = cells[g * width + j];
-        out << g << "," << methods[j].label << "," << c.time_us << "," << c.quality.facets_built << ","
+        out << g << "," << nameOf(methods[j]) << "," << c.time_us << "," << c.quality.facets_built << ","
             << (c.quality.force_closure ? 1 : 0) << "," << c.quality.q1 << "," << c.quality.qows << ","
             << c.quality.qellipsoid << "," << toString(c.quality.status) << "\n";
       }

@@ -17,6 +17,7 @@ struct BenchArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string methods = "brute,ellipsoid-qhull,ellipsoid-partial,paper,support,qhull-q1,pqh";
+  std::string ows_models = "vertex";  // comma-separated: each OWS method once per model
   std::uint64_t seed = 1;
   int threads = 1;
   std::string csv;

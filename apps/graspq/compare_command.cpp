@@ -24,6 +24,7 @@ struct Candidate {
   FrictionModel model;
   GraspQuality quality;
   std::string error;  // set when evaluation threw (invalid contact)
+  std::vector<std::string> warnings;
 };
 
 std::string directionText(const Eigen::Vector3d& v) {
@@ -60,6 +61,8 @@ CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
   command
       ->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
       ->default_val(8);
+  addOwsModelOption(command, a.ows_model);
+  addContactCheckOptions(command, a.contact_check);
   command->add_option("--top-pairs", a.top_pairs, "how many of the most discordant pairs to report")->default_val(5);
   command->add_option("--format", a.format, "json (machine-readable) or table (for people)")
       ->check(CLI::IsMember({"json", "table"}))
@@ -78,7 +81,11 @@ int runCompare(const CompareArguments& arguments) {
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  options.ows_model = parseOwsModel(arguments.ows_model);
   validateFrictionModel(options.friction);
+  ContactCheckOptions check = arguments.contact_check.options();
+  check.enabled = !arguments.grasps.empty();  // sampled contacts are on the surface by construction
+  validateContactCheckOptions(check);
   std::vector<GraspLine> lines;
   if (!arguments.grasps.empty()) lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
@@ -107,7 +114,7 @@ int runCompare(const CompareArguments& arguments) {
   // In parallel; the object's OWS index is built once, before, and shared. A contact without a
   // normal moves to the closest surface point; the grasps reported carry the snapped contacts.
   std::vector<Candidate> candidates;
-  for (GraspEvaluation& e : evaluateGrasps(object, specs, options)) {
+  for (GraspEvaluation& e : evaluateGrasps(object, specs, options, 0, check)) {
     Candidate c;
     c.grasp = specs[candidates.size()];
     c.grasp.contacts = std::move(e.contacts);
@@ -115,14 +122,17 @@ int runCompare(const CompareArguments& arguments) {
     c.model = e.model;
     c.quality = e.quality;
     c.error = e.error;
+    c.warnings = std::move(e.warnings);
     candidates.push_back(std::move(c));
   }
 
   const std::size_t total = arguments.grasps.empty() ? candidates.size() : lines.size();
   std::vector<std::size_t> closure;  // indices of the force-closure grasps
   std::size_t not_closure = 0, failed = 0;
+  GraspWarnings warnings;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Candidate& c = candidates[i];
+    warnings.add(c.warnings);
     if (!c.error.empty()) {
       warn(c.error);
       ++malformed;
@@ -142,6 +152,7 @@ int runCompare(const CompareArguments& arguments) {
   const KendallTau tau = kendallTau(q1, qows);
   const std::vector<std::size_t> rank_q1 = descendingRanks(q1), rank_qows = descendingRanks(qows);
   const std::vector<DiscordantPair> pairs = mostDiscordantPairs(q1, qows, arguments.top_pairs);
+  warnings.finish("each grasp of a reported pair has its own \"warnings\"");
   if (closure.size() < 2) warn("fewer than 2 force-closure grasps: Kendall tau is undefined");
 
   // The limiting disturbance of every grasp in a reported pair, from its full GWS.
@@ -155,8 +166,9 @@ int runCompare(const CompareArguments& arguments) {
       if (resistance.forceClosure()) {
         limit.valid = true;
         limit.disturbance = resistance.limiting();
+        // The disturbance cones are the vertex model's: with the face model, Q_OWS differs by design.
         const double difference = std::abs(limit.disturbance.qows - c.quality.qows) / c.quality.qows;
-        if (difference > 1e-9) {
+        if (options.ows_model == OwsModel::kVertex && difference > 1e-9) {
           warn("grasp " + c.grasp.id + ": Q_OWS from the full hull (" + formatValue(limit.disturbance.qows) +
                ") and from the support method (" + formatValue(c.quality.qows) + ") differ by " +
                formatValue(difference) + " relative");
@@ -191,6 +203,7 @@ int runCompare(const CompareArguments& arguments) {
       g["message"] = limit.message;
     }
     g["grasp"] = graspToJson(c.grasp);
+    if (!c.warnings.empty()) g["warnings"] = c.warnings;
     return g;
   };
 
@@ -234,6 +247,7 @@ int runCompare(const CompareArguments& arguments) {
       out["grasps_file"] = arguments.grasps;
     }
     out["method"] = std::string(toString(options.method));
+    out["ows_model"] = std::string(toString(options.ows_model));
     out["grasps"] = total;
     out["force_closure"] = closure.size();
     out["not_force_closure"] = not_closure;

@@ -23,6 +23,8 @@ struct CompareArguments {
   std::uint64_t seed = 1;  // of the sampler
   double friction = 0.5;
   int cone_edges = 8;
+  std::string ows_model = "vertex";
+  ContactCheckArguments contact_check;  // grasps of a file only (sampled ones are on the surface)
   std::size_t top_pairs = 5;
   std::string format = "json";
 };

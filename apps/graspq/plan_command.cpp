@@ -150,6 +150,7 @@ PlanOptions planOptions(const PlanArguments& arguments) {
   options.sampler = parseContactSampler(arguments.sampler);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  options.ows_model = parseOwsModel(arguments.ows_model);
   validatePlanOptions(options);
   return options;
 }
@@ -179,6 +180,7 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
       ->default_val("uniform");
   command->add_option("--friction,--mu", arguments.friction, "friction coefficient mu > 0")->default_val(0.5);
   command->add_option("--cone-edges,-d", arguments.cone_edges, "friction cone edges d >= 3")->default_val(8);
+  addOwsModelOption(command, arguments.ows_model);
   command
       ->add_option("--progress-interval", arguments.progress_interval_s,
                    "seconds between progress lines when stderr is not a terminal")
@@ -197,7 +199,7 @@ int runPlan(const PlanArguments& arguments) {
   }
   // Object set-up before the clock starts (planGrasps would build the same on its first line).
   const auto setup_start = std::chrono::steady_clock::now();
-  object.prepare(planEvaluationOptions(options.friction));
+  object.prepare(planEvaluationOptions(options.friction, options.ows_model));
   if (options.sampler == ContactSampler::kAntipodal) object.surfaceLocator();
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   std::cerr << "graspq: plan: " << options.samples << " candidates of " << options.contacts << " contacts ("

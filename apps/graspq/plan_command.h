@@ -25,6 +25,7 @@ struct PlanArguments {
   std::string sampler = "uniform";
   double friction = 0.5;
   int cone_edges = 8;
+  std::string ows_model = "vertex";
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
 };
 

@@ -154,6 +154,8 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
       ->add_option("--angular-tolerance", a.angular_tolerance,
                    "radians by which the cones are widened so that a vertex's own edges are admitted")
       ->default_val(1e-9);
+  addOwsModelOption(command, a.ows_model);
+  addContactCheckOptions(command, a.contact_check);
   command->add_option("--ply", a.ply, "output: the surface I(u) u as ASCII PLY, coloured by I (viridis)")->required();
   return command;
 }
@@ -167,6 +169,9 @@ int runSurface(const SurfaceArguments& arguments) {
   validateDisturbanceOptions(options.disturbance);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  const OwsModel ows_model = parseOwsModel(arguments.ows_model);
+  const ContactCheckOptions check = arguments.contact_check.options();
+  validateContactCheckOptions(check);
   GraspSpec grasp = readOneGrasp(arguments.grasp, arguments.id);
   EvaluationOptions defaults;
   defaults.friction = options.friction;
@@ -174,9 +179,35 @@ int runSurface(const SurfaceArguments& arguments) {
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
 
+  // The contact check of eval (a normal into the object is an error, the rest warnings).
+  for (const std::string& w : grasp.warnings) warn(w);
+  try {
+    for (const std::string& w : checkGivenContacts(object, grasp, check)) warn(w);
+  } catch (const InputError& e) {
+    throw InputError("grasp " + grasp.id + ": " + e.what());
+  }
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(object, std::move(grasp), options);
-  const nlohmann::ordered_json out =
+  const double distance_tolerance = check.distance_tolerance.value_or(defaultDistanceTolerance(object));
+  for (const std::string& w : snapWarnings(analysis.grasp_id, analysis.snapped, distance_tolerance)) warn(w);
+  nlohmann::ordered_json out =
       surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt);
+  if (ows_model != OwsModel::kVertex && analysis.forceClosure()) {
+    // "q_ows" of the face model, by the support method as eval computes it; the surface, its check
+    // and the limiting disturbance are of the vertex cones (docs/analysis.md).
+    EvaluationOptions evaluation;
+    evaluation.friction = analysis.model;
+    evaluation.ows_model = ows_model;
+    const GraspQuality quality = object.evaluate(analysis.contacts, evaluation);
+    nlohmann::ordered_json with_model;
+    for (auto it = out.begin(); it != out.end(); ++it) {
+      with_model[it.key()] = it.value();
+      if (it.key() == "q_ows") {
+        with_model["q_ows"] = quality.qows;
+        with_model["ows_model"] = std::string(toString(ows_model));
+      }
+    }
+    out = std::move(with_model);
+  }
   if (!analysis.forceClosure()) {
     std::cout << out.dump(2) << "\n";
     std::cerr << "graspq: grasp " << analysis.grasp_id << ": " << toString(analysis.status) << " ("

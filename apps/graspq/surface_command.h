@@ -24,6 +24,8 @@ struct SurfaceArguments {
   int cone_edges = 8;
   std::string cone = "polyhedral";
   double angular_tolerance = 1e-9;
+  std::string ows_model = "vertex";  // of "q_ows"; the surface is of the vertex cones either way
+  ContactCheckArguments contact_check;
   std::string ply;
 };
 

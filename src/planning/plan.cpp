@@ -193,8 +193,9 @@ int planThreadCount(const PlanOptions& options) {
   return options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
 }
 
-EvaluationOptions planEvaluationOptions(const FrictionModel& friction) {
+EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model) {
   EvaluationOptions options;
+  options.ows_model = ows_model;
   options.method = Method::kSupport;
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
   options.friction = friction;
@@ -204,7 +205,7 @@ EvaluationOptions planEvaluationOptions(const FrictionModel& friction) {
 PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, const std::atomic<bool>* stop,
                       PlanProgress* progress) {
   validatePlanOptions(options);
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
   validateEvaluationOptions(evaluation);
   // Object set-up, built once here and then only read by every thread: the OWS and its support
   // index, and (antipodal) the surface locator inside the drawer.
@@ -281,9 +282,10 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   spec.contacts = grasp.contacts;
   spec.friction = options.friction.friction;
   spec.cone_edges = options.friction.cone_edges;
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
   nlohmann::ordered_json record =
       qualityRecord(spec.id, grasp.quality, evaluation.metrics, options.friction, grasp.time_us);
+  if (options.ows_model != OwsModel::kVertex) record["ows_model"] = std::string(toString(options.ows_model));
   record["rank"] = rank;
   record["candidate"] = grasp.candidate;
   record["contacts"] = nlohmann::ordered_json(graspToJson(spec)["contacts"]);

@@ -52,6 +52,7 @@ struct PlanOptions {
   double min_separation = 0.0;
   ContactSampler sampler = ContactSampler::kUniform;
   FrictionModel friction;  ///< mu and d of every candidate (default 0.5, 8)
+  OwsModel ows_model = OwsModel::kVertex;  ///< the OWS of Q_OWS (docs/ows-model.md)
   /// Candidates a worker takes at a time (the grain of tbb::parallel_for); a stop request is
   /// seen between candidates, so it only bounds scheduling overhead.
   std::size_t chunk = 16;
@@ -131,7 +132,7 @@ int planThreadCount(const PlanOptions& options);
 
 /// The evaluation options of planning: `support`, metrics q1 and qows, the given friction model
 /// (what `graspq eval` does by default, so that it reproduces every value of the ranking).
-EvaluationOptions planEvaluationOptions(const FrictionModel& friction);
+EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model = OwsModel::kVertex);
 
 /// Samples options.samples candidates, evaluates them in parallel (a tbb::task_arena of
 /// options.threads threads, tbb::parallel_for over chunks of candidates) and keeps the best
