@@ -54,6 +54,7 @@ PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
     e.id = record.grasp.id;
     e.quality = planned.quality;
     e.model = options.friction;
+    e.ows_model = options.ows_model;
     e.time_us = planned.time_us;
     e.contacts = planned.contacts;
     record.quality.metrics = evaluation.metrics;
@@ -334,7 +335,7 @@ void bindAnalysis(py::module_& m) {
       "plan",
       [](const PyGraspedObject& o, int contacts, std::size_t samples, std::size_t top, const std::string& metric,
          std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
-         double friction, int cone_edges) {
+         double friction, int cone_edges, const std::string& ows_model) {
         PlanOptions options;
         options.contacts = contacts;
         options.samples = samples;
@@ -346,19 +347,21 @@ void bindAnalysis(py::module_& m) {
         options.sampler = parseContactSampler(sampler);
         options.friction.friction = friction;
         options.friction.cone_edges = cone_edges;
+        options.ows_model = parseOwsModel(ows_model);
         validatePlanOptions(options);
         return makePlanResult(planInterruptibly(o.object(), options), options);
       },
       py::arg("contacts"), py::kw_only(), py::arg("samples") = 1000, py::arg("top") = 10, py::arg("metric") = "qows",
       py::arg("seed") = 1, py::arg("threads") = py::none(), py::arg("min_separation") = 0.0,
       py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
+      py::arg("ows_model") = "vertex",
       "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
-      "sampler='uniform', friction=0.5, cone_edges=8) -> PlanResult\n\n"
+      "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex') -> PlanResult\n\n"
       "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
       "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
       "threads None: every core), and keeps the best `top` force-closure grasps by 'qows' or 'q1'. Candidate i "
       "depends on (seed, i) only, so results do not depend on threads. Ctrl-C stops early and returns the "
-      "ranking so far (stopped=True).");
+      "ranking so far (stopped=True). ows_model: the OWS of Q_OWS, 'vertex' or 'face' (as evaluate()).");
   cls.def(
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,

@@ -54,11 +54,12 @@ class PyGraspedObject {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// One grasp, timed like `graspq eval` (set-up excluded). Call without the GIL.
-  QualityResult evaluate(const GraspSpec& grasp, const EvaluationOptions& options) const;
+  QualityResult evaluate(const GraspSpec& grasp, const EvaluationOptions& options,
+                         const ContactCheckOptions& check = {}) const;
   /// Many grasps in a task arena of `threads` threads (0: automatic), in input order. The first
   /// failing grasp's error (in input order) is raised. Call without the GIL.
   std::vector<QualityResult> evaluateBatch(const std::vector<GraspSpec>& grasps, const EvaluationOptions& options,
-                                           int threads) const;
+                                           int threads, const ContactCheckOptions& check = {}) const;
 
  private:
   std::unique_ptr<const GraspedObject> object_;

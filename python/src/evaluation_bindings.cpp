@@ -190,15 +190,17 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
   return options;
 }
 
-QualityResult PyGraspedObject::evaluate(const GraspSpec& grasp, const EvaluationOptions& options) const {
-  return {evaluateGrasp(*object_, grasp, options), options.metrics};
+QualityResult PyGraspedObject::evaluate(const GraspSpec& grasp, const EvaluationOptions& options,
+                                        const ContactCheckOptions& check) const {
+  return {evaluateGrasp(*object_, grasp, options, check), options.metrics};
 }
 
 std::vector<QualityResult> PyGraspedObject::evaluateBatch(const std::vector<GraspSpec>& grasps,
-                                                          const EvaluationOptions& options, int threads) const {
+                                                          const EvaluationOptions& options, int threads,
+                                                          const ContactCheckOptions& check) const {
   std::vector<QualityResult> results;
   results.reserve(grasps.size());
-  for (GraspEvaluation& e : evaluateGrasps(*object_, grasps, options, threads)) {
+  for (GraspEvaluation& e : evaluateGrasps(*object_, grasps, options, threads, check)) {
     if (!e.ok()) throw InputError(e.error);  // the first failing grasp in input order
     results.push_back({std::move(e), options.metrics});
   }
@@ -292,6 +294,10 @@ void bindEvaluation(py::module_& m) {
       .def_property_readonly("snapped", [](const QualityResult& r) { return toPython(snappedJson(r.evaluation.snapped)); },
                              "contacts given without a normal and moved onto the surface: [{'contact', 'distance', "
                              "'position', 'normal'}, ...] (the record's 'snapped'; empty when none)")
+      .def_property_readonly("warnings", [](const QualityResult& r) { return r.evaluation.warnings; },
+                             "what the grasp's reading and the contact check found worth telling: unknown keys of a "
+                             "grasp dict, normals far from the surface normal, contacts far from the surface (the "
+                             "record's 'warnings'; empty when none)")
       .def("to_dict", [](const QualityResult& r) { return toPython(r.record()); },
            "The record as a dict, key for key what `graspq eval` writes for this grasp.")
       .def("to_json", [](const QualityResult& r) { return r.record().dump(); },
@@ -442,21 +448,30 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::handle& positions, const py::handle& normals, const std::string& method,
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
-             std::size_t memory_budget_mib, const std::string& ows_model, const std::string& id) {
+             std::size_t memory_budget_mib, const std::string& ows_model, double normal_tolerance_deg,
+             std::optional<double> distance_tolerance, const std::string& id) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
                                                                     memory_budget_mib, ows_model);
+            const ContactCheckOptions check{.enabled = true, .normal_tolerance_deg = normal_tolerance_deg,
+                                            .distance_tolerance = distance_tolerance};
+            validateContactCheckOptions(check);
             const GraspSpec grasp = graspArgument(positions, normals, id);
             py::gil_scoped_release release;
-            return o.evaluate(grasp, options);
+            return o.evaluate(grasp, options, check);
           },
-          py::arg("positions"), py::arg("normals") = py::none(), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("id") = "",
+          py::arg("positions"), py::arg("normals") = py::none(), py::kw_only(), GRASPQ_EVAL_ARGS,
+          py::arg("normal_tolerance_deg") = 30.0, py::arg("distance_tolerance") = py::none(), py::arg("id") = "",
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
-                       "memory_budget_mib=8192, ows_model='vertex', id='') -> Quality\n\n"
+                       "memory_budget_mib=8192, ows_model='vertex', normal_tolerance_deg=30.0, distance_tolerance=None, "
+                       "id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
-                       "surface point and takes that triangle's normal (reported in .snapped). The object's set-up "
+                       "surface point and takes that triangle's normal (reported in .snapped). A given normal more than 90 "
+                       "degrees from the surface normal at the closest surface point raises InputError; more than "
+                       "normal_tolerance_deg, or a contact (or a snapped one) farther than distance_tolerance from the "
+                       "surface (default 1% of the bounding-box diagonal), is a warning in .warnings. The object's set-up "
                        "(OWS, its index) is done first and not timed. Raises InputError for invalid input.\n\n") +
            kEvalArgsDoc)
               .c_str())
@@ -465,11 +480,15 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::sequence& grasps, const std::string& method, const py::handle& metrics,
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
-             const std::string& ows_model, std::optional<int> threads) {
+             const std::string& ows_model, double normal_tolerance_deg, std::optional<double> distance_tolerance,
+             std::optional<int> threads) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
                                                                     memory_budget_mib, ows_model);
             if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
+            const ContactCheckOptions check{.enabled = true, .normal_tolerance_deg = normal_tolerance_deg,
+                                            .distance_tolerance = distance_tolerance};
+            validateContactCheckOptions(check);
             std::vector<GraspSpec> specs;
             specs.reserve(grasps.size());
             for (std::size_t i = 0; i < grasps.size(); ++i) {
@@ -478,15 +497,16 @@ void bindEvaluation(py::module_& m) {
               specs.push_back(std::move(spec));
             }
             py::gil_scoped_release release;
-            return o.evaluateBatch(specs, options, threads.value_or(0));
+            return o.evaluateBatch(specs, options, threads.value_or(0), check);
           },
-          py::arg("grasps"), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("threads") = py::none(),
+          py::arg("grasps"), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("normal_tolerance_deg") = 30.0,
+          py::arg("distance_tolerance") = py::none(), py::arg("threads") = py::none(),
           (std::string("evaluate_batch(grasps, *, method='support', ..., threads=None) -> list[Quality]\n\n"
                        "Quality of many grasps, in input order, in parallel (TBB) with the GIL released. `grasps`: "
                        "Grasp objects, (positions, normals) pairs or dicts in the grasp-file format; a grasp's own "
                        "friction / cone_edges override the arguments. threads: worker threads (None or 0: every "
                        "core). Results do not depend on threads (except time_us). Every grasp is validated before "
-                       "any is evaluated.\n\n") +
+                       "any is evaluated. normal_tolerance_deg, distance_tolerance: the contact check of evaluate().\n\n") +
            kEvalArgsDoc)
               .c_str())
       .def(
