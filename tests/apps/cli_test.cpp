@@ -227,15 +227,16 @@ TEST_F(Cli, InfoAndEvalWorkOnEveryDataMesh) {
     if (!properties["closed"].get<bool>()) {
       EXPECT_NE(info.err.find("mesh is open"), std::string::npos);
     }
-    // A grasp around the centre of mass, contacts at rho in six directions.
+    // A grasp around the centre of mass, contacts at rho in four directions, snapped onto the
+    // surface (an axis normal given there could point into the object: an error by design).
     const double rho = properties["rho"];
     const auto& c = properties["center_of_mass"];
     std::ofstream(grasps) << nlohmann::json{{"id", "around"},
                                            {"contacts",
-                                            {{{"position", {c[0].get<double>() + rho, c[1], c[2]}}, {"normal", {1, 0, 0}}},
-                                             {{"position", {c[0].get<double>() - rho, c[1], c[2]}}, {"normal", {-1, 0, 0}}},
-                                             {{"position", {c[0], c[1].get<double>() + rho, c[2]}}, {"normal", {0, 1, 0}}},
-                                             {{"position", {c[0], c[1].get<double>() - rho, c[2]}}, {"normal", {0, -1, 0}}}}}}
+                                            {{{"position", {c[0].get<double>() + rho, c[1], c[2]}}},
+                                             {{"position", {c[0].get<double>() - rho, c[1], c[2]}}},
+                                             {{"position", {c[0], c[1].get<double>() + rho, c[2]}}},
+                                             {{"position", {c[0], c[1].get<double>() - rho, c[2]}}}}}}
                                  .dump()
                           << "\n";
     const CliRun eval = graspq("eval --mesh " + entry.path().string() + " --grasps " + grasps.string());
