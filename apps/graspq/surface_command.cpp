@@ -189,25 +189,9 @@ int runSurface(const SurfaceArguments& arguments) {
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(object, std::move(grasp), options);
   const double distance_tolerance = check.distance_tolerance.value_or(defaultDistanceTolerance(object));
   for (const std::string& w : snapWarnings(analysis.grasp_id, analysis.snapped, distance_tolerance)) warn(w);
-  nlohmann::ordered_json out =
-      surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt);
-  if (ows_model != OwsModel::kVertex && analysis.forceClosure()) {
-    // "q_ows" of the face model, by the support method as eval computes it; the surface, its check
-    // and the limiting disturbance are of the vertex cones (docs/analysis.md).
-    EvaluationOptions evaluation;
-    evaluation.friction = analysis.model;
-    evaluation.ows_model = ows_model;
-    const GraspQuality quality = object.evaluate(analysis.contacts, evaluation);
-    nlohmann::ordered_json with_model;
-    for (auto it = out.begin(); it != out.end(); ++it) {
-      with_model[it.key()] = it.value();
-      if (it.key() == "q_ows") {
-        with_model["q_ows"] = quality.qows;
-        with_model["ows_model"] = std::string(toString(ows_model));
-      }
-    }
-    out = std::move(with_model);
-  }
+  const nlohmann::ordered_json out = surfaceReportInModel(
+      surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt),
+      object, analysis.contacts, analysis.model, ows_model);
   if (!analysis.forceClosure()) {
     std::cout << out.dump(2) << "\n";
     std::cerr << "graspq: grasp " << analysis.grasp_id << ": " << toString(analysis.status) << " ("

@@ -120,16 +120,19 @@ struct PySurface {
 
 /// What `graspq surface` does for one grasp (analyzeDisturbanceSurface), without the files.
 PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
-                         int cone_edges, const std::string& cone, double angular_tolerance) {
+                         int cone_edges, const std::string& cone, double angular_tolerance,
+                         const std::string& ows_model) {
   SurfaceAnalysisOptions options;
   options.directions = direction_count;
   options.disturbance.cone = parseAdmissibleCone(cone);
   options.disturbance.angular_tolerance = angular_tolerance;
   options.friction.friction = friction;
   options.friction.cone_edges = cone_edges;
+  const OwsModel model = parseOwsModel(ows_model);
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(o.object(), std::move(grasp), options);
   PySurface s;
-  s.summary = surfaceReport(analysis, o.object(), o.source(), std::nullopt);
+  s.summary = surfaceReportInModel(surfaceReport(analysis, o.object(), o.source(), std::nullopt), o.object(),
+                                   analysis.contacts, analysis.model, model);
   if (!analysis.forceClosure()) return s;
   const DisturbanceSurface& surface = *analysis.surface;
   const DisturbanceCones& cones = o.object().disturbanceCones(analysis.model, analysis.options);
@@ -365,24 +368,26 @@ void bindAnalysis(py::module_& m) {
   cls.def(
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,
-         double friction, int cone_edges, const std::string& cone, double angular_tolerance) {
+         double friction, int cone_edges, const std::string& cone, double angular_tolerance,
+         const std::string& ows_model) {
         GraspSpec spec = graspArgument(grasp, normals, "");
         if (spec.id.empty()) spec.id = "grasp";
         validateGrasp(spec, "grasp " + spec.id);
         py::gil_scoped_release release;
-        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance);
+        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance, ows_model);
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("directions") = 2562,
       py::arg("friction") = 0.5, py::arg("cone_edges") = 8, py::arg("cone") = "polyhedral",
-      py::arg("angular_tolerance") = 1e-9,
+      py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex",
       "disturbance_surface(grasp, normals=None, *, directions=2562, friction=0.5, cone_edges=8, cone='polyhedral', "
-      "angular_tolerance=1e-9) -> DisturbanceSurface\n\n"
+      "angular_tolerance=1e-9, ows_model='vertex') -> DisturbanceSurface\n\n"
       "`graspq surface`: for every force direction u of an icosphere, I(u) = the largest intensity t such that "
       "the force t u, applied at any mesh vertex whose friction cone ('polyhedral': its d edges; 'circular': the "
       "Coulomb cone) contains u, is resisted by the grasp; the surface I(u) u, its volume, its extremes, and the "
       "check that at the OWS edge directions min I equals Q_OWS (ows_edge_check). `grasp` is a Grasp or contact "
       "positions (with `normals`). A grasp that is not force closure gives status 'not_force_closure' and no "
-      "surface.");
+      "surface. ows_model='face': q_ows is the face model's (as evaluate(ows_model='face')); the surface and its "
+      "check are of the vertex cones.");
   cls.def(
       "limiting_disturbance",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, double friction,

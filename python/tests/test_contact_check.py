@@ -78,3 +78,13 @@ def test_plan_face_model_equals_evaluate(box):
         face = box.evaluate(positions, normals, ows_model="face")
         assert face.qows == pytest.approx(record["qows"], rel=1e-12, abs=0)
         assert face.to_dict()["ows_model"] == "face"
+
+
+def test_disturbance_surface_face_model_equals_evaluate(box):
+    face = box.evaluate(POSITIONS, NORMALS, ows_model="face")
+    vertex = box.evaluate(POSITIONS, NORMALS)
+    assert abs(face.qows - vertex.qows) > 1e-6  # the test can tell the models apart
+    surface = box.disturbance_surface(POSITIONS, NORMALS, directions=42, ows_model="face")
+    assert surface.q_ows == pytest.approx(face.qows, rel=1e-12, abs=0)
+    assert surface.to_dict()["ows_model"] == "face"
+    assert box.disturbance_surface(POSITIONS, NORMALS, directions=42).q_ows == pytest.approx(vertex.qows, rel=1e-12)

@@ -307,6 +307,25 @@ nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped) {
   return moved;
 }
 
+nlohmann::ordered_json surfaceReportInModel(const nlohmann::ordered_json& report, const GraspedObject& object,
+                                           std::span<const Contact> contacts, const FrictionModel& model,
+                                           OwsModel ows_model) {
+  if (ows_model == OwsModel::kVertex || !report.contains("q_ows")) return report;
+  EvaluationOptions options;  // Q1 and Q_OWS by the support method, as eval
+  options.friction = model;
+  options.ows_model = ows_model;
+  const GraspQuality quality = object.evaluate(contacts, options);
+  nlohmann::ordered_json out;
+  for (auto it = report.begin(); it != report.end(); ++it) {
+    out[it.key()] = it.value();
+    if (it.key() == "q_ows") {
+      out["q_ows"] = quality.qows;
+      out["ows_model"] = std::string(toString(ows_model));
+    }
+  }
+  return out;
+}
+
 nlohmann::ordered_json errorRecord(const std::string& id, const std::string& message) {
   nlohmann::ordered_json record;
   record["id"] = id;
