@@ -154,6 +154,8 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
       ->add_option("--angular-tolerance", a.angular_tolerance,
                    "radians by which the cones are widened so that a vertex's own edges are admitted")
       ->default_val(1e-9);
+  addOwsModelOption(command, a.ows_model);
+  addContactCheckOptions(command, a.contact_check);
   command->add_option("--ply", a.ply, "output: the surface I(u) u as ASCII PLY, coloured by I (viridis)")->required();
   return command;
 }
@@ -167,6 +169,9 @@ int runSurface(const SurfaceArguments& arguments) {
   validateDisturbanceOptions(options.disturbance);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  const OwsModel ows_model = parseOwsModel(arguments.ows_model);
+  const ContactCheckOptions check = arguments.contact_check.options();
+  validateContactCheckOptions(check);
   GraspSpec grasp = readOneGrasp(arguments.grasp, arguments.id);
   EvaluationOptions defaults;
   defaults.friction = options.friction;
@@ -174,9 +179,19 @@ int runSurface(const SurfaceArguments& arguments) {
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
 
+  // The contact check of eval (a normal into the object is an error, the rest warnings).
+  for (const std::string& w : grasp.warnings) warn(w);
+  try {
+    for (const std::string& w : checkGivenContacts(object, grasp, check)) warn(w);
+  } catch (const InputError& e) {
+    throw InputError("grasp " + grasp.id + ": " + e.what());
+  }
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(object, std::move(grasp), options);
-  const nlohmann::ordered_json out =
-      surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt);
+  const double distance_tolerance = check.distance_tolerance.value_or(defaultDistanceTolerance(object));
+  for (const std::string& w : snapWarnings(analysis.grasp_id, analysis.snapped, distance_tolerance)) warn(w);
+  const nlohmann::ordered_json out = surfaceReportInModel(
+      surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt),
+      object, analysis.contacts, analysis.model, ows_model);
   if (!analysis.forceClosure()) {
     std::cout << out.dump(2) << "\n";
     std::cerr << "graspq: grasp " << analysis.grasp_id << ": " << toString(analysis.status) << " ("

@@ -54,6 +54,7 @@ PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
     e.id = record.grasp.id;
     e.quality = planned.quality;
     e.model = options.friction;
+    e.ows_model = options.ows_model;
     e.time_us = planned.time_us;
     e.contacts = planned.contacts;
     record.quality.metrics = evaluation.metrics;
@@ -119,16 +120,19 @@ struct PySurface {
 
 /// What `graspq surface` does for one grasp (analyzeDisturbanceSurface), without the files.
 PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
-                         int cone_edges, const std::string& cone, double angular_tolerance) {
+                         int cone_edges, const std::string& cone, double angular_tolerance,
+                         const std::string& ows_model) {
   SurfaceAnalysisOptions options;
   options.directions = direction_count;
   options.disturbance.cone = parseAdmissibleCone(cone);
   options.disturbance.angular_tolerance = angular_tolerance;
   options.friction.friction = friction;
   options.friction.cone_edges = cone_edges;
+  const OwsModel model = parseOwsModel(ows_model);
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(o.object(), std::move(grasp), options);
   PySurface s;
-  s.summary = surfaceReport(analysis, o.object(), o.source(), std::nullopt);
+  s.summary = surfaceReportInModel(surfaceReport(analysis, o.object(), o.source(), std::nullopt), o.object(),
+                                   analysis.contacts, analysis.model, model);
   if (!analysis.forceClosure()) return s;
   const DisturbanceSurface& surface = *analysis.surface;
   const DisturbanceCones& cones = o.object().disturbanceCones(analysis.model, analysis.options);
@@ -385,7 +389,7 @@ void bindAnalysis(py::module_& m) {
       "plan",
       [](const PyGraspedObject& o, int contacts, std::size_t samples, std::size_t top, const std::string& metric,
          std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
-         double friction, int cone_edges) {
+         double friction, int cone_edges, const std::string& ows_model) {
         PlanOptions options;
         options.contacts = contacts;
         options.samples = samples;
@@ -397,40 +401,44 @@ void bindAnalysis(py::module_& m) {
         options.sampler = parseContactSampler(sampler);
         options.friction.friction = friction;
         options.friction.cone_edges = cone_edges;
+        options.ows_model = parseOwsModel(ows_model);
         validatePlanOptions(options);
         return makePlanResult(planInterruptibly(o.object(), options), options);
       },
       py::arg("contacts"), py::kw_only(), py::arg("samples") = 1000, py::arg("top") = 10, py::arg("metric") = "qows",
       py::arg("seed") = 1, py::arg("threads") = py::none(), py::arg("min_separation") = 0.0,
       py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
+      py::arg("ows_model") = "vertex",
       "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
-      "sampler='uniform', friction=0.5, cone_edges=8) -> PlanResult\n\n"
+      "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex') -> PlanResult\n\n"
       "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
       "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
       "threads None: every core), and keeps the best `top` force-closure grasps by 'qows' or 'q1'. Candidate i "
       "depends on (seed, i) only, so results do not depend on threads. Ctrl-C stops early and returns the "
-      "ranking so far (stopped=True).");
+      "ranking so far (stopped=True). ows_model: the OWS of Q_OWS, 'vertex' or 'face' (as evaluate()).");
   cls.def(
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,
-         double friction, int cone_edges, const std::string& cone, double angular_tolerance) {
+         double friction, int cone_edges, const std::string& cone, double angular_tolerance,
+         const std::string& ows_model) {
         GraspSpec spec = graspArgument(grasp, normals, "");
         if (spec.id.empty()) spec.id = "grasp";
         validateGrasp(spec, "grasp " + spec.id);
         py::gil_scoped_release release;
-        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance);
+        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance, ows_model);
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("directions") = 2562,
       py::arg("friction") = 0.5, py::arg("cone_edges") = 8, py::arg("cone") = "polyhedral",
-      py::arg("angular_tolerance") = 1e-9,
+      py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex",
       "disturbance_surface(grasp, normals=None, *, directions=2562, friction=0.5, cone_edges=8, cone='polyhedral', "
-      "angular_tolerance=1e-9) -> DisturbanceSurface\n\n"
+      "angular_tolerance=1e-9, ows_model='vertex') -> DisturbanceSurface\n\n"
       "`graspq surface`: for every force direction u of an icosphere, I(u) = the largest intensity t such that "
       "the force t u, applied at any mesh vertex whose friction cone ('polyhedral': its d edges; 'circular': the "
       "Coulomb cone) contains u, is resisted by the grasp; the surface I(u) u, its volume, its extremes, and the "
       "check that at the OWS edge directions min I equals Q_OWS (ows_edge_check). `grasp` is a Grasp or contact "
       "positions (with `normals`). A grasp that is not force closure gives status 'not_force_closure' and no "
-      "surface.");
+      "surface. ows_model='face': q_ows is the face model's (as evaluate(ows_model='face')); the surface and its "
+      "check are of the vertex cones.");
   cls.def(
       "limiting_disturbance",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, double friction,
