@@ -1,7 +1,9 @@
 #include "commands.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -14,6 +16,45 @@
 #include "graspq/grasp/task_wrench_file.h"
 
 namespace graspq::cli {
+namespace {
+
+// The signal that stopped `graspq eval` (SIGINT or SIGTERM), 0 while none did. A lock-free atomic
+// is safe to store to from a signal handler.
+std::atomic<int> g_eval_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+void onEvalSignal(int signal) { g_eval_signal.store(signal, std::memory_order_relaxed); }
+
+int evalInterrupted() { return g_eval_signal.load(std::memory_order_relaxed); }
+
+/// Routes SIGINT and SIGTERM to g_eval_signal while it lives. SA_RESETHAND: a second signal ends
+/// the process at once.
+class SignalsStopEvaluation {
+ public:
+  SignalsStopEvaluation() {
+    g_eval_signal.store(0);
+    struct sigaction action {};
+    action.sa_handler = onEvalSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    installed_int_ = sigaction(SIGINT, &action, &previous_int_) == 0;
+    installed_term_ = sigaction(SIGTERM, &action, &previous_term_) == 0;
+  }
+  ~SignalsStopEvaluation() {
+    if (installed_int_) sigaction(SIGINT, &previous_int_, nullptr);
+    if (installed_term_) sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  SignalsStopEvaluation(const SignalsStopEvaluation&) = delete;
+  SignalsStopEvaluation& operator=(const SignalsStopEvaluation&) = delete;
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+  bool installed_int_ = false;
+  bool installed_term_ = false;
+};
+
+}  // namespace
 
 int runInfo(const InfoArguments& arguments) {
   if (arguments.cone_edges < 3) throw InputError("a friction cone needs at least 3 edges, got " + std::to_string(arguments.cone_edges));
@@ -75,17 +116,14 @@ int runEval(const EvalArguments& arguments) {
   options.friction.cone_edges = arguments.cone_edges;
   options.friction.convention = parseConeConvention(arguments.cone_convention);
   options.torque_scale = arguments.torque_scale;
+  options.max_points = arguments.max_points;
+  options.max_facets = arguments.max_facets;
+  options.time_limit_ms = arguments.time_limit_ms;
   if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);
   const std::vector<GraspLine> lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
-
-  std::vector<GraspSpec> grasps;
-  for (const GraspLine& line : lines) {
-    if (line.grasp) grasps.push_back(*line.grasp);
-  }
-  const std::vector<GraspEvaluation> evaluations = evaluateGrasps(object, grasps, options, arguments.threads);
 
   const bool table = arguments.format == "table";
   std::vector<std::string> header = {"id", "fc"};
@@ -94,31 +132,31 @@ int runEval(const EvalArguments& arguments) {
   }
   header.insert(header.end(), {"mu", "d", "status", "facets", "time_us"});
   std::vector<std::vector<std::string>> rows = {header};
-  std::size_t ok = 0, not_closure = 0, failed = 0, errors = 0, next = 0;
+  std::size_t ok = 0, not_closure = 0, limited = 0, failed = 0, errors = 0;
   double total_us = 0.0;
-  for (const GraspLine& line : lines) {
+  auto write = [&](const GraspLine& line, const GraspEvaluation* evaluation) {
     nlohmann::ordered_json record;
-    std::string status;
-    if (!line.grasp) {
+    if (evaluation == nullptr) {
       record = errorRecord(line.id, line.error);
       ++errors;
       warn(line.error);
     } else {
-      const GraspEvaluation& evaluation = evaluations[next++];
-      record = evaluationRecord(evaluation, options.metrics);
-      if (!evaluation.ok()) {
+      record = evaluationRecord(*evaluation, options.metrics);
+      if (!evaluation->ok()) {
         ++errors;
-        warn(evaluation.error);
+        warn(evaluation->error);
       } else {
-        total_us += evaluation.time_us;
-        switch (evaluation.quality.status) {
+        total_us += evaluation->time_us;
+        switch (evaluation->quality.status) {
           case QualityStatus::kOk: ++ok; break;
           case QualityStatus::kNotForceClosure: ++not_closure; break;
+          case QualityStatus::kLimitExceeded:
+          case QualityStatus::kTimeLimit: ++limited; break;
           default: ++failed; break;
         }
       }
     }
-    status = record["status"].get<std::string>();
+    const std::string status = record["status"].get<std::string>();
     if (table) {
       auto value = [&](std::string_view key) {
         return record.contains(key) ? formatValue(record[std::string(key)].get<double>()) : std::string("-");
@@ -133,13 +171,48 @@ int runEval(const EvalArguments& arguments) {
     } else {
       std::cout << record.dump() << "\n";
     }
+  };
+
+  // Chunks of lines, each evaluated in parallel and written (in input order) and flushed as soon
+  // as it is done, so that a killed run keeps every record it finished. A chunk grows while it
+  // takes under a quarter of a second, so records reach the output at least about every second
+  // (or one slow grasp later); SIGINT and SIGTERM stop the run between chunks.
+  const SignalsStopEvaluation signals;
+  const auto run_start = std::chrono::steady_clock::now();
+  auto last_progress = run_start;
+  std::size_t done = 0, chunk = static_cast<std::size_t>(arguments.threads);
+  while (done < lines.size() && !evalInterrupted()) {
+    const std::size_t end = std::min(lines.size(), done + chunk);
+    std::vector<GraspSpec> grasps;
+    for (std::size_t i = done; i < end; ++i) {
+      if (lines[i].grasp) grasps.push_back(*lines[i].grasp);
+    }
+    const auto chunk_start = std::chrono::steady_clock::now();
+    const std::vector<GraspEvaluation> evaluations = evaluateGrasps(object, grasps, options, arguments.threads);
+    std::size_t next = 0;
+    for (std::size_t i = done; i < end; ++i) write(lines[i], lines[i].grasp ? &evaluations[next++] : nullptr);
+    if (!table) std::cout.flush();
+    done = end;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - chunk_start).count() < 0.25) chunk = std::min<std::size_t>(chunk * 2, 4096);
+    if (arguments.progress_interval_s > 0.0 && done < lines.size() &&
+        std::chrono::duration<double>(now - last_progress).count() >= arguments.progress_interval_s) {
+      last_progress = now;
+      std::cerr << "graspq: eval: " << done << " of " << lines.size() << " grasps, "
+                << formatValue(std::chrono::duration<double>(now - run_start).count()) << " s" << std::endl;
+    }
   }
   if (table) printTable(rows);
   std::cout.flush();
-  std::cerr << "graspq: " << lines.size() << " grasps: " << ok << " force closure, " << not_closure
-            << " not force closure, " << failed << " numerical failures, " << errors << " malformed; method "
-            << toString(options.method) << ", " << formatValue(total_us / 1000.0)
+  std::cerr << "graspq: " << done << " grasps: " << ok << " force closure, " << not_closure
+            << " not force closure, " << limited << " stopped by a limit, " << failed << " numerical failures, "
+            << errors << " malformed; method " << toString(options.method) << ", " << formatValue(total_us / 1000.0)
             << " ms in metrics (object set-up excluded)\n";
+  if (const int signal = evalInterrupted(); signal != 0) {
+    std::cerr << "graspq: interrupted by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT") << ": evaluated " << done
+              << " of " << lines.size() << " grasps; the records of those were written\n";
+    return 128 + signal;  // 130 for SIGINT, 143 for SIGTERM, as a shell reports them
+  }
   return errors > 0 ? 2 : 0;
 }
 

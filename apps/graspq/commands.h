@@ -34,6 +34,10 @@ struct EvalArguments {
   std::string cone_convention = "unit-edges";
   std::string format = "jsonl";
   int threads = 1;
+  std::size_t max_points = 65535;  // per-grasp work limits (EvaluationOptions)
+  std::size_t max_facets = 200000;
+  double time_limit_ms = 0.0;
+  double progress_interval_s = 5.0;
 };
 
 int runInfo(const InfoArguments& arguments);

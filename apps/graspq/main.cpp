@@ -64,6 +64,18 @@ int main(int argc, char** argv) {
   eval_command->add_option("--threads,-j", eval.threads,
                            "grasps evaluated in parallel (the records and their order do not depend on it)")
       ->default_val(1);
+  eval_command->add_option("--max-points", eval.max_points,
+                           "per grasp: most GWS points (contacts x cone edges); beyond: status limit_exceeded")
+      ->default_val(eval.max_points);
+  eval_command->add_option("--max-facets", eval.max_facets,
+                           "per grasp: most hull facets a method may create; beyond: status limit_exceeded")
+      ->default_val(eval.max_facets);
+  eval_command->add_option("--time-limit-ms", eval.time_limit_ms,
+                           "per grasp: stop a method after this many ms, status time_limit (0: no limit)")
+      ->default_val(0);
+  eval_command->add_option("--progress-interval", eval.progress_interval_s,
+                           "seconds between progress lines on stderr (0: none)")
+      ->default_val(eval.progress_interval_s);
 
   BenchArguments bench;
   CLI::App* bench_command = addMeshCommand(app, "bench",

@@ -17,7 +17,6 @@ namespace {
 // Bounds on the numbers of a grasp line (docs/inputs.md): beyond them the wrench arithmetic loses
 // every digit (a position of 1e20 times a force of 1) or overflows.
 constexpr double kMaxCoordinate = 1e9;  // |x|, |y|, |z| of a position or normal
-constexpr double kMaxFriction = 1e6;
 
 /// `text` with every byte that is not part of valid UTF-8, and every control character, written
 /// as \xNN: messages and ids end up in JSON records, which must be valid UTF-8.
@@ -136,8 +135,8 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
   if (const auto d = object.find("cone_edges"); d != object.end()) {
     if (!d->is_number_integer()) throw InputError(at + ": \"cone_edges\" must be an integer");
     // (nlohmann keeps a non-negative integer unsigned, which get<long long> would wrap)
-    const bool in_range = d->is_number_unsigned() ? d->get<unsigned long long>() >= 3 && d->get<unsigned long long>() <= 4096
-                                                  : d->get<long long>() >= 3 && d->get<long long>() <= 4096;
+    const bool in_range = d->is_number_unsigned() ? d->get<unsigned long long>() >= kMinConeEdges && d->get<unsigned long long>() <= kMaxConeEdges
+                                                  : d->get<long long>() >= kMinConeEdges && d->get<long long>() <= kMaxConeEdges;
     if (!in_range) throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + shown(*d));
     const long long edges = d->get<long long>();
     grasp.cone_edges = static_cast<int>(edges);

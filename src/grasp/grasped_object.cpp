@@ -1,9 +1,13 @@
 #include "graspq/grasp/grasped_object.h"
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "graspq/metrics/ellipsoid.h"
+#include "graspq/metrics/force_closure.h"
 #include "graspq/metrics/ows_support.h"
 #include "graspq/metrics/paper_method.h"
 #include "graspq/metrics/support_method.h"
@@ -22,6 +26,39 @@ GraspQuality degenerate(Method method, std::string message) {
   result.status = QualityStatus::kDegenerateInput;
   result.message = std::move(message);
   return result;
+}
+
+/// The partial-hull method's qhull counterpart, for a GWS too large for the partial hull.
+Method qhullCounterpart(Method method) {
+  switch (method) {
+    case Method::kSupport:
+    case Method::kPqh:
+    case Method::kPaper: return Method::kBrute;
+    case Method::kEllipsoidPartial: return Method::kEllipsoidQhull;
+    case Method::kBrute:
+    case Method::kEllipsoidQhull: return method;
+  }
+  return method;
+}
+
+enum class Limit { kPoints, kFacets, kTime };
+
+/// What a limited grasp's message adds: the limit in force and how to raise it.
+std::string howToRaise(Limit limit, const EvaluationOptions& options) {
+  std::ostringstream os;
+  switch (limit) {
+    case Limit::kPoints:
+      os << " (max_points = " << options.max_points << "; raise it with --max-points, or max_points= in Python)";
+      break;
+    case Limit::kFacets:
+      os << " (max_facets = " << options.max_facets << "; raise it with --max-facets, or max_facets= in Python)";
+      break;
+    case Limit::kTime:
+      os << " (time_limit_ms = " << options.time_limit_ms
+         << "; raise it with --time-limit-ms, or time_limit_ms= in Python)";
+      break;
+  }
+  return os.str();
 }
 
 }  // namespace
@@ -54,6 +91,11 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   }
   if (asked.qtws && !options.task_wrenches) throw InputError("metric qtws needs a task wrench space");
   if (options.task_wrenches && options.task_wrenches->rows() == 0) throw InputError("the task wrench space is empty");
+  if (options.max_points == 0) throw InputError("max_points must be >= 1");
+  if (options.max_facets == 0) throw InputError("max_facets must be >= 1");
+  if (!(std::isfinite(options.time_limit_ms) && options.time_limit_ms >= 0.0)) {
+    throw InputError("the time limit must be finite and >= 0 ms (0: none)");
+  }
 }
 
 GraspedObject::GraspedObject(TriangleMesh mesh) {
@@ -116,6 +158,23 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   if (contacts.empty()) throw InputError("a grasp needs at least 1 contact");
   for (std::size_t i = 0; i < contacts.size(); ++i) validateContact(contacts[i], "contact " + std::to_string(i));
   const FrictionModel& model = options.friction;
+  const auto start = std::chrono::steady_clock::now();
+  const Deadline deadline =
+      options.time_limit_ms > 0.0
+          ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double, std::milli>(std::min(options.time_limit_ms, 1e12)))
+          : kNoDeadline;
+  // Work limits, before anything is built (contacts x d cannot overflow: d <= 4096).
+  const std::size_t points = contacts.size() * static_cast<std::size_t>(model.cone_edges);
+  if (points > options.max_points) {
+    GraspQuality limited;
+    limited.method = options.method;
+    limited.status = QualityStatus::kLimitExceeded;
+    limited.message = "the grasp wrench space would have " + std::to_string(points) + " points (" +
+                      std::to_string(contacts.size()) + " contacts x " + std::to_string(model.cone_edges) +
+                      " cone edges), more than max_points" + howToRaise(Limit::kPoints, options);
+    return limited;
+  }
   const double torque_scale = torqueScale(options);
   const WrenchPoints gws = graspWrenchPoints(contacts, properties_.center_of_mass, model, torque_scale);
   const MetricSelection& metrics = options.metrics;
@@ -134,14 +193,27 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   SupportMethodOptions partial;
   partial.force_closure_tolerance = options.brute.force_closure_tolerance;
   partial.rank_tolerance = options.brute.hull.rank_tolerance;
+  partial.hull.max_facets_built = options.max_facets;
+  partial.hull.deadline = deadline;
+  BruteForceOptions brute = options.brute;
+  brute.hull.max_facets = options.max_facets;
+  brute.hull.deadline = deadline;
+  // Beyond the partial hull's 65,535 points (max_points raised): qhull's full hull, within the
+  // same limits, for the same exact values.
+  const Method engine = points > PartialHull::kMaxPoints ? qhullCounterpart(method) : method;
 
   GraspQuality result;
-  switch (method) {
+  switch (engine) {
     case Method::kBrute: {
       static const WrenchPoints kNoPoints(0, 6);
-      result = bruteForceQuality(gws, metrics.qows ? ows->points() : kNoPoints, metrics, options.brute);
+      result = bruteForceQuality(gws, metrics.qows ? ows->points() : kNoPoints, metrics, brute);
       if (metrics.qtws && result.force_closure) {
-        result.qtws = bruteForceQuality(gws, tws, MetricSelection::only(Metric::kQows), options.brute).qows;
+        const GraspQuality t = bruteForceQuality(gws, tws, MetricSelection::only(Metric::kQows), brute);
+        if (t.status != QualityStatus::kOk) {
+          result = t;
+        } else {
+          result.qtws = t.qows;
+        }
       }
       break;
     }
@@ -178,8 +250,8 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
     case Method::kEllipsoidPartial: {
       const OriginEllipsoid& ellipsoid = ows->enclosingEllipsoid();
       if (!ellipsoid.valid()) return degenerate(method, "no enclosing ellipsoid of the OWS: " + ellipsoid.message);
-      if (method == Method::kEllipsoidQhull) {
-        result = ellipsoidQualityFullHull(gws, ellipsoid, options.brute);
+      if (engine == Method::kEllipsoidQhull) {
+        result = ellipsoidQualityFullHull(gws, ellipsoid, brute);
       } else {
         result = supportQuality(gws, EllipsoidSupport(ellipsoid.shape), Metric::kQellipsoid, partial);
       }
@@ -188,6 +260,17 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   }
   result.method = method;
   if (!metrics.q1) result.q1 = 0.0;
+  if (isWorkLimit(result.status)) {
+    result.force_closure = false;
+    result.q1 = result.qows = result.qellipsoid = result.qtws = 0.0;
+    result.message +=
+        howToRaise(result.status == QualityStatus::kTimeLimit ? Limit::kTime : Limit::kFacets, options);
+  }
+  if (engine != method) {
+    result.message = "the GWS has " + std::to_string(points) + " points, more than the partial hull's " +
+                     std::to_string(PartialHull::kMaxPoints) + ": computed by qhull's full hull (method " +
+                     std::string(toString(engine)) + ")" + (result.message.empty() ? "" : "; " + result.message);
+  }
   return result;
 }
 

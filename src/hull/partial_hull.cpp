@@ -13,16 +13,18 @@
 namespace graspq {
 namespace {
 
-constexpr std::size_t kMaxPoints = 65535;  // sub-ridge keys pack 4 indices in 16 bits each
+constexpr std::size_t kMaxPoints = PartialHull::kMaxPoints;
 constexpr std::int32_t kDim = 6;
 
-constexpr std::array<NamedValue<PartialHullStatus>, 6> kStatusNames{{
+constexpr std::array<NamedValue<PartialHullStatus>, 8> kStatusNames{{
     {PartialHullStatus::kOk, "ok"},
     {PartialHullStatus::kRankDeficient, "rank deficient"},
     {PartialHullStatus::kOriginOutside, "origin outside"},
     {PartialHullStatus::kIterationLimit, "iteration limit"},
     {PartialHullStatus::kFacetLimit, "facet limit"},
     {PartialHullStatus::kNumericalFailure, "numerical failure"},
+    {PartialHullStatus::kPointLimit, "point limit"},
+    {PartialHullStatus::kTimeLimit, "time limit"},
 }};
 
 }  // namespace
@@ -238,10 +240,6 @@ void PartialHull::setKey(const FacetKey& key) {
 
 PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& points) {
   const auto n = static_cast<std::size_t>(points.rows());
-  if (n > kMaxPoints) {
-    throw InputError("PartialHull: " + std::to_string(n) + " points, at most " +
-                     std::to_string(kMaxPoints) + " are supported");
-  }
   if (!points.allFinite()) throw InputError("PartialHull: a point coordinate is not finite");
 
   status_ = PartialHullStatus::kOk;
@@ -262,6 +260,12 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   epoch_ = 1;
   key_ = &offset_key_;
   max_iterations_ = options_.max_iterations != 0 ? options_.max_iterations : n + 16;
+  if (n > kMaxPoints) {
+    points_.clear();
+    words_ = 0;
+    return fail(PartialHullStatus::kPointLimit, std::to_string(n) + " points, the partial hull takes at most " +
+                                                    std::to_string(kMaxPoints));
+  }
 
   points_.resize(n);
   scale_ = 0.0;
@@ -446,6 +450,19 @@ PartialHullStatus PartialHull::expand(FacetId start) {
   if (alive_count_ + horizon_.size() > options_.max_facets) {
     return fail(PartialHullStatus::kFacetLimit,
                 "reached max_facets = " + std::to_string(options_.max_facets));
+  }
+  if (options_.max_facets_built != 0 && facets_built_ + horizon_.size() > options_.max_facets_built) {
+    return fail(PartialHullStatus::kFacetLimit,
+                "more than " + std::to_string(options_.max_facets_built) + " facets built");
+  }
+  if (free_slots_.size() < horizon_.size() &&
+      (facets_.size() + horizon_.size() - free_slots_.size()) * words_ * 8 > options_.max_outside_bytes) {
+    return fail(PartialHullStatus::kFacetLimit, "the outside sets would take more than " +
+                                                    std::to_string(options_.max_outside_bytes >> 20) + " MiB");
+  }
+  if (options_.deadline != std::chrono::steady_clock::time_point::max() &&
+      std::chrono::steady_clock::now() > options_.deadline) {
+    return fail(PartialHullStatus::kTimeLimit, "past the time limit");
   }
 
   // 2. New facets: each horizon ridge coned to the apex, which takes the slot of the vertex of

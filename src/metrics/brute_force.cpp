@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "graspq/metrics/force_closure.h"
 
@@ -9,6 +10,11 @@ namespace graspq {
 
 Eigen::VectorXd supportFunction(const Eigen::Ref<const WrenchPoints>& points,
                                 const Eigen::Ref<const WrenchPoints>& normals) {
+  return *supportFunction(points, normals, kNoDeadline);
+}
+
+std::optional<Eigen::VectorXd> supportFunction(const Eigen::Ref<const WrenchPoints>& points,
+                                               const Eigen::Ref<const WrenchPoints>& normals, Deadline deadline) {
   Eigen::VectorXd support = Eigen::VectorXd::Constant(normals.rows(), -std::numeric_limits<double>::infinity());
   // Coordinates as six contiguous rows (structure of arrays): n^T P is then a combination of six
   // contiguous rows, which vectorizes. Blocks of points keep the copy and the product in cache.
@@ -16,6 +22,7 @@ Eigen::VectorXd supportFunction(const Eigen::Ref<const WrenchPoints>& points,
   Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> block;
   Eigen::RowVectorXd dots;
   for (Eigen::Index start = 0; start < points.rows(); start += kBlock) {
+    if (pastDeadline(deadline)) return std::nullopt;
     const Eigen::Index rows = std::min(kBlock, points.rows() - start);
     block = points.middleRows(start, rows).transpose();
     for (Eigen::Index j = 0; j < normals.rows(); ++j) {
@@ -48,7 +55,16 @@ GraspQuality bruteForceQuality(const Eigen::Ref<const WrenchPoints>& gws, const 
       result.message = "the object wrench space is empty (no vertex has a usable normal)";
       return result;
     }
-    result.qows = minimumInflation(hull.offsets, supportFunction(ows, hull.normals));
+    const std::optional<Eigen::VectorXd> support = supportFunction(ows, hull.normals, options.hull.deadline);
+    if (!support) {
+      result.status = QualityStatus::kTimeLimit;
+      result.force_closure = false;
+      result.q1 = 0.0;
+      result.message = "stopped at the time limit while computing h_OWS over " + std::to_string(ows.rows()) +
+                       " OWS points on " + std::to_string(hull.facetCount()) + " facets";
+      return result;
+    }
+    result.qows = minimumInflation(hull.offsets, *support);
   }
   return result;
 }

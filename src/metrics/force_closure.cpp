@@ -11,6 +11,12 @@ ClosureVerdict fullHullClosure(const ConvexHull& hull, double force_closure_tole
     verdict.message = "GWS has rank " + std::to_string(hull.rank) + " < 6: " + hull.message;
     return verdict;
   }
+  if (hull.status == ConvexHullStatus::kFacetLimit || hull.status == ConvexHullStatus::kTimeLimit) {
+    verdict.status = hull.status == ConvexHullStatus::kFacetLimit ? QualityStatus::kLimitExceeded
+                                                                  : QualityStatus::kTimeLimit;
+    verdict.message = hull.message;
+    return verdict;
+  }
   if (hull.status != ConvexHullStatus::kOk || hull.facetCount() == 0) {
     verdict.status = QualityStatus::kNumericalFailure;
     verdict.message = "qhull: " + (hull.message.empty() ? std::string("no facets") : hull.message);
@@ -37,12 +43,29 @@ ClosureVerdict applyFullHullClosure(const ConvexHull& hull, double force_closure
   return closure;
 }
 
+QualityStatus qualityStatusOf(PartialHullStatus status) {
+  switch (status) {
+    case PartialHullStatus::kOk: return QualityStatus::kOk;
+    case PartialHullStatus::kRankDeficient:
+    case PartialHullStatus::kOriginOutside: return QualityStatus::kNotForceClosure;
+    case PartialHullStatus::kFacetLimit:
+    case PartialHullStatus::kPointLimit: return QualityStatus::kLimitExceeded;
+    case PartialHullStatus::kTimeLimit: return QualityStatus::kTimeLimit;
+    case PartialHullStatus::kIterationLimit:
+    case PartialHullStatus::kNumericalFailure: return QualityStatus::kNumericalFailure;
+  }
+  return QualityStatus::kNumericalFailure;
+}
+
+bool isWorkLimit(QualityStatus status) {
+  return status == QualityStatus::kLimitExceeded || status == QualityStatus::kTimeLimit;
+}
+
 namespace {
 
 ClosureVerdict engineFailure(const PartialHull& engine, PartialHullStatus status, const std::string& stage) {
   ClosureVerdict verdict;
-  verdict.status = status == PartialHullStatus::kRankDeficient ? QualityStatus::kNotForceClosure
-                                                                : QualityStatus::kNumericalFailure;
+  verdict.status = qualityStatusOf(status);
   const std::string& detail = engine.message();
   verdict.message = stage + ": " + std::string(toString(status)) + (detail.empty() ? "" : " (" + detail + ")");
   return verdict;

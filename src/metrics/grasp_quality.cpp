@@ -5,11 +5,13 @@
 namespace graspq {
 namespace {
 
-constexpr std::array<NamedValue<QualityStatus>, 4> kStatusNames{{
+constexpr std::array<NamedValue<QualityStatus>, 6> kStatusNames{{
     {QualityStatus::kOk, "ok"},
     {QualityStatus::kNotForceClosure, "not_force_closure"},
     {QualityStatus::kDegenerateInput, "degenerate_input"},
     {QualityStatus::kNumericalFailure, "numerical_failure"},
+    {QualityStatus::kLimitExceeded, "limit_exceeded"},
+    {QualityStatus::kTimeLimit, "time_limit"},
 }};
 
 constexpr std::array<NamedValue<Metric>, 4> kMetricNames{{

@@ -102,8 +102,23 @@ GraspQuality paperQows(const Eigen::Ref<const WrenchPoints>& gws, const Eigen::R
   engine.setOptions(options.hull);
   PartialHullStatus status = PartialHullStatus::kOk;
   auto fail = [&](const std::string& stage) {
-    // Same fallback as the support method: the exact value from qhull's full hull.
-    GraspQuality brute = bruteForceQuality(gws, ows_vertices, {.q1 = false, .qows = true});
+    const QualityStatus why = qualityStatusOf(engine.status());
+    if (isWorkLimit(why)) {  // a bound on the work, not a numerical failure: no fallback
+      GraspQuality stopped;
+      stopped.method = Method::kPaper;
+      stopped.status = why;
+      stopped.facets_built = engine.facetsBuilt();
+      stopped.message = "partial hull " + std::string(toString(engine.status())) + " (" + stage + ": " +
+                        engine.message() + ")";
+      return stopped;
+    }
+    // Same fallback as the support method: the exact value from qhull's full hull, within the
+    // same limits.
+    BruteForceOptions limits;
+    limits.hull.max_facets = options.hull.max_facets_built;
+    limits.hull.deadline = options.hull.deadline;
+    GraspQuality brute = bruteForceQuality(gws, ows_vertices, {.q1 = false, .qows = true}, limits);
+    if (isWorkLimit(brute.status)) return brute;
     brute.method = Method::kPaper;
     brute.message = "partial hull " + std::string(toString(engine.status())) + " (" + stage + ": " +
                     engine.message() + "); values from qhull's full hull";

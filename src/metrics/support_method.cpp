@@ -18,9 +18,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Sets a failed result: metrics 0, not force closure, the engine's message.
 void setFailure(GraspQuality& result, const PartialHull& engine, PartialHullStatus status,
                 const std::string& what) {
-  result.status = status == PartialHullStatus::kRankDeficient || status == PartialHullStatus::kOriginOutside
-                      ? QualityStatus::kNotForceClosure
-                      : QualityStatus::kNumericalFailure;
+  // kOk here: stopped without converging, a failure
+  result.status = status == PartialHullStatus::kOk ? QualityStatus::kNumericalFailure : qualityStatusOf(status);
   result.force_closure = false;
   result.q1 = result.qows = result.qellipsoid = result.qtws = 0.0;
   std::string detail = engine.message();
@@ -43,6 +42,8 @@ void fallBackToQhull(GraspQuality& result, const Eigen::Ref<const WrenchPoints>&
                      const SupportMethodOptions& options, const std::string& why) {
   ConvexHullOptions hull_options;
   hull_options.rank_tolerance = options.rank_tolerance;
+  hull_options.max_facets = options.hull.max_facets_built;  // the grasp's limits hold for qhull too
+  hull_options.deadline = options.hull.deadline;
   const ConvexHull hull = convexHull6(gws, hull_options);
   result.force_closure = false;
   result.q1 = result.qows = result.qellipsoid = result.qtws = 0.0;

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 namespace graspq {
@@ -21,11 +22,16 @@ ConeConvention parseConeConvention(std::string_view name) {
 }
 
 void validateFrictionModel(const FrictionModel& model) {
-  if (!std::isfinite(model.friction) || model.friction <= 0.0) {
-    throw InputError("friction coefficient must be finite and > 0, got " + std::to_string(model.friction));
+  if (!(model.friction > 0.0 && model.friction <= kMaxFriction)) {
+    std::ostringstream shown;
+    shown << model.friction;
+    throw InputError("friction coefficient must be finite and > 0, at most 1e6, got " + shown.str());
   }
-  if (model.cone_edges < 3) {
+  if (model.cone_edges < kMinConeEdges) {
     throw InputError("a friction cone needs at least 3 edges, got " + std::to_string(model.cone_edges));
+  }
+  if (model.cone_edges > kMaxConeEdges) {
+    throw InputError("friction cone edges must be in [3, 4096], got " + std::to_string(model.cone_edges));
   }
 }
 

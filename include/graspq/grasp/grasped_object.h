@@ -36,6 +36,12 @@ std::string_view toString(OwsVertices vertices);
 /// @throws InputError naming the known values.
 OwsVertices parseOwsVertices(std::string_view name);
 
+/// The default bounds on one grasp's work (EvaluationOptions; docs/inputs.md): far above what
+/// ordinary grasps need (4 contacts at d = 8 make 32 points; brute's full hull of 4 contacts at
+/// d = 32 has about 34,000 facets, support builds a few hundred).
+inline constexpr std::size_t kDefaultMaxPoints = 65535;
+inline constexpr std::size_t kDefaultMaxFacets = 200000;
+
 /// How grasps are evaluated.
 struct EvaluationOptions {
   Method method = Method::kSupport;  ///< see methodNames()
@@ -56,14 +62,31 @@ struct EvaluationOptions {
   OwsVertices ows_vertices = OwsVertices::kAll;
   std::size_t memory_budget_bytes = std::size_t{8} << 30;  ///< for CH(OWS) with kHull
   BruteForceOptions brute;  ///< tolerances of the reference method (shared by all)
+  /// Bounds on one grasp's work. A grasp past one is not evaluated further: its status is
+  /// kLimitExceeded or kTimeLimit, its message says which limit and how to raise it, and the
+  /// other grasps of a batch go on (docs/inputs.md).
+  /// GWS points (contacts x cone edges), checked before anything is built. The partial-hull
+  /// methods take at most 65,535 points: above that (with a raised limit) they fall back to
+  /// qhull's full hull within the same limits.
+  std::size_t max_points = kDefaultMaxPoints;
+  /// Hull facets created: by the partial hull (checked at each expansion) or by qhull (checked
+  /// each time qhull has created about 1,000 more facets).
+  std::size_t max_facets = kDefaultMaxFacets;
+  /// Per-grasp time limit in milliseconds from the start of evaluate(); 0: none. Checked at each
+  /// partial-hull expansion, every ~1,000 facets qhull creates and every 2,048 OWS points of
+  /// brute's support function.
+  double time_limit_ms = 0.0;
 };
 
 /// The options of `method` with every metric it computes (qtws only with task wrenches).
 EvaluationOptions defaultEvaluationOptions(Method method = Method::kSupport);
 
 /// @throws InputError for a metric the method does not compute, no metric, qtws without task
-/// wrenches, an empty task wrench space, a bad friction model or a torque scale <= 0. The
-/// messages name the parameters ("task wrenches"), not the flags of a front end.
+/// wrenches, an empty task wrench space, a bad friction model (validateFrictionModel: mu in
+/// (0, 1e6], d in [3, 4096]), a torque scale <= 0, max_points or max_facets 0, or a time limit
+/// that is negative or not finite. The messages name the parameters ("task wrenches"), not the
+/// flags of a front end. Every front end (command line, grasp lines, Python) validates through
+/// this function.
 void validateEvaluationOptions(const EvaluationOptions& options);
 
 /// An object with everything grasp evaluation needs from it. Thread-safe: every structure is

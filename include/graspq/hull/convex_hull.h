@@ -3,6 +3,8 @@
 /// The only part of graspq that includes qhull headers is its .cpp.
 #pragma once
 
+#include <chrono>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,12 +23,21 @@ struct ConvexHullOptions {
   double rank_tolerance = 1e-10;
   /// Also return the indices of the hull's vertices (V(CH(P))).
   bool want_vertices = false;
+  /// Stop qhull once it has created more facets than this (0: no limit): kFacetLimit.
+  std::size_t max_facets = 0;
+  /// Stop qhull once the steady clock is past this (max(): never): kTimeLimit.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 enum class ConvexHullStatus {
   kOk,
   kRankDeficient,  ///< the points span fewer than 6 dimensions
   kQhullError,     ///< qhull raised an error; message holds its text
+  /// qhull was stopped: it created more than max_facets facets (no facets are returned). Both
+  /// limits are checked each time qhull has created about 1,000 more facets, between two points
+  /// added (qhull reports its progress then, option TFn), so qhull stops soon after either.
+  kFacetLimit,
+  kTimeLimit,  ///< qhull was stopped at the deadline (checked as for kFacetLimit)
 };
 
 /// The facets of a full hull: n_j . x <= o_j inside, |n_j| = 1.

@@ -54,6 +54,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -81,6 +82,15 @@ struct PartialHullOptions {
   std::size_t max_iterations = 0;
   /// Limit on the facets alive at once (the pool size). Reaching it gives kFacetLimit.
   std::size_t max_facets = std::size_t{1} << 20;
+  /// Limit on the facets created since reset() (facetsBuilt(); 0: none). An expansion that
+  /// would pass it stops the engine with kFacetLimit.
+  std::size_t max_facets_built = 0;
+  /// Limit on the bytes of the outside sets (one bit per point and facet slot: N / 8 bytes a
+  /// facet). An expansion that would pass it stops the engine with kFacetLimit.
+  std::size_t max_outside_bytes = std::size_t{1} << 30;
+  /// expand() stops the engine with kTimeLimit once the steady clock is past this (checked once
+  /// per expansion; kNoDeadline-like max(): never).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// A new facet's plane is first obtained by rotating the plane of the deleted facet about the
   /// horizon ridge onto the apex (n = d_V n_N - d_N n_V from the two planes through the ridge,
   /// 30 flops); it is kept if its 6 vertices lie within plane_tolerance * s of it, otherwise
@@ -102,8 +112,10 @@ enum class PartialHullStatus {
   kRankDeficient,     ///< no 7 affinely independent points: the input spans < 6 dimensions
   kOriginOutside,     ///< containOrigin(): a facet of the full hull has offset <= tolerance
   kIterationLimit,    ///< max_iterations expansions without an answer
-  kFacetLimit,        ///< max_facets facets alive
+  kFacetLimit,        ///< max_facets alive, max_facets_built built or max_outside_bytes reached
   kNumericalFailure,  ///< a consistency check failed; message() says which
+  kPointLimit,        ///< reset(): more than PartialHull::kMaxPoints points
+  kTimeLimit,         ///< expand(): past PartialHullOptions::deadline
 };
 
 std::string_view toString(PartialHullStatus status);
@@ -198,9 +210,13 @@ class PartialHull {
 
   /// Loads the points (rows), picks the initial simplex, builds its 7 facets and their outside
   /// sets and orders them by OffsetKey. Keeps every buffer's capacity.
-  /// @returns kOk, kRankDeficient (fewer than 7 points or rank < 6) or kNumericalFailure.
-  /// @throws InputError if a coordinate is not finite or there are more than 65,535 points.
+  /// @returns kOk, kRankDeficient (fewer than 7 points or rank < 6), kPointLimit (more than
+  /// kMaxPoints points: the engine is left empty) or kNumericalFailure.
+  /// @throws InputError if a coordinate is not finite.
   PartialHullStatus reset(const Eigen::Ref<const WrenchPoints>& points);
+
+  /// The most points reset() accepts (sub-ridge keys pack 4 point indices in 16 bits each).
+  static constexpr std::size_t kMaxPoints = 65535;
 
   /// Grows the hull until the origin is strictly inside: every facet offset > tolerance.
   /// Expands the facet with the smallest offset (a negative offset means the origin lies beyond

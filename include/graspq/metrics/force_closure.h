@@ -44,7 +44,17 @@ struct ClosureVerdict {
   bool forceClosure() const { return status == QualityStatus::kOk; }
 };
 
-/// The rule on qhull's full hull of the GWS (rank from the hull's own check).
+/// The status of a grasp whose partial hull stopped with `status`: kRankDeficient and
+/// kOriginOutside are kNotForceClosure, kFacetLimit and kPointLimit kLimitExceeded, kTimeLimit
+/// kTimeLimit, the others kNumericalFailure.
+QualityStatus qualityStatusOf(PartialHullStatus status);
+
+/// kLimitExceeded or kTimeLimit: the grasp was refused or stopped by a bound on its work, not by
+/// its numbers; methods never fall back to another engine for such a grasp.
+bool isWorkLimit(QualityStatus status);
+
+/// The rule on qhull's full hull of the GWS (rank from the hull's own check); a hull stopped by
+/// ConvexHullOptions::max_facets or deadline gives kLimitExceeded or kTimeLimit.
 ClosureVerdict fullHullClosure(const ConvexHull& hull, double force_closure_tolerance);
 
 /// fullHullClosure() written into a method's result: the facet counts of a hull that was built,

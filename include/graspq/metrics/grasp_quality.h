@@ -3,6 +3,7 @@
 /// metric and status names shared by the command line, Python and the records.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <ostream>
 #include <span>
@@ -19,11 +20,26 @@ enum class QualityStatus {
   kNotForceClosure,   ///< the origin is not strictly inside the GWS (includes rank < 6); metrics 0
   kDegenerateInput,   ///< the input cannot define the metric (for example an empty OWS)
   kNumericalFailure,  ///< the hull computation failed; message says how; metrics 0
+  /// the grasp needs more GWS points or hull facets than the limits allow (EvaluationOptions::
+  /// max_points, max_facets); message says which limit and how to raise it; metrics 0
+  kLimitExceeded,
+  /// the method was stopped at the per-grasp time limit (EvaluationOptions::time_limit_ms);
+  /// metrics 0
+  kTimeLimit,
 };
 
-/// "ok", "not_force_closure", "degenerate_input", "numerical_failure".
+/// "ok", "not_force_closure", "degenerate_input", "numerical_failure", "limit_exceeded",
+/// "time_limit".
 std::span<const NamedValue<QualityStatus>> qualityStatusNames();
 std::string_view toString(QualityStatus status);
+
+/// The moment a method must stop (QualityStatus::kTimeLimit); kNoDeadline: never.
+using Deadline = std::chrono::steady_clock::time_point;
+inline constexpr Deadline kNoDeadline = Deadline::max();
+/// now() is past `deadline` (never for kNoDeadline, without reading the clock).
+inline bool pastDeadline(Deadline deadline) {
+  return deadline != kNoDeadline && std::chrono::steady_clock::now() > deadline;
+}
 
 /// A grasp metric.
 enum class Metric {

@@ -150,12 +150,14 @@ struct SupportMethodOptions {
   /// Q1 is <= rank_tolerance * |GWS|_F; only when the partial hull's smallest offset is below
   /// that bound is the singular value decomposition computed, so the common case pays nothing.
   double rank_tolerance = 1e-10;
-  /// When the engine stops with kNumericalFailure, kIterationLimit or kFacetLimit (which on
+  /// When the engine stops with kNumericalFailure or kIterationLimit (which on
   /// random grasps does not happen; it does on nearly degenerate input such as points
   /// duplicated with a 1e-10 perturbation, whose facets are slivers), compute the result from
   /// qhull's full hull instead (exact, as `brute`). The result keeps its method name, says so in
   /// `message` and counts qhull's facets in facets_built and full_hull_facets. When false, such
-  /// a grasp is reported as kNumericalFailure.
+  /// a grasp is reported as kNumericalFailure. A grasp stopped by a work limit of the engine
+  /// (kFacetLimit, kPointLimit, kTimeLimit: QualityStatus kLimitExceeded or kTimeLimit) never
+  /// falls back; a fallback runs qhull under the same limits (max_facets_built, deadline).
   bool qhull_fallback = true;
   PartialHullOptions hull;  ///< tolerances and limits of the engine
 };

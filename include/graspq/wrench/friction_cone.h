@@ -33,7 +33,12 @@ struct FrictionModel {
   ConeConvention convention = ConeConvention::kUnitEdges;
 };
 
-/// @throws InputError unless mu is finite and > 0 and d >= 3.
+/// The bounds every front end applies (command line, grasp lines, Python; docs/inputs.md).
+inline constexpr double kMaxFriction = 1e6;
+inline constexpr int kMinConeEdges = 3;
+inline constexpr int kMaxConeEdges = 4096;
+
+/// @throws InputError unless mu is in (0, kMaxFriction] and d in [kMinConeEdges, kMaxConeEdges].
 void validateFrictionModel(const FrictionModel& model);
 
 /// The tangent basis (t1, t2) of docs/design.md for a unit cone axis u: k is the index of the
