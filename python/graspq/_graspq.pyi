@@ -136,7 +136,7 @@ class Quality:
     qellipsoid: Optional[float]
     qtws: Optional[float]
     method: str
-    status: str  # 'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure'
+    status: str  # 'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure', 'limit_exceeded', 'time_limit'
     time_us: float
     facets_built: int
     full_hull_facets: int
@@ -208,11 +208,13 @@ class GraspedObject:
                  method: str = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
                  torque_scale: Optional[float] = None, cone_convention: str = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: str = "all",
-                 memory_budget_mib: int = 8192, ows_model: str = "vertex", id: str = "") -> Quality: ...
+                 memory_budget_mib: int = 8192, ows_model: str = "vertex", max_points: int = 65535,
+                 max_facets: int = 200000, time_limit_ms: float = 0.0, id: str = "") -> Quality: ...
     def evaluate_batch(self, grasps: Sequence[GraspLike], *, method: str = "support", metrics: Metrics = None,
                        friction: float = 0.5, cone_edges: int = 8, torque_scale: Optional[float] = None,
                        cone_convention: str = "unit-edges", task_wrenches: Union[None, ArrayN6, PathLike] = None,
                        ows_vertices: str = "all", memory_budget_mib: int = 8192, ows_model: str = "vertex",
+                       max_points: int = 65535, max_facets: int = 200000, time_limit_ms: float = 0.0,
                        threads: Optional[int] = None) -> List[Quality]: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...

@@ -94,7 +94,18 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
   py::arg("method") = "support", py::arg("metrics") = py::none(), py::arg("friction") = 0.5,                 \
       py::arg("cone_edges") = 8, py::arg("torque_scale") = py::none(), py::arg("cone_convention") = "unit-edges", \
       py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
-      py::arg("ows_model") = "vertex"
+      py::arg("ows_model") = "vertex", py::arg("max_points") = kDefaultMaxPoints,                                \
+      py::arg("max_facets") = kDefaultMaxFacets, py::arg("time_limit_ms") = 0.0
+
+/// The per-grasp work limits of the keyword arguments, validated with the rest.
+EvaluationOptions withWorkLimits(EvaluationOptions options, std::size_t max_points, std::size_t max_facets,
+                                 double time_limit_ms) {
+  options.max_points = max_points;
+  options.max_facets = max_facets;
+  options.time_limit_ms = time_limit_ms;
+  validateEvaluationOptions(options);
+  return options;
+}
 
 constexpr const char* kEvalArgsDoc =
     "Keyword arguments (the names and defaults of `graspq eval`):\n"
@@ -112,7 +123,10 @@ constexpr const char* kEvalArgsDoc =
     "  ows_vertices: method 'paper': 'all' (exact) or 'hull' (V(CH(OWS)) by qhull, as in the paper).\n"
     "  memory_budget_mib: MiB allowed for CH(OWS) with ows_vertices='hull' (8192).\n"
     "  ows_model: 'vertex' (cones of the vertex normals, the default) or 'face' (cones of each triangle's\n"
-    "      own normal at its corners: independent of how flat faces are tessellated).\n";
+    "      own normal at its corners: independent of how flat faces are tessellated).\n"
+    "  max_points, max_facets: per grasp, the most GWS points (contacts x cone edges, 65535) and hull\n"
+    "      facets (200000) a method may use; beyond, the grasp's status is 'limit_exceeded'.\n"
+    "  time_limit_ms: per grasp, stop a method after this many ms, status 'time_limit' (0: none).\n";
 
 }  // namespace
 
@@ -276,7 +290,7 @@ void bindEvaluation(py::module_& m) {
                              "Q_TWS for the task wrenches given")
       .def_property_readonly("method", [](const QualityResult& r) { return std::string(toString(r.quality().method)); })
       .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality().status)); },
-                             "'ok', 'not_force_closure', 'degenerate_input' or 'numerical_failure'")
+                             "'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure', 'limit_exceeded' or 'time_limit'")
       .def_property_readonly("time_us", [](const QualityResult& r) { return r.evaluation.time_us; }, "this grasp's compute time (object set-up excluded)")
       .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality().facets_built; })
       .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality().full_hull_facets; })
@@ -442,10 +456,12 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::handle& positions, const py::handle& normals, const std::string& method,
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
-             std::size_t memory_budget_mib, const std::string& ows_model, const std::string& id) {
-            const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
-                                                                    cone_convention, task_wrenches, ows_vertices,
-                                                                    memory_budget_mib, ows_model);
+             std::size_t memory_budget_mib, const std::string& ows_model, std::size_t max_points,
+             std::size_t max_facets, double time_limit_ms, const std::string& id) {
+            const EvaluationOptions options = withWorkLimits(
+                makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale, cone_convention,
+                                      task_wrenches, ows_vertices, memory_budget_mib, ows_model),
+                max_points, max_facets, time_limit_ms);
             const GraspSpec grasp = graspArgument(positions, normals, id);
             py::gil_scoped_release release;
             return o.evaluate(grasp, options);
@@ -453,7 +469,8 @@ void bindEvaluation(py::module_& m) {
           py::arg("positions"), py::arg("normals") = py::none(), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("id") = "",
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
-                       "memory_budget_mib=8192, ows_model='vertex', id='') -> Quality\n\n"
+                       "memory_budget_mib=8192, ows_model='vertex', max_points=65535, max_facets=200000, "
+                       "time_limit_ms=0.0, id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
                        "surface point and takes that triangle's normal (reported in .snapped). The object's set-up "
@@ -465,10 +482,12 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::sequence& grasps, const std::string& method, const py::handle& metrics,
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
-             const std::string& ows_model, std::optional<int> threads) {
-            const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
-                                                                    cone_convention, task_wrenches, ows_vertices,
-                                                                    memory_budget_mib, ows_model);
+             const std::string& ows_model, std::size_t max_points, std::size_t max_facets, double time_limit_ms,
+             std::optional<int> threads) {
+            const EvaluationOptions options = withWorkLimits(
+                makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale, cone_convention,
+                                      task_wrenches, ows_vertices, memory_budget_mib, ows_model),
+                max_points, max_facets, time_limit_ms);
             if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
             std::vector<GraspSpec> specs;
             specs.reserve(grasps.size());
