@@ -227,6 +227,10 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
       if (metrics.qtws && result.force_closure) {
         const PointSetSupport tws_support(tws);
         const GraspQuality t = supportQuality(gws, tws_support, Metric::kQtws, partial);
+        if (isWorkLimit(t.status)) {
+          result.status = t.status;
+          result.message = "Q_TWS: " + t.message;
+        }
         result.qtws = t.qtws;
         result.facets_built += t.facets_built;
       }
