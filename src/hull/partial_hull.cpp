@@ -13,7 +13,6 @@
 namespace graspq {
 namespace {
 
-constexpr std::size_t kMaxPoints = PartialHull::kMaxPoints;
 constexpr std::int32_t kDim = 6;
 
 constexpr std::array<NamedValue<PartialHullStatus>, 8> kStatusNames{{
