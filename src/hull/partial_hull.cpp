@@ -227,10 +227,21 @@ FacetId PartialHull::heapTop() {
   return kNoFacet;
 }
 
+bool PartialHull::pastDeadline() {
+  if (options_.deadline == std::chrono::steady_clock::time_point::max() ||
+      std::chrono::steady_clock::now() <= options_.deadline) {
+    return false;
+  }
+  if (status_ == PartialHullStatus::kOk) fail(PartialHullStatus::kTimeLimit, "past the time limit");
+  return true;
+}
+
 void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
   heap_.clear();
   for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+    // keys may be costly (support queries): the time limit is checked every 256 facets
+    if ((slot & 255) == 255 && pastDeadline()) return;
     if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
   }
   std::make_heap(heap_.begin(), heap_.end(),
@@ -459,10 +470,7 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     return fail(PartialHullStatus::kFacetLimit, "the outside sets would take more than " +
                                                     std::to_string(options_.max_outside_bytes >> 20) + " MiB");
   }
-  if (options_.deadline != std::chrono::steady_clock::time_point::max() &&
-      std::chrono::steady_clock::now() > options_.deadline) {
-    return fail(PartialHullStatus::kTimeLimit, "past the time limit");
-  }
+  if (pastDeadline()) return status_;
 
   // 2. New facets: each horizon ridge coned to the apex, which takes the slot of the vertex of
   // the visible facet that the ridge omits, so the kept facet is across that slot.
@@ -605,7 +613,12 @@ MinimizeResult PartialHull::resume(double stop_above) {
     result.status = status_;
     return result;
   }
-  for (;;) {
+  for (std::size_t round = 1;; ++round) {
+    // key refinements and certifications between expansions: the time limit every 64 rounds
+    if ((round & 63) == 0 && pastDeadline()) {
+      result.status = status_;
+      return result;
+    }
     const FacetId top = heapTop();
     if (top == kNoFacet) {
       result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");

@@ -88,8 +88,8 @@ struct PartialHullOptions {
   /// Limit on the bytes of the outside sets (one bit per point and facet slot: N / 8 bytes a
   /// facet). An expansion that would pass it stops the engine with kFacetLimit.
   std::size_t max_outside_bytes = std::size_t{1} << 30;
-  /// expand() stops the engine with kTimeLimit once the steady clock is past this (checked once
-  /// per expansion; kNoDeadline-like max(): never).
+  /// The engine stops with kTimeLimit once the steady clock is past this (checked at each
+  /// expansion, every 64 steps of minimize() and every 256 facets of setKey(); max(): never).
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// A new facet's plane is first obtained by rotating the plane of the deleted facet about the
   /// horizon ridge onto the apex (n = d_V n_N - d_N n_V from the two planes through the ridge,
@@ -315,6 +315,8 @@ class PartialHull {
   };
 
   PartialHullStatus fail(PartialHullStatus status, std::string message);
+  /// Past options_.deadline: fails the engine with kTimeLimit (unless it failed already), true.
+  bool pastDeadline();
   FacetId allocateFacet();
   void freeFacet(FacetId id);
   /// Normal and offset through the 6 vertices, oriented away from interior_. False if the
