@@ -25,7 +25,8 @@ OwsModelArg = Union[Literal["vertex", "face"], OwsModel]
 SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
 RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
 AdmissibleConeArg = Union[Literal["polyhedral", "circular"], AdmissibleCone]
-StatusName = Literal["ok", "not_force_closure", "degenerate_input", "numerical_failure"]
+StatusName = Literal["ok", "not_force_closure", "degenerate_input", "numerical_failure", "limit_exceeded",
+                     "time_limit"]
 #: positions / normals of a batch: B x n x 3, or B arrays of n_i x 3 (ragged)
 BatchContacts = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
@@ -263,7 +264,8 @@ class GraspedObject:
                  method: MethodArg = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
                  torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                 memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex",
+                 memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                 time_limit_ms: float = 0.0,
                  normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, id: str = "") -> Quality: ...
     @overload
     def evaluate_batch(self, positions: BatchContacts, normals: Optional[BatchContacts] = None, *,
@@ -272,7 +274,8 @@ class GraspedObject:
                        method: MethodArg = "support", metrics: Metrics = None, torque_scale: Optional[float] = None,
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex",
+                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                 time_limit_ms: float = 0.0,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> BatchQuality: ...
     @overload
     def evaluate_batch(self, positions: Sequence[GraspLike], normals: None = None, *, friction: float = 0.5,
@@ -280,14 +283,16 @@ class GraspedObject:
                        metrics: Metrics = None, torque_scale: Optional[float] = None,
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex",
+                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                 time_limit_ms: float = 0.0,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> List[Quality]: ...
     # the compiled batch of Grasp objects that evaluate_batch calls (graspq/_batch.py)
     def _evaluate_grasps(self, grasps: Sequence[GraspLike], *, method: MethodArg = "support",
                          metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
                          torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                          task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                         memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex",
+                         memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                 time_limit_ms: float = 0.0,
                          normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, threads: Optional[int] = None) -> List[Quality]: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...

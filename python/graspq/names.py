@@ -92,6 +92,8 @@ class Status(enum.IntEnum):
     not_force_closure = 1  #: the origin is not strictly inside the GWS (includes rank < 6): metrics 0
     degenerate_input = 2   #: the input cannot define the metric (for example an empty OWS)
     numerical_failure = 3  #: the hull computation failed; message says how; metrics 0
+    limit_exceeded = 4     #: past max_points or max_facets; message says which and how to raise it; metrics 0
+    time_limit = 5         #: stopped at time_limit_ms; metrics 0
 
 
 class HullStatus(_Name):
@@ -99,6 +101,8 @@ class HullStatus(_Name):
     OK = "ok"
     RANK_DEFICIENT = "rank_deficient"  #: the points span fewer than 6 dimensions
     QHULL_ERROR = "qhull_error"        #: qhull raised an error (message)
+    FACET_LIMIT = "facet_limit"        #: qhull was stopped past max_facets (no facets returned)
+    TIME_LIMIT = "time_limit"          #: qhull was stopped at the deadline
 
 
 class EllipsoidStatus(_Name):

@@ -5,10 +5,12 @@
 namespace graspq {
 namespace {
 
-constexpr std::array<NamedValue<ConvexHullStatus>, 3> kConvexHullStatusNames{{
+constexpr std::array<NamedValue<ConvexHullStatus>, 5> kConvexHullStatusNames{{
     {ConvexHullStatus::kOk, "ok"},
     {ConvexHullStatus::kRankDeficient, "rank_deficient"},
     {ConvexHullStatus::kQhullError, "qhull_error"},
+    {ConvexHullStatus::kFacetLimit, "facet_limit"},
+    {ConvexHullStatus::kTimeLimit, "time_limit"},
 }};
 
 }  // namespace

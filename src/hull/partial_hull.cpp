@@ -13,16 +13,17 @@
 namespace graspq {
 namespace {
 
-constexpr std::size_t kMaxPoints = 65535;  // sub-ridge keys pack 4 indices in 16 bits each
 constexpr std::int32_t kDim = 6;
 
-constexpr std::array<NamedValue<PartialHullStatus>, 6> kStatusNames{{
+constexpr std::array<NamedValue<PartialHullStatus>, 8> kStatusNames{{
     {PartialHullStatus::kOk, "ok"},
     {PartialHullStatus::kRankDeficient, "rank deficient"},
     {PartialHullStatus::kOriginOutside, "origin outside"},
     {PartialHullStatus::kIterationLimit, "iteration limit"},
     {PartialHullStatus::kFacetLimit, "facet limit"},
     {PartialHullStatus::kNumericalFailure, "numerical failure"},
+    {PartialHullStatus::kPointLimit, "point limit"},
+    {PartialHullStatus::kTimeLimit, "time limit"},
 }};
 
 }  // namespace
@@ -226,10 +227,21 @@ FacetId PartialHull::heapTop() {
   return kNoFacet;
 }
 
+bool PartialHull::pastDeadline() {
+  if (options_.deadline == std::chrono::steady_clock::time_point::max() ||
+      std::chrono::steady_clock::now() <= options_.deadline) {
+    return false;
+  }
+  if (status_ == PartialHullStatus::kOk) fail(PartialHullStatus::kTimeLimit, "past the time limit");
+  return true;
+}
+
 void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
   heap_.clear();
   for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+    // keys may be costly (support queries): the time limit is checked every 256 facets
+    if ((slot & 255) == 255 && pastDeadline()) return;
     if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
   }
   std::make_heap(heap_.begin(), heap_.end(),
@@ -238,10 +250,6 @@ void PartialHull::setKey(const FacetKey& key) {
 
 PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& points) {
   const auto n = static_cast<std::size_t>(points.rows());
-  if (n > kMaxPoints) {
-    throw InputError("PartialHull: " + std::to_string(n) + " points, at most " +
-                     std::to_string(kMaxPoints) + " are supported");
-  }
   if (!points.allFinite()) throw InputError("PartialHull: a point coordinate is not finite");
 
   status_ = PartialHullStatus::kOk;
@@ -262,6 +270,12 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   epoch_ = 1;
   key_ = &offset_key_;
   max_iterations_ = options_.max_iterations != 0 ? options_.max_iterations : n + 16;
+  if (n > kMaxPoints) {
+    points_.clear();
+    words_ = 0;
+    return fail(PartialHullStatus::kPointLimit, std::to_string(n) + " points, the partial hull takes at most " +
+                                                    std::to_string(kMaxPoints));
+  }
 
   points_.resize(n);
   scale_ = 0.0;
@@ -447,6 +461,16 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     return fail(PartialHullStatus::kFacetLimit,
                 "reached max_facets = " + std::to_string(options_.max_facets));
   }
+  if (options_.max_facets_built != 0 && facets_built_ + horizon_.size() > options_.max_facets_built) {
+    return fail(PartialHullStatus::kFacetLimit,
+                "more than " + std::to_string(options_.max_facets_built) + " facets built");
+  }
+  if (free_slots_.size() < horizon_.size() &&
+      (facets_.size() + horizon_.size() - free_slots_.size()) * words_ * 8 > options_.max_outside_bytes) {
+    return fail(PartialHullStatus::kFacetLimit, "the outside sets would take more than " +
+                                                    std::to_string(options_.max_outside_bytes >> 20) + " MiB");
+  }
+  if (pastDeadline()) return status_;
 
   // 2. New facets: each horizon ridge coned to the apex, which takes the slot of the vertex of
   // the visible facet that the ridge omits, so the kept facet is across that slot.
@@ -589,7 +613,12 @@ MinimizeResult PartialHull::resume(double stop_above) {
     result.status = status_;
     return result;
   }
-  for (;;) {
+  for (std::size_t round = 1;; ++round) {
+    // key refinements and certifications between expansions: the time limit every 64 rounds
+    if ((round & 63) == 0 && pastDeadline()) {
+      result.status = status_;
+      return result;
+    }
     const FacetId top = heapTop();
     if (top == kNoFacet) {
       result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
