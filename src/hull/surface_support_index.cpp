@@ -3,14 +3,114 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <atomic>
 #include <numeric>
 
 namespace graspq {
 
+namespace {
+
+std::atomic<std::uint64_t> instances{0};
+
+// Multiversioned where the toolchain supports it (GCC on x86-64 Linux: an ifunc picks the AVX2
+// clone at load time on CPUs that have it). No FMA: each dot product is the same sequence of
+// rounded multiplications and additions in every clone, so every clone returns the same bits.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define GRASPQ_SCAN_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GRASPQ_SCAN_CLONES
+#endif
+
+// The largest of n . x_i over `count` points stored coordinate-major (x[k][i] is coordinate k of
+// point i), and the first i attaining it. Blocks of dot products on the stack (no allocation; the
+// loop vectorizes), then their maximum.
+GRASPQ_SCAN_CLONES
+double dotMax(const double* const* x, Eigen::Index count, const double* n, Eigen::Index& position) {
+  const double* __restrict x0 = x[0];
+  const double* __restrict x1 = x[1];
+  const double* __restrict x2 = x[2];
+  const double* __restrict x3 = x[3];
+  const double* __restrict x4 = x[4];
+  const double* __restrict x5 = x[5];
+  const double n0 = n[0], n1 = n[1], n2 = n[2], n3 = n[3], n4 = n[4], n5 = n[5];
+  constexpr Eigen::Index kBlock = 64;
+  alignas(32) double dots[kBlock];
+  double best = -std::numeric_limits<double>::infinity();
+  position = -1;
+  for (Eigen::Index start = 0; start < count; start += kBlock) {
+    const Eigen::Index m = std::min(kBlock, count - start);
+    double* __restrict out = dots;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Eigen::Index p = start + i;
+      out[i] = n0 * x0[p] + n1 * x1[p] + n2 * x2[p] + n3 * x3[p] + n4 * x4[p] + n5 * x5[p];
+    }
+    double m0 = dots[0], m1 = dots[0], m2 = dots[0], m3 = dots[0];
+    Eigen::Index i = 1;
+    for (; i + 3 < m; i += 4) {
+      m0 = std::max(m0, dots[i]);
+      m1 = std::max(m1, dots[i + 1]);
+      m2 = std::max(m2, dots[i + 2]);
+      m3 = std::max(m3, dots[i + 3]);
+    }
+    for (; i < m; ++i) m0 = std::max(m0, dots[i]);
+    const double block_best = std::max(std::max(m0, m1), std::max(m2, m3));
+    if (block_best > best) {
+      best = block_best;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        if (dots[k] == block_best) {
+          position = start + k;
+          break;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+// The search frontier: a binary max-heap on the bound alone (std::pair's ordering would also
+// compare node numbers, which costs without changing anything that matters).
+struct FrontierEntry {
+  double bound;
+  int node;
+};
+
+void pushFrontier(std::vector<FrontierEntry>& heap, FrontierEntry entry) {
+  heap.push_back(entry);
+  std::size_t i = heap.size() - 1;
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 2;
+    if (heap[parent].bound >= entry.bound) break;
+    heap[i] = heap[parent];
+    i = parent;
+  }
+  heap[i] = entry;
+}
+
+FrontierEntry popFrontier(std::vector<FrontierEntry>& heap) {
+  const FrontierEntry top = heap.front();
+  const FrontierEntry last = heap.back();
+  heap.pop_back();
+  const std::size_t size = heap.size();
+  if (size == 0) return top;
+  std::size_t i = 0;
+  for (;;) {
+    std::size_t child = 2 * i + 1;
+    if (child >= size) break;
+    if (child + 1 < size && heap[child + 1].bound > heap[child].bound) ++child;
+    if (heap[child].bound <= last.bound) break;
+    heap[i] = heap[child];
+    i = child;
+  }
+  heap[i] = last;
+  return top;
+}
+
+}  // namespace
+
 SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& points, int cone_edges,
                                          const Eigen::Ref<const Points3>& arms,
                                          const SurfaceSupportIndexOptions& options)
-    : options_(options), d_(cone_edges) {
+    : options_(options), d_(cone_edges), serial_(++instances) {
   if (options_.leaf_vertices < 1) throw InputError("SurfaceSupportIndex: leaf_vertices must be >= 1");
   if (cone_edges < 1) throw InputError("SurfaceSupportIndex: cone_edges must be >= 1");
   if (arms.rows() == 0) throw InputError("SurfaceSupportIndex: empty point set");
@@ -142,53 +242,53 @@ int SurfaceSupportIndex::build(std::vector<int>& vertices, int begin, int end, c
 double SurfaceSupportIndex::scan(const Node& node, const Wrench& n, int& position) const {
   const Eigen::Index begin = static_cast<Eigen::Index>(node.begin) * d_;
   const Eigen::Index count = static_cast<Eigen::Index>(node.end - node.begin) * d_;
-  const double* __restrict x0 = points_.row(0).data() + begin;
-  const double* __restrict x1 = points_.row(1).data() + begin;
-  const double* __restrict x2 = points_.row(2).data() + begin;
-  const double* __restrict x3 = points_.row(3).data() + begin;
-  const double* __restrict x4 = points_.row(4).data() + begin;
-  const double* __restrict x5 = points_.row(5).data() + begin;
-  const double n0 = n(0), n1 = n(1), n2 = n(2), n3 = n(3), n4 = n(4), n5 = n(5);
-  // Blocks of dot products on the stack (no allocation; the loop vectorizes), then their maximum.
-  constexpr Eigen::Index kBlock = 64;
-  alignas(16) double dots[kBlock];
-  double best = -std::numeric_limits<double>::infinity();
-  position = -1;
-  for (Eigen::Index start = 0; start < count; start += kBlock) {
-    const Eigen::Index m = std::min(kBlock, count - start);
-    double* __restrict out = dots;
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const Eigen::Index p = start + i;
-      out[i] = n0 * x0[p] + n1 * x1[p] + n2 * x2[p] + n3 * x3[p] + n4 * x4[p] + n5 * x5[p];
-    }
-    double m0 = dots[0], m1 = dots[0];
-    Eigen::Index i = 1;
-    for (; i + 1 < m; i += 2) {
-      m0 = std::max(m0, dots[i]);
-      m1 = std::max(m1, dots[i + 1]);
-    }
-    if (i < m) m0 = std::max(m0, dots[i]);
-    const double block_best = std::max(m0, m1);
-    if (block_best > best) {
-      best = block_best;
-      for (Eigen::Index k = 0; k < m; ++k) {
-        if (dots[k] == block_best) {
-          position = static_cast<int>(begin + start + k);
-          break;
-        }
-      }
-    }
-  }
+  return scanRange(begin, count, n, position);
+}
+
+double SurfaceSupportIndex::scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const {
+  const double* rows[6];
+  for (int k = 0; k < 6; ++k) rows[k] = points_.row(k).data() + begin;
+  const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
+  Eigen::Index best_at = -1;
+  const double best = dotMax(rows, count, direction, best_at);
+  position = best_at < 0 ? -1 : static_cast<int>(begin + best_at);
   return best;
 }
 
 SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  // The last exact answer on this thread: a facet whose bound came out exact asks again, with the
+  // same normal, for its next level and its exact key. (serial_ tells indexes apart: an address
+  // may be reused by a later index.)
+  thread_local struct {
+    std::uint64_t serial = 0;
+    Wrench n;
+    double value;
+    int argmax;
+  } last;
+  if (last.serial == serial_ && last.n == n) {
+    result.lower = result.upper = last.value;
+    result.argmax = last.argmax;
+    return result;
+  }
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
     const Eigen::Index p = position_[static_cast<std::size_t>(hint)];
     result.lower = n(0) * points_(0, p) + n(1) * points_(1, p) + n(2) * points_(2, p) + n(3) * points_(3, p) +
                    n(4) * points_(4, p) + n(5) * points_(5, p);
     result.argmax = hint;
+  }
+  // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
+  // vectorized pass costs less than a search that ties everywhere. A 1-node budget still gets the
+  // tree's cheap root bound.
+  if (size() <= options_.flat_scan_points && node_budget != 1) {
+    int best = -1;
+    const double value = scanRange(0, points_.cols(), n, best);
+    result.nodes_visited = 1;
+    result.points_scanned = size();
+    result.lower = result.upper = value;
+    result.argmax = order_[static_cast<std::size_t>(best)];
+    last = {serial_, n, value, result.argmax};
+    return result;
   }
   const Eigen::Vector3d a = n.head<3>(), b = n.tail<3>();
   const double b_norm = b.norm();
@@ -217,18 +317,16 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   };
   // Best-first: `current` is the node with the largest bound; the heap holds the others. Going
   // straight to the better child when it still has the largest bound saves a push and a pop.
-  using Entry = std::pair<double, int>;  // (bound, node), a max-heap on bound
-  thread_local std::vector<Entry> frontier;
+  thread_local std::vector<FrontierEntry> frontier;
   frontier.clear();
   double current_bound = node_bound(root);
   int current = 0;
   for (;;) {
     if (current < 0) {
       if (frontier.empty()) break;
-      std::pop_heap(frontier.begin(), frontier.end());
-      current_bound = frontier.back().first;
-      current = frontier.back().second;
-      frontier.pop_back();
+      const FrontierEntry top = popFrontier(frontier);
+      current_bound = top.bound;
+      current = top.node;
     }
     if (current_bound <= result.lower) break;  // nothing left can beat the best point: exact
     if (node_budget > 0 && result.nodes_visited >= node_budget) {
@@ -254,20 +352,19 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     const double near_bound = left_first ? left_bound : right_bound, far_bound = left_first ? right_bound : left_bound;
     const int near = left_first ? node.left : node.right, far = left_first ? node.right : node.left;
     if (far_bound > result.lower) {
-      frontier.emplace_back(far_bound, far);
-      std::push_heap(frontier.begin(), frontier.end());
+      pushFrontier(frontier, {far_bound, far});
     }
     if (near_bound > result.lower) {
-      if (frontier.empty() || near_bound >= frontier.front().first) {
+      if (frontier.empty() || near_bound >= frontier.front().bound) {
         current = near;
         current_bound = near_bound;
       } else {
-        frontier.emplace_back(near_bound, near);
-        std::push_heap(frontier.begin(), frontier.end());
+        pushFrontier(frontier, {near_bound, near});
       }
     }
   }
   result.upper = result.lower;
+  last = {serial_, n, result.lower, result.argmax};
   return result;
 }
 

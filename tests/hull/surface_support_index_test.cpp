@@ -110,6 +110,95 @@ TEST(SurfaceSupportIndex, ExactWithRepeatedArmsAndAnyNormals) {
   }
 }
 
+// OWS-like sets of groups of d unit edges around a normal u_k at arm r_k, including degenerate
+// ones: every point equal, arms on a line, centrally symmetric sets (every point tied with its
+// mirror image for directions that respect the symmetry).
+struct GroupedSet {
+  WrenchPoints ows;
+  Points3 arms;
+};
+
+GroupedSet groupedSet(int kind, int groups, int d, std::mt19937_64& random) {
+  std::normal_distribution<double> normal;
+  auto unit = [&] { return Eigen::Vector3d(normal(random), normal(random), normal(random)).normalized(); };
+  GroupedSet set{WrenchPoints(groups * d, 6), Points3(groups, 3)};
+  const Eigen::Vector3d fixed_arm = 0.7 * unit(), fixed_normal = unit(), line = unit();
+  for (int k = 0; k < groups; ++k) {
+    Eigen::Vector3d r, u;
+    switch (kind) {
+      case 0: r = 0.8 * unit(); u = -r.normalized(); break;                    // a round object
+      case 1: r = fixed_arm; u = fixed_normal; break;                          // every point equal
+      case 2: r = normal(random) * line; u = k % 2 ? line : unit(); break;     // arms on a line
+      default: {                                                               // symmetric pairs
+        if (k % 2 == 0) {
+          r = 0.8 * unit();
+          u = -r.normalized();
+        } else {
+          r = -Eigen::Vector3d(set.arms.row(k - 1).transpose());
+          u = -r.normalized();
+        }
+      }
+    }
+    set.arms.row(k) = r.transpose();
+    const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+    for (int j = 0; j < d; ++j) {
+      const double th = 2.0 * M_PI * j / d;
+      const Eigen::Vector3d f = kind == 1 ? u : Eigen::Vector3d((u + 0.5 * (std::cos(th) * t1 + std::sin(th) * t2)).normalized());
+      set.ows.row(k * d + j) << f.transpose(), r.cross(f).transpose();
+    }
+  }
+  return set;
+}
+
+// The flat scan of small sets and the tree both equal a plain scan, on random and degenerate sets,
+// with bounded searches before and after exact ones (the per-thread cache of the last exact answer
+// must never answer for another direction or another index).
+TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
+  std::mt19937_64 random(29);
+  for (int kind = 0; kind < 4; ++kind) {
+    for (int groups : {1, 7, 60, 250}) {
+      const int d = kind == 2 ? 4 : 8;
+      const GroupedSet set = groupedSet(kind, groups, d, random);
+      const GroupedSet other = groupedSet(0, 5, d, random);
+      WrenchPoints directions(60, 6);
+      for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+        Wrench n = randomDirection(random);
+        if (j % 4 == 1) n.tail<3>().setZero();  // pure force: mirror images tie exactly
+        if (j % 4 == 2) n.head<3>() *= 1e-3;
+        directions.row(j) = n.normalized().transpose();
+      }
+      const Eigen::VectorXd scan = supportFunction(set.ows, directions);
+      const Eigen::VectorXd other_scan = supportFunction(other.ows, directions);
+      for (std::size_t flat : {std::size_t{0}, std::size_t{1} << 30}) {
+        for (int leaf : {1, 8}) {
+          SCOPED_TRACE("kind " + std::to_string(kind) + ", groups " + std::to_string(groups) + ", flat " +
+                       std::to_string(flat) + ", leaf " + std::to_string(leaf));
+          const SurfaceSupportIndex index(set.ows, d, set.arms, {.leaf_vertices = leaf, .flat_scan_points = flat});
+          const SurfaceSupportIndex other_index(other.ows, d, other.arms, {.leaf_vertices = leaf, .flat_scan_points = flat});
+          for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+            const Wrench n = directions.row(j).transpose();
+            for (std::size_t budget : {1, 2, 5}) EXPECT_GE(index.query(n, budget).upper, scan(j) - 1e-13);
+            const int hint = static_cast<int>(random() % static_cast<unsigned>(set.ows.rows()));
+            for (int repeat = 0; repeat < 2; ++repeat) {
+              const SupportBound exact = index.query(n, 0, hint);
+              ASSERT_TRUE(exact.exact());
+              EXPECT_NEAR(exact.upper, scan(j), 1e-13) << "direction " << j;
+              ASSERT_GE(exact.argmax, 0);
+              EXPECT_NEAR(set.ows.row(exact.argmax).dot(n.transpose()), scan(j), 1e-13);
+              EXPECT_GE(index.query(n, 1).upper, scan(j) - 1e-13);
+            }
+            // The same direction on another index right after: its own answer, not the cached one.
+            EXPECT_NEAR(other_index.query(n).upper, other_scan(j), 1e-13) << "direction " << j;
+            const SupportBound again = index.query(n, 3);
+            EXPECT_GE(again.upper, scan(j) - 1e-13) << "direction " << j;
+            EXPECT_LE(again.lower, scan(j) + 1e-13) << "direction " << j;
+          }
+        }
+      }
+    }
+  }
+}
+
 // The point of the index: a query visits a small part of the tree.
 TEST(SurfaceSupportIndex, PrunesMostOfAnOws) {
   std::mt19937_64 random(5);

@@ -15,6 +15,8 @@
 /// where it matters, far tighter than any box around the 6-D points.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "graspq/hull/support_index.h"
@@ -24,6 +26,11 @@ namespace graspq {
 /// Tuning of a SurfaceSupportIndex. Defaults are what the benchmarks chose.
 struct SurfaceSupportIndexOptions {
   int leaf_vertices = 8;  ///< vertices per leaf (each with d cone edges, scanned exactly)
+  /// Up to this many points, a query with no budget or a budget above 1 node scans every point
+  /// (one vectorized pass) instead of searching the tree: on a small round object nearly every
+  /// point ties for the maximum and the search visits most of the tree anyway (sphere.off's 1,296
+  /// points: 38% fewer instructions per grasp; box.off's 2,000: 25% more). 0: always the tree.
+  std::size_t flat_scan_points = 1536;
 };
 
 class SurfaceSupportIndex final : public SupportQueries {
@@ -56,9 +63,12 @@ class SurfaceSupportIndex final : public SupportQueries {
             const Eigen::Ref<const Points3>& arms);
   /// The largest n . w over the node's points (a leaf), and the tree position attaining it.
   double scan(const Node& node, const Wrench& n, int& position) const;
+  /// The same over `count` points from tree position `begin`.
+  double scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const;
 
   SurfaceSupportIndexOptions options_;
   int d_;
+  std::uint64_t serial_;  // distinguishes indexes in the per-thread cache of the last exact answer
   // In tree order, d columns per vertex; row-major, so each coordinate is contiguous and a leaf's
   // dot products vectorize over its points.
   Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> points_;
