@@ -67,6 +67,59 @@ double dotMax(const double* const* x, Eigen::Index count, const double* n, Eigen
   return best;
 }
 
+// The same maximum for the flat scan, in the field form w . n = f . g(r), g(r) = a + b x r: per
+// vertex g once (12 flops), then 5 flops per cone edge instead of 11, from half the memory.
+// `arms` holds 3 rows of `m` (tree order), `edges` 3 d rows of `m` (row 3 j + c: coordinate c of
+// edge j of each vertex). Returns the maximum and the vertex and edge attaining it first.
+GRASPQ_SCAN_CLONES
+double fieldMax(const double* arms, const double* edges, Eigen::Index m, int d, const double* n, Eigen::Index& vertex,
+                int& edge) {
+  const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
+  constexpr Eigen::Index kBlock = 32;
+  alignas(32) double gx[kBlock], gy[kBlock], gz[kBlock], top[kBlock];
+  double best = -std::numeric_limits<double>::infinity();
+  vertex = -1;
+  edge = -1;
+  for (Eigen::Index start = 0; start < m; start += kBlock) {
+    const Eigen::Index count = std::min(kBlock, m - start);
+    const double* __restrict rx = arms + start;
+    const double* __restrict ry = arms + m + start;
+    const double* __restrict rz = arms + 2 * m + start;
+    for (Eigen::Index i = 0; i < count; ++i) {
+      gx[i] = ax + (by * rz[i] - bz * ry[i]);
+      gy[i] = ay + (bz * rx[i] - bx * rz[i]);
+      gz[i] = az + (bx * ry[i] - by * rx[i]);
+      top[i] = -std::numeric_limits<double>::infinity();
+    }
+    for (int j = 0; j < d; ++j) {
+      const double* __restrict ex = edges + (3 * j) * m + start;
+      const double* __restrict ey = edges + (3 * j + 1) * m + start;
+      const double* __restrict ez = edges + (3 * j + 2) * m + start;
+      for (Eigen::Index i = 0; i < count; ++i) top[i] = std::max(top[i], ex[i] * gx[i] + ey[i] * gy[i] + ez[i] * gz[i]);
+    }
+    double block_best = top[0];
+    for (Eigen::Index i = 1; i < count; ++i) block_best = std::max(block_best, top[i]);
+    if (block_best > best) {
+      best = block_best;
+      for (Eigen::Index i = 0; i < count; ++i) {
+        if (top[i] != block_best) continue;
+        for (int j = 0; j < d; ++j) {
+          const double* ex = edges + (3 * j) * m + start;
+          const double* ey = edges + (3 * j + 1) * m + start;
+          const double* ez = edges + (3 * j + 2) * m + start;
+          if (ex[i] * gx[i] + ey[i] * gy[i] + ez[i] * gz[i] == block_best) {
+            vertex = start + i;
+            edge = j;
+            break;
+          }
+        }
+        break;
+      }
+    }
+  }
+  return best;
+}
+
 // The search frontier: a binary max-heap on the bound alone (std::pair's ordering would also
 // compare node numbers, which costs without changing anything that matters).
 struct FrontierEntry {
@@ -155,6 +208,15 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
       points_.col(position) = points.row(original).transpose();
       order_[static_cast<std::size_t>(position)] = original;
       position_[static_cast<std::size_t>(original)] = position;
+    }
+  }
+  if (size() <= options_.flat_scan_points) {
+    flat_arms_.resize(3, vertex_count);
+    flat_edges_.resize(3 * d_, vertex_count);
+    for (int k = 0; k < vertex_count; ++k) {
+      const int v = vertices[static_cast<std::size_t>(k)];
+      flat_arms_.col(k) = arms.row(v).transpose();
+      for (int j = 0; j < d_; ++j) flat_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
     }
   }
 }
@@ -281,8 +343,11 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // vectorized pass costs less than a search that ties everywhere. A 1-node budget still gets the
   // tree's cheap root bound.
   if (size() <= options_.flat_scan_points && node_budget != 1) {
-    int best = -1;
-    const double value = scanRange(0, points_.cols(), n, best);
+    const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
+    Eigen::Index vertex = -1;
+    int edge = -1;
+    const double value = fieldMax(flat_arms_.data(), flat_edges_.data(), flat_arms_.cols(), d_, direction, vertex, edge);
+    const int best = static_cast<int>(vertex) * d_ + edge;
     result.nodes_visited = 1;
     result.points_scanned = size();
     result.lower = result.upper = value;
@@ -370,7 +435,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
 
 std::size_t SurfaceSupportIndex::memoryBytes() const {
   return static_cast<std::size_t>(points_.size()) * sizeof(double) + 2 * order_.size() * sizeof(int) +
-         nodes_.size() * sizeof(Node);
+         nodes_.size() * sizeof(Node) + static_cast<std::size_t>(flat_arms_.size() + flat_edges_.size()) * sizeof(double);
 }
 
 }  // namespace graspq

@@ -143,7 +143,7 @@ TEST_F(PlanCli, EveryDataMeshGivesForceClosureGraspsThatEvalReproduces) {
     }
     if (!both.empty()) expectEvalReproduces(mesh, both);
   }
-  EXPECT_EQ(meshes, 23u);
+  EXPECT_EQ(meshes, 26u);  // 23 published meshes and 3 generated convex ones (data/README.md)
   EXPECT_EQ(impossible, 2u);  // mesh_with_border.off and degtri_sliding.off
 }
 

@@ -29,7 +29,7 @@ struct SurfaceSupportIndexOptions {
   /// Up to this many points, a query with no budget or a budget above 1 node scans every point
   /// (one vectorized pass) instead of searching the tree: on a small round object nearly every
   /// point ties for the maximum and the search visits most of the tree anyway (sphere.off's 1,296
-  /// points: 38% fewer instructions per grasp; box.off's 2,000: 25% more). 0: always the tree.
+  /// points: half the instructions per grasp; box.off's 2,000: 14% more). 0: always the tree.
   std::size_t flat_scan_points = 1536;
 };
 
@@ -75,6 +75,10 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::vector<int> order_;                            // tree position of a point -> original row
   std::vector<int> position_;                         // original row -> tree position
   std::vector<Node> nodes_;
+  // For the flat scan only (empty above flat_scan_points): the arms and the cone edges in tree
+  // order, one row per coordinate (edges: row 3 j + c is coordinate c of edge j of each vertex).
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> flat_arms_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> flat_edges_;
   Eigen::Matrix3Xd mean_edges_;  // during the build only
 };
 
