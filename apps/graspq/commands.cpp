@@ -74,6 +74,8 @@ int runEval(const EvalArguments& arguments) {
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
   options.friction.convention = parseConeConvention(arguments.cone_convention);
+  options.friction.contact = parseContactModel(arguments.contact_model);
+  options.friction.torsional_friction = arguments.torsional_friction;
   options.torque_scale = arguments.torque_scale;
   if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);

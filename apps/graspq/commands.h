@@ -32,6 +32,8 @@ struct EvalArguments {
   int cone_edges = 8;
   std::optional<double> torque_scale;
   std::string cone_convention = "unit-edges";
+  std::string contact_model = "hard";
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   std::string format = "jsonl";
   int threads = 1;
 };

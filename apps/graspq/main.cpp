@@ -58,6 +58,16 @@ int main(int argc, char** argv) {
                            "unit-edges (unit forces, the paper) or unit-normal (GraspIt!/Dex-Net)")
       ->check(CLI::IsMember({"unit-edges", "unit-normal"}))
       ->default_val("unit-edges");
+  eval_command->add_option("--contact-model", eval.contact_model,
+                           "hard (point contact with friction), soft (adds a torsional moment about the normal, "
+                           "|tau| <= --torsional-friction times the normal force) or frictionless (normal force only; "
+                           "--friction 0 allowed); a grasp's or contact's \"contact_model\" overrides")
+      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
+      ->default_val("hard");
+  eval_command->add_option("--torsional-friction", eval.torsional_friction,
+                           "soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the normal "
+                           "force (a grasp's \"torsional_friction\" overrides)")
+      ->default_val(FrictionModel::kDefaultTorsionalFriction);
   eval_command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
       ->check(CLI::IsMember({"jsonl", "table"}))
       ->default_val("jsonl");

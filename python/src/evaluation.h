@@ -38,7 +38,8 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         int cone_edges, std::optional<double> torque_scale,
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
-                                        const std::string& ows_model);
+                                        const std::string& ows_model, const std::string& contact_model = "hard",
+                                        double torsional_friction = FrictionModel::kDefaultTorsionalFriction);
 
 /// graspq.GraspedObject: a GraspedObject (not movable: it owns mutexes) with where it came from
 /// and the warnings the library reports about it.

@@ -94,7 +94,8 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
   py::arg("method") = "support", py::arg("metrics") = py::none(), py::arg("friction") = 0.5,                 \
       py::arg("cone_edges") = 8, py::arg("torque_scale") = py::none(), py::arg("cone_convention") = "unit-edges", \
       py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
-      py::arg("ows_model") = "vertex"
+      py::arg("ows_model") = "vertex", py::arg("contact_model") = "hard",                                     \
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction
 
 constexpr const char* kEvalArgsDoc =
     "Keyword arguments (the names and defaults of `graspq eval`):\n"
@@ -112,7 +113,11 @@ constexpr const char* kEvalArgsDoc =
     "  ows_vertices: method 'paper': 'all' (exact) or 'hull' (V(CH(OWS)) by qhull, as in the paper).\n"
     "  memory_budget_mib: MiB allowed for CH(OWS) with ows_vertices='hull' (8192).\n"
     "  ows_model: 'vertex' (cones of the vertex normals, the default) or 'face' (cones of each triangle's\n"
-    "      own normal at its corners: independent of how flat faces are tessellated).\n";
+    "      own normal at its corners: independent of how flat faces are tessellated).\n"
+    "  contact_model: 'hard' (point contact with friction, the default), 'soft' (adds a torsional\n"
+    "      moment about the normal, |tau| <= torsional_friction * f_n) or 'frictionless' (normal force\n"
+    "      only; friction may then be 0). A Grasp's or contact's own contact_model overrides it.\n"
+    "  torsional_friction: gamma >= 0 of soft contacts, a length in the mesh's unit (0.01).\n";
 
 }  // namespace
 
@@ -168,7 +173,8 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         int cone_edges, std::optional<double> torque_scale,
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
-                                        const std::string& ows_model) {
+                                        const std::string& ows_model, const std::string& contact_model,
+                                        double torsional_friction) {
   EvaluationOptions options;
   options.method = parseMethod(method);
   options.task_wrenches = taskWrenches(task_wrenches);
@@ -184,7 +190,8 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
   options.ows_vertices = parseOwsVertices(ows_vertices);
   options.ows_model = parseOwsModel(ows_model);
   options.memory_budget_bytes = memory_budget_mib << 20;
-  options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention)};
+  options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention),
+                                   parseContactModel(contact_model), torsional_friction};
   options.torque_scale = torque_scale;
   validateEvaluationOptions(options);
   return options;
@@ -442,10 +449,12 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::handle& positions, const py::handle& normals, const std::string& method,
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
-             std::size_t memory_budget_mib, const std::string& ows_model, const std::string& id) {
+             std::size_t memory_budget_mib, const std::string& ows_model, const std::string& contact_model,
+             double torsional_friction, const std::string& id) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
-                                                                    memory_budget_mib, ows_model);
+                                                                    memory_budget_mib, ows_model, contact_model,
+                                                                    torsional_friction);
             const GraspSpec grasp = graspArgument(positions, normals, id);
             py::gil_scoped_release release;
             return o.evaluate(grasp, options);
@@ -453,7 +462,8 @@ void bindEvaluation(py::module_& m) {
           py::arg("positions"), py::arg("normals") = py::none(), py::kw_only(), GRASPQ_EVAL_ARGS, py::arg("id") = "",
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
-                       "memory_budget_mib=8192, ows_model='vertex', id='') -> Quality\n\n"
+                       "memory_budget_mib=8192, ows_model='vertex', contact_model='hard', torsional_friction=0.01, "
+                       "id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
                        "surface point and takes that triangle's normal (reported in .snapped). The object's set-up "
@@ -465,10 +475,12 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::sequence& grasps, const std::string& method, const py::handle& metrics,
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
-             const std::string& ows_model, std::optional<int> threads) {
+             const std::string& ows_model, const std::string& contact_model, double torsional_friction,
+             std::optional<int> threads) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
-                                                                    memory_budget_mib, ows_model);
+                                                                    memory_budget_mib, ows_model, contact_model,
+                                                                    torsional_friction);
             if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
             std::vector<GraspSpec> specs;
             specs.reserve(grasps.size());

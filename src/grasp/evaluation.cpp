@@ -46,6 +46,8 @@ EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOp
   EvaluationOptions options = defaults;
   if (grasp.friction) options.friction.friction = *grasp.friction;
   if (grasp.cone_edges) options.friction.cone_edges = *grasp.cone_edges;
+  if (grasp.contact_model) options.friction.contact = *grasp.contact_model;
+  if (grasp.torsional_friction) options.friction.torsional_friction = *grasp.torsional_friction;
   return options;
 }
 
@@ -81,10 +83,14 @@ std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::sp
   validateEvaluationOptions(defaults);
   // Object set-up for every friction model of the batch, once, before the parallel loop: the
   // loop then only reads the shared structures.
-  std::set<std::tuple<double, int>> models;
+  std::set<std::tuple<double, int, int>> models;
   for (const GraspSpec& grasp : grasps) {
     const EvaluationOptions options = resolveGraspOptions(grasp, defaults);
-    if (!models.emplace(options.friction.friction, options.friction.cone_edges).second) continue;
+    // (the contact model changes validity, mu = 0 being valid for frictionless grasps only)
+    if (!models.emplace(options.friction.friction, options.friction.cone_edges, static_cast<int>(options.friction.contact))
+             .second) {
+      continue;
+    }
     try {
       validateFrictionModel(options.friction);
       object.prepare(options);
@@ -155,6 +161,21 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
   if (!evaluation.ok()) return errorRecord(evaluation.id, evaluation.error);
   nlohmann::ordered_json record =
       qualityRecord(evaluation.id, evaluation.quality, metrics, evaluation.model, evaluation.time_us);
+  // The contact model when it is not hard: the grasp's, and each contact's when any sets its own.
+  bool own_models = false, soft = evaluation.model.contact == ContactModel::kSoft;
+  for (const Contact& c : evaluation.contacts) {
+    own_models = own_models || c.model.has_value();
+    soft = soft || c.model == ContactModel::kSoft;
+  }
+  if (evaluation.model.contact != ContactModel::kHard || own_models) {
+    record["contact_model"] = std::string(toString(evaluation.model.contact));
+  }
+  if (own_models) {
+    nlohmann::ordered_json models = nlohmann::ordered_json::array();
+    for (const Contact& c : evaluation.contacts) models.push_back(std::string(toString(contactModelOf(c, evaluation.model))));
+    record["contact_models"] = models;
+  }
+  if (soft) record["torsional_friction"] = evaluation.model.torsional_friction;
   if (evaluation.ows_model != OwsModel::kVertex && (metrics.qows || metrics.qellipsoid)) {
     record["ows_model"] = std::string(toString(evaluation.ows_model));
   }

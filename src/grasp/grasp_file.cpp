@@ -94,6 +94,15 @@ Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const
   return v;
 }
 
+ContactModel readContactModel(const nlohmann::json& value, const std::string& where) {
+  if (!value.is_string()) throw InputError(where + ": \"contact_model\" must be a string (hard, soft or frictionless)");
+  try {
+    return parseContactModel(value.get<std::string>());
+  } catch (const InputError& e) {
+    throw InputError(printable(where + ": " + e.what()));
+  }
+}
+
 }  // namespace
 
 GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, const std::string& default_id) {
@@ -119,18 +128,33 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
     if (!c.is_object()) throw InputError(contact_where + ": must be an object with \"position\" and \"normal\"");
     if (!c.contains("normal")) {  // to be snapped to the surface: the position must still be valid
       grasp.contacts.push_back({readVector3(c, "position", contact_where), Eigen::Vector3d::Zero()});
+      if (const auto m = c.find("contact_model"); m != c.end()) {
+        grasp.contacts.back().model = readContactModel(*m, contact_where);
+      }
       grasp.contacts_without_normal.push_back(i);
       continue;
     }
     Contact contact{readVector3(c, "position", contact_where), readVector3(c, "normal", contact_where)};
+    if (const auto m = c.find("contact_model"); m != c.end()) contact.model = readContactModel(*m, contact_where);
     validateContact(contact, contact_where);
     grasp.contacts.push_back(contact);
   }
+  if (const auto m = object.find("contact_model"); m != object.end()) grasp.contact_model = readContactModel(*m, at);
   if (const auto mu = object.find("friction"); mu != object.end()) {
     if (!mu->is_number()) throw InputError(at + ": \"friction\" must be a number");
     grasp.friction = mu->get<double>();
-    if (!(*grasp.friction > 0.0 && *grasp.friction <= kMaxFriction)) {
-      throw InputError(at + ": \"friction\" must be in (0, 1e6], got " + shown(*mu));
+    // 0 only for a frictionless grasp (its contacts transmit no friction); a hard or soft contact
+    // of it is refused when the grasp is evaluated (validateContactFriction).
+    const bool frictionless = grasp.contact_model == ContactModel::kFrictionless;
+    if (!((*grasp.friction > 0.0 || (frictionless && *grasp.friction == 0.0)) && *grasp.friction <= kMaxFriction)) {
+      throw InputError(at + ": \"friction\" must be in (0, 1e6]" + (frictionless ? " or 0" : "") + ", got " + shown(*mu));
+    }
+  }
+  if (const auto g = object.find("torsional_friction"); g != object.end()) {
+    if (!g->is_number()) throw InputError(at + ": \"torsional_friction\" must be a number");
+    grasp.torsional_friction = g->get<double>();
+    if (!(*grasp.torsional_friction >= 0.0 && *grasp.torsional_friction <= kMaxCoordinate)) {
+      throw InputError(at + ": \"torsional_friction\" must be in [0, 1e9], got " + shown(*g));
     }
   }
   if (const auto d = object.find("cone_edges"); d != object.end()) {
@@ -229,11 +253,14 @@ nlohmann::json graspToJson(const GraspSpec& grasp) {
     const Contact& c = grasp.contacts[i];
     nlohmann::json contact = {{"position", {c.position.x(), c.position.y(), c.position.z()}}};
     if (!std::binary_search(missing.begin(), missing.end(), i)) contact["normal"] = {c.normal.x(), c.normal.y(), c.normal.z()};
+    if (c.model) contact["contact_model"] = std::string(toString(*c.model));
     contacts.push_back(std::move(contact));
   }
   nlohmann::json out = {{"id", grasp.id}, {"contacts", contacts}};
   if (grasp.friction) out["friction"] = *grasp.friction;
   if (grasp.cone_edges) out["cone_edges"] = *grasp.cone_edges;
+  if (grasp.contact_model) out["contact_model"] = std::string(toString(*grasp.contact_model));
+  if (grasp.torsional_friction) out["torsional_friction"] = *grasp.torsional_friction;
   return out;
 }
 

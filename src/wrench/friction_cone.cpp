@@ -12,7 +12,16 @@ constexpr std::array<NamedValue<ConeConvention>, 2> kConventionNames{{
     {ConeConvention::kUnitEdges, "unit-edges"},
     {ConeConvention::kUnitNormalComponent, "unit-normal"},
 }};
+constexpr std::array<NamedValue<ContactModel>, 3> kContactModelNames{{
+    {ContactModel::kHard, "hard"},
+    {ContactModel::kSoft, "soft"},
+    {ContactModel::kFrictionless, "frictionless"},
+}};
 }  // namespace
+
+std::span<const NamedValue<ContactModel>> contactModelNames() { return kContactModelNames; }
+std::string_view toString(ContactModel model) { return nameOf(contactModelNames(), model); }
+ContactModel parseContactModel(std::string_view name) { return parseName(contactModelNames(), name, "contact model"); }
 
 std::span<const NamedValue<ConeConvention>> coneConventionNames() { return kConventionNames; }
 std::string_view toString(ConeConvention convention) { return nameOf(coneConventionNames(), convention); }
@@ -21,11 +30,26 @@ ConeConvention parseConeConvention(std::string_view name) {
 }
 
 void validateFrictionModel(const FrictionModel& model) {
-  if (!std::isfinite(model.friction) || model.friction <= 0.0) {
-    throw InputError("friction coefficient must be finite and > 0, got " + std::to_string(model.friction));
+  if (model.contact == ContactModel::kFrictionless) {
+    if (!std::isfinite(model.friction) || model.friction < 0.0) {
+      throw InputError("friction coefficient must be finite and >= 0, got " + std::to_string(model.friction));
+    }
+  } else if (!std::isfinite(model.friction) || model.friction <= 0.0) {
+    throw InputError("friction coefficient must be finite and > 0 (or 0 with frictionless contacts), got " +
+                     std::to_string(model.friction));
+  }
+  if (!std::isfinite(model.torsional_friction) || model.torsional_friction < 0.0) {
+    throw InputError("torsional friction must be finite and >= 0, got " + std::to_string(model.torsional_friction));
   }
   if (model.cone_edges < 3) {
     throw InputError("a friction cone needs at least 3 edges, got " + std::to_string(model.cone_edges));
+  }
+}
+
+void validateContactFriction(const FrictionModel& model, ContactModel contact, const std::string& what) {
+  if (contact != ContactModel::kFrictionless && !(model.friction > 0.0)) {
+    throw InputError(what + ": a " + std::string(toString(contact)) +
+                     " contact needs a friction coefficient > 0 (friction 0 is valid for frictionless contacts only)");
   }
 }
 

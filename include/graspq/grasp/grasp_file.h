@@ -2,10 +2,11 @@
 /// @brief Grasp files: JSON Lines, one grasp a line (the `graspq eval` input format).
 ///
 /// {"id": "g0", "contacts": [{"position": [x,y,z], "normal": [x,y,z]}, ...],
-///  "friction": 0.5, "cone_edges": 8}
+///  "friction": 0.5, "cone_edges": 8, "contact_model": "soft", "torsional_friction": 0.01}
+/// A contact may carry its own "contact_model" ("hard", "soft" or "frictionless").
 /// `normal` is the outward unit surface normal at the contact. It may be omitted: such a contact is
-/// snapped to the surface before it is evaluated (snapContactsWithoutNormal). `friction` and
-/// `cone_edges` are optional and override the defaults for that grasp; `id` is optional (default
+/// snapped to the surface before it is evaluated (snapContactsWithoutNormal). `friction`,
+/// `cone_edges`, `contact_model` and `torsional_friction` are optional and override the defaults for that grasp; `id` is optional (default
 /// "line N").
 #pragma once
 
@@ -31,6 +32,10 @@ struct GraspSpec {
   std::vector<std::size_t> contacts_without_normal;
   std::optional<double> friction;   ///< overrides the default friction coefficient
   std::optional<int> cone_edges;    ///< overrides the default cone discretisation
+  /// "contact_model": overrides the default contact model (a contact's own "contact_model",
+  /// kept in Contact::model, overrides this one).
+  std::optional<ContactModel> contact_model;
+  std::optional<double> torsional_friction;  ///< "torsional_friction": overrides the default gamma
 };
 
 /// Parses one grasp object. `where` names the source ("file.jsonl:3") for messages.

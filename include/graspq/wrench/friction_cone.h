@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "graspq/names.h"
@@ -26,15 +27,47 @@ std::string_view toString(ConeConvention convention);
 /// @throws InputError naming the known conventions.
 ConeConvention parseConeConvention(std::string_view name);
 
-/// The friction model of a contact: Coulomb coefficient and cone discretisation.
-struct FrictionModel {
-  double friction = 0.5;  ///< mu > 0, dimensionless
-  int cone_edges = 8;     ///< d >= 3
-  ConeConvention convention = ConeConvention::kUnitEdges;
+/// What a contact transmits (docs/design.md section 1, "Contact models").
+enum class ContactModel {
+  /// Point contact with Coulomb friction: the d edges of the linearised cone (d GWS points).
+  kHard,
+  /// Soft finger: the hard contact plus a torsional moment tau about the contact normal with
+  /// |tau| <= gamma f_n (gamma = FrictionModel::torsional_friction, a length): each cone edge
+  /// f_j gives the two GWS points [f_j ; (p - c) x f_j +- gamma (f_j . u) u] (2 d points).
+  kSoft,
+  /// Frictionless point contact: the unit normal force u = -n only (1 GWS point); mu is unused
+  /// by it and may be 0.
+  kFrictionless,
 };
 
-/// @throws InputError unless mu is finite and > 0 and d >= 3.
+/// "hard", "soft", "frictionless".
+std::span<const NamedValue<ContactModel>> contactModelNames();
+std::string_view toString(ContactModel model);
+/// @throws InputError naming the known contact models.
+ContactModel parseContactModel(std::string_view name);
+
+/// The friction model of a contact: Coulomb coefficient, cone discretisation and the contact
+/// model of the grasp's contacts (each contact may override it: Contact::model).
+struct FrictionModel {
+  double friction = 0.5;  ///< mu > 0, dimensionless (>= 0 for frictionless contacts)
+  int cone_edges = 8;     ///< d >= 3
+  ConeConvention convention = ConeConvention::kUnitEdges;
+  /// The contact model of every contact that does not set its own. Only the grasp wrench space
+  /// depends on it: the object wrench space (disturbances) is built from mu, d and the convention.
+  ContactModel contact = ContactModel::kHard;
+  /// gamma >= 0 of soft contacts, in the mesh's length unit: |tau_n| <= gamma f_n. Its torque is
+  /// divided by the torque scale like every other torque.
+  double torsional_friction = kDefaultTorsionalFriction;
+  static constexpr double kDefaultTorsionalFriction = 0.01;
+};
+
+/// @throws InputError unless d >= 3, gamma is finite and >= 0, and mu is finite and > 0 (or
+/// >= 0 when `contact` is frictionless: mu is then unused by the grasp's contacts).
 void validateFrictionModel(const FrictionModel& model);
+
+/// @throws InputError unless mu > 0 when `contact` (a contact's own model) uses friction: a
+/// hard or soft contact with mu = 0 (allowed for a frictionless grasp) names `what`.
+void validateContactFriction(const FrictionModel& model, ContactModel contact, const std::string& what);
 
 /// The tangent basis (t1, t2) of docs/design.md for a unit cone axis u: k is the index of the
 /// smallest |u_k| (first on ties), e its unit axis, t1 = normalize(e - (e.u) u), t2 = u x t1.

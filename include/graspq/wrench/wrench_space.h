@@ -3,6 +3,7 @@
 /// (OWS), docs/design.md section 1, "Wrenches".
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -13,11 +14,21 @@
 
 namespace graspq {
 
-/// A point contact with friction.
+/// A contact on the object surface.
 struct Contact {
   Eigen::Vector3d position;  ///< on the object surface, object frame
   Eigen::Vector3d normal;    ///< outward unit surface normal
+  /// Its own contact model; unset: the grasp's (FrictionModel::contact).
+  std::optional<ContactModel> model = std::nullopt;
 };
+
+/// The contact model of `contact` under the grasp's friction model.
+inline ContactModel contactModelOf(const Contact& contact, const FrictionModel& model) {
+  return contact.model.value_or(model.contact);
+}
+
+/// How many GWS points a contact of `contact_model` makes: d (hard), 2 d (soft), 1 (frictionless).
+int contactWrenchCount(ContactModel contact_model, int cone_edges);
 
 /// @throws InputError if a coordinate is not finite or a normal has (near) zero length
 /// (|n| < 1e-12); `what` prefixes the message (for example a grasp id).
@@ -32,9 +43,14 @@ inline Wrench wrenchOf(const Eigen::Vector3d& force, const Eigen::Vector3d& poin
   return w;
 }
 
-/// The GWS points of a grasp: the d edge wrenches of each of the n contacts (n*d rows, contact
-/// by contact, edge j of contact i in row i*d + j). Normals are normalized here.
+/// The GWS points of a grasp, contact by contact, contactWrenchCount() rows each
+/// (docs/design.md section 1, "Contact models"): for a hard contact the d edge wrenches (edge j
+/// of the contact's first row + j); for a soft one, edge j gives rows 2j and 2j+1, the wrench of
+/// f_j with the torsional moment +gamma (f_j . u) u and -gamma (f_j . u) u added to its torque;
+/// for a frictionless one the single wrench of the unit normal force u = -n. With every contact
+/// hard: n*d rows, edge j of contact i in row i*d + j. Normals are normalized here.
 /// Torques are divided by `torque_scale` (rho for Q1; any value for Q_OWS, which is invariant).
+/// @throws InputError for a hard or soft contact when mu = 0 (validateContactFriction).
 WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::Vector3d& center,
                                const FrictionModel& model, double torque_scale);
 
