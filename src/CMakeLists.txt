@@ -14,5 +14,5 @@ target_link_libraries(graspq
           $<BUILD_INTERFACE:graspq_build_flags>)
 set_target_properties(graspq PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Debian's libqhullcpp 2020.2 headers use template-ids on constructors, which C++20 rejects; the
-# one file that includes them is compiled as C++17 (its own header is C++17-clean).
-set_source_files_properties(hull/convex_hull.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+# files that include them are compiled as C++17 (its own header is C++17-clean).
+set_source_files_properties(hull/convex_hull.cpp metrics/gws_volume.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")

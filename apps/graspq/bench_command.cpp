@@ -47,7 +47,9 @@ struct BenchMethod {
 /// The labels --methods accepts. Q_OWS by brute, paper and support; the ellipsoid of Borst et al.
 /// by full and partial hull; Q1 by qhull's full hull (qhull-q1), the partial QuickHull (pqh) and
 /// the support method with K = unit ball (support-q1).
-constexpr std::array<BenchMethod, 8> kBenchMethods{{
+/// The peers' metrics: msv (and isotropy, the same SVD), resistance to a unit weight along -z at
+/// the centre of mass (support), the GWS volume (qhull).
+constexpr std::array<BenchMethod, 11> kBenchMethods{{
     {"brute", Method::kBrute, Metric::kQows},
     {"ellipsoid-qhull", Method::kEllipsoidQhull, Metric::kQellipsoid},
     {"ellipsoid-partial", Method::kEllipsoidPartial, Metric::kQellipsoid},
@@ -56,6 +58,9 @@ constexpr std::array<BenchMethod, 8> kBenchMethods{{
     {"qhull-q1", Method::kBrute, Metric::kQ1},
     {"pqh", Method::kPqh, Metric::kQ1},
     {"support-q1", Method::kSupport, Metric::kQ1},
+    {"msv", Method::kSupport, Metric::kMsv},
+    {"resistance", Method::kSupport, Metric::kResistance},
+    {"volume", Method::kBrute, Metric::kVolume},
 }};
 
 std::vector<BenchMethod> parseMethods(const std::string& text) {
@@ -83,6 +88,7 @@ EvaluationOptions optionsOf(const BenchMethod& m, const FrictionModel& model) {
   options.method = m.method;
   options.metrics = MetricSelection::only(m.metric);
   options.friction = model;
+  if (m.metric == Metric::kResistance) options.resistance_wrench = Wrench(0, 0, -1, 0, 0, 0);
   return options;
 }
 
@@ -400,7 +406,9 @@ int runBench(const BenchArguments& a) {
   if (a.grasps < 1) throw InputError("--grasps must be >= 1, got " + std::to_string(a.grasps));
   if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
   if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
-  const FrictionModel model{a.friction, a.cone_edges};
+  FrictionModel model{a.friction, a.cone_edges};
+  model.contact = parseContactModel(a.contact_model);
+  model.torsional_friction = a.torsional_friction;
   validateFrictionModel(model);
   const std::vector<BenchMethod> methods = parseMethods(a.methods);
   const auto owned = loadObject(a.mesh);
@@ -413,10 +421,14 @@ int runBench(const BenchArguments& a) {
   report["contacts"] = a.contacts;
   report["friction"] = a.friction;
   report["cone_edges"] = a.cone_edges;
+  report["contact_model"] = a.contact_model;
+  if (model.contact == ContactModel::kSoft) report["torsional_friction"] = a.torsional_friction;
   report["seed"] = a.seed;
   report["threads"] = a.threads;
 
-  const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) { return m.metric != Metric::kQ1; });
+  const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) {
+    return m.metric == Metric::kQows || m.metric == Metric::kQellipsoid;
+  });
   if (a.setup && any_ows) report["setup"] = compareSetup(object, model, a);
   int candidates = 0;
   const std::vector<std::vector<Contact>> grasps = sampleForceClosureGrasps(object, model, a, candidates);

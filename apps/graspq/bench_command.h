@@ -16,6 +16,8 @@ struct BenchArguments {
   int contacts = 4;
   double friction = 0.5;
   int cone_edges = 8;
+  std::string contact_model = "hard";
+  double torsional_friction = 0.01;
   std::string methods = "brute,ellipsoid-qhull,ellipsoid-partial,paper,support,qhull-q1,pqh";
   std::uint64_t seed = 1;
   int threads = 1;

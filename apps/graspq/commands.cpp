@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -77,6 +78,19 @@ int runEval(const EvalArguments& arguments) {
   options.friction.contact = parseContactModel(arguments.contact_model);
   options.friction.torsional_friction = arguments.torsional_friction;
   options.torque_scale = arguments.torque_scale;
+  if (!arguments.wrench.empty()) {
+    options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(arguments.wrench.data()));
+  } else if (!arguments.gravity.empty()) {
+    if (!(arguments.mass && std::isfinite(*arguments.mass) && *arguments.mass > 0.0)) {
+      throw InputError("--mass must be finite and > 0");
+    }
+    Wrench w = Wrench::Zero();  // the weight acts at the centre of mass: no torque about it
+    w.head<3>() = *arguments.mass * Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]);
+    options.resistance_wrench = w;
+  }
+  if (options.metrics.resistance && !options.resistance_wrench) {
+    throw InputError("metric resistance needs a wrench to resist (--wrench, or --gravity with --mass)");
+  }
   if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);
   const std::vector<GraspLine> lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
@@ -33,6 +34,9 @@ struct EvalArguments {
   std::optional<double> torque_scale;
   std::string cone_convention = "unit-edges";
   std::string contact_model = "hard";
+  std::vector<double> wrench;   // fx,fy,fz,tx,ty,tz for metric resistance
+  std::vector<double> gravity;  // gx,gy,gz (with mass): the object's weight at its centre of mass
+  std::optional<double> mass;
   double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   std::string format = "jsonl";
   int threads = 1;

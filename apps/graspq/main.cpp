@@ -30,8 +30,9 @@ int main(int argc, char** argv) {
                            "grasp file: JSON Lines (one grasp a line) or a JSON array of grasps; - reads standard input")
       ->required();
   eval_command->add_option("--metric", eval.metrics,
-                           "comma-separated metrics: q1, qows, qellipsoid, qtws (default: q1 and qows, or qellipsoid "
-                           "for the ellipsoid methods; qtws is added when --tws is given)");
+                           "comma-separated metrics: q1, qows, qellipsoid, qtws, msv, isotropy, resistance, volume "
+                           "(default: q1 and qows, or qellipsoid for the ellipsoid methods; qtws is added when --tws "
+                           "is given; resistance needs --wrench or --gravity with --mass)");
   eval_command->add_option("--method", eval.method,
                            "support (exact, fastest), pqh (Q1), paper (Q_OWS, Algorithm 1), brute (full qhull), "
                            "ellipsoid-qhull, ellipsoid-partial (approximate, Borst et al.)")
@@ -67,7 +68,18 @@ int main(int argc, char** argv) {
   eval_command->add_option("--torsional-friction", eval.torsional_friction,
                            "soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the normal "
                            "force (a grasp's \"torsional_friction\" overrides)")
-      ->default_val(FrictionModel::kDefaultTorsionalFriction);
+      ->default_val(graspq::FrictionModel::kDefaultTorsionalFriction);
+  CLI::Option* wrench = eval_command->add_option("--wrench", eval.wrench,
+                           "metric resistance: the wrench to resist, fx,fy,fz,tx,ty,tz (torque about the centre of mass)")
+      ->delimiter(',')
+      ->expected(6);
+  CLI::Option* gravity = eval_command->add_option("--gravity", eval.gravity,
+                           "metric resistance: the object's weight m g at its centre of mass, with --mass: gx,gy,gz")
+      ->delimiter(',')
+      ->expected(3)
+      ->excludes(wrench);
+  eval_command->add_option("--mass", eval.mass, "the object's mass m > 0 (with --gravity)")->needs(gravity);
+  gravity->needs("--mass");
   eval_command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
       ->check(CLI::IsMember({"jsonl", "table"}))
       ->default_val("jsonl");
@@ -84,9 +96,15 @@ int main(int argc, char** argv) {
   bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
   bench_command->add_option("--friction,--mu", bench.friction, "friction coefficient mu > 0")->default_val(0.5);
   bench_command->add_option("--cone-edges,-d", bench.cone_edges, "friction cone edges d >= 3")->default_val(8);
+  bench_command->add_option("--contact-model", bench.contact_model, "hard, soft or frictionless (as eval)")
+      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
+      ->default_val("hard");
+  bench_command->add_option("--torsional-friction", bench.torsional_friction, "soft contacts: gamma >= 0 (as eval)")
+      ->default_val(0.01);
   bench_command->add_option("--methods", bench.methods,
                             "comma-separated: brute, paper, support (Q_OWS); ellipsoid-qhull, ellipsoid-partial "
-                            "(Borst et al.); qhull-q1, pqh, support-q1 (Q1)")
+                            "(Borst et al.); qhull-q1, pqh, support-q1 (Q1); msv, resistance (to a unit weight), "
+                            "volume")
       ->default_val(bench.methods);
   bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")->default_val(1);
   bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);

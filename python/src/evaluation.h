@@ -39,7 +39,9 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
                                         const std::string& ows_model, const std::string& contact_model = "hard",
-                                        double torsional_friction = FrictionModel::kDefaultTorsionalFriction);
+                                        double torsional_friction = FrictionModel::kDefaultTorsionalFriction,
+                                        const py::handle& wrench = py::none(), const py::handle& gravity = py::none(),
+                                        std::optional<double> mass = std::nullopt);
 
 /// graspq.GraspedObject: a GraspedObject (not movable: it owns mutexes) with where it came from
 /// and the warnings the library reports about it.

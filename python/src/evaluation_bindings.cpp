@@ -95,7 +95,8 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
       py::arg("cone_edges") = 8, py::arg("torque_scale") = py::none(), py::arg("cone_convention") = "unit-edges", \
       py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
       py::arg("ows_model") = "vertex", py::arg("contact_model") = "hard",                                     \
-      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, py::arg("wrench") = py::none(), \
+      py::arg("gravity") = py::none(), py::arg("mass") = py::none()
 
 constexpr const char* kEvalArgsDoc =
     "Keyword arguments (the names and defaults of `graspq eval`):\n"
@@ -117,7 +118,10 @@ constexpr const char* kEvalArgsDoc =
     "  contact_model: 'hard' (point contact with friction, the default), 'soft' (adds a torsional\n"
     "      moment about the normal, |tau| <= torsional_friction * f_n) or 'frictionless' (normal force\n"
     "      only; friction may then be 0). A Grasp's or contact's own contact_model overrides it.\n"
-    "  torsional_friction: gamma >= 0 of soft contacts, a length in the mesh's unit (0.01).\n";
+    "  torsional_friction: gamma >= 0 of soft contacts, a length in the mesh's unit (0.01).\n"
+    "  wrench: [fx, fy, fz, tx, ty, tz] to resist (metric resistance; torque about the centre of mass),\n"
+    "      or gravity=[gx, gy, gz] with mass=m: the object's weight at its centre of mass.\n"
+    "  metrics msv, isotropy: singular values of the grasp matrix (every method, every grasp).\n";
 
 }  // namespace
 
@@ -174,8 +178,24 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
                                         const std::string& ows_model, const std::string& contact_model,
-                                        double torsional_friction) {
+                                        double torsional_friction, const py::handle& wrench,
+                                        const py::handle& gravity, std::optional<double> mass) {
   EvaluationOptions options;
+  if (!wrench.is_none()) {
+    if (!gravity.is_none()) throw InputError("pass wrench= or gravity= with mass=, not both");
+    const std::vector<double> w = wrench.cast<std::vector<double>>();
+    if (w.size() != 6) throw InputError("wrench must have 6 numbers [fx, fy, fz, tx, ty, tz]");
+    options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(w.data()));
+  } else if (!gravity.is_none()) {
+    const std::vector<double> g = gravity.cast<std::vector<double>>();
+    if (g.size() != 3) throw InputError("gravity must have 3 numbers [gx, gy, gz]");
+    if (!(mass && std::isfinite(*mass) && *mass > 0.0)) throw InputError("gravity= needs mass= finite and > 0");
+    Wrench w = Wrench::Zero();
+    w.head<3>() = *mass * Eigen::Vector3d(g[0], g[1], g[2]);
+    options.resistance_wrench = w;
+  } else if (mass) {
+    throw InputError("mass= needs gravity=");
+  }
   options.method = parseMethod(method);
   options.task_wrenches = taskWrenches(task_wrenches);
   if (metrics.is_none()) {
@@ -281,6 +301,19 @@ void bindEvaluation(py::module_& m) {
                              "the ellipsoid approximation of Q_OWS (approximate; <= qows)")
       .def_property_readonly("qtws", [](const QualityResult& r) { return metricValue(r.metrics.qtws, r.quality().qtws); },
                              "Q_TWS for the task wrenches given")
+      .def_property_readonly("msv", [](const QualityResult& r) { return metricValue(r.metrics.msv, r.quality().msv); },
+                             "smallest singular value of the grasp matrix (Dex-Net's min_singular), any grasp")
+      .def_property_readonly("isotropy",
+                             [](const QualityResult& r) { return metricValue(r.metrics.isotropy, r.quality().isotropy); },
+                             "smallest over largest singular value of the grasp matrix (Dex-Net's grasp_isotropy)")
+      .def_property_readonly("resistance",
+                             [](const QualityResult& r) { return metricValue(r.metrics.resistance, r.quality().resistance); },
+                             "largest multiple of the given wrench the grasp resists; 0 unless force closure")
+      .def_property_readonly("volume", [](const QualityResult& r) { return metricValue(r.metrics.volume, r.quality().volume); },
+                             "6-D volume of the torque-scaled GWS (GraspIt!'s volume quality), any grasp")
+      .def_property_readonly("contact_model", [](const QualityResult& r) {
+        return r.has_model ? std::optional<std::string>(std::string(toString(r.evaluation.model.contact))) : std::nullopt;
+      })
       .def_property_readonly("method", [](const QualityResult& r) { return std::string(toString(r.quality().method)); })
       .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality().status)); },
                              "'ok', 'not_force_closure', 'degenerate_input' or 'numerical_failure'")
@@ -450,11 +483,12 @@ void bindEvaluation(py::module_& m) {
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
              std::size_t memory_budget_mib, const std::string& ows_model, const std::string& contact_model,
-             double torsional_friction, const std::string& id) {
+             double torsional_friction, const py::handle& wrench, const py::handle& gravity,
+             std::optional<double> mass, const std::string& id) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
                                                                     memory_budget_mib, ows_model, contact_model,
-                                                                    torsional_friction);
+                                                                    torsional_friction, wrench, gravity, mass);
             const GraspSpec grasp = graspArgument(positions, normals, id);
             py::gil_scoped_release release;
             return o.evaluate(grasp, options);
@@ -463,7 +497,7 @@ void bindEvaluation(py::module_& m) {
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
                        "memory_budget_mib=8192, ows_model='vertex', contact_model='hard', torsional_friction=0.01, "
-                       "id='') -> Quality\n\n"
+                       "wrench=None, gravity=None, mass=None, id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
                        "surface point and takes that triangle's normal (reported in .snapped). The object's set-up "
@@ -476,11 +510,12 @@ void bindEvaluation(py::module_& m) {
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
              const std::string& ows_model, const std::string& contact_model, double torsional_friction,
+             const py::handle& wrench, const py::handle& gravity, std::optional<double> mass,
              std::optional<int> threads) {
             const EvaluationOptions options = makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale,
                                                                     cone_convention, task_wrenches, ows_vertices,
                                                                     memory_budget_mib, ows_model, contact_model,
-                                                                    torsional_friction);
+                                                                    torsional_friction, wrench, gravity, mass);
             if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
             std::vector<GraspSpec> specs;
             specs.reserve(grasps.size());
@@ -546,7 +581,7 @@ void bindEvaluation(py::module_& m) {
       [](const py::handle& gws, const py::handle& ows, const py::handle& metrics) {
         const WrenchPoints g = toWrenchPoints(gws, "gws");
         const WrenchPoints o = ows.is_none() ? WrenchPoints(0, 6) : toWrenchPoints(ows, "ows");
-        MetricSelection selection = metrics.is_none() ? MetricSelection{true, !ows.is_none(), false, false}
+        MetricSelection selection = metrics.is_none() ? MetricSelection{true, !ows.is_none(), false, false, false, false, false, false}
                                                       : parseMetricNames(metrics);
         if (selection.qellipsoid || selection.qtws) throw InputError("brute_force_quality computes q1 and qows only");
         if (selection.qows && o.rows() == 0) throw InputError("metric qows needs the OWS points (ows)");

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "graspq/metrics/ellipsoid.h"
+#include "graspq/metrics/grasp_matrix.h"
+#include "graspq/metrics/gws_volume.h"
 #include "graspq/metrics/ows_support.h"
 #include "graspq/metrics/paper_method.h"
 #include "graspq/metrics/support_method.h"
@@ -45,7 +47,10 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   }
   const MetricSelection& asked = options.metrics;
   if (asked.empty()) throw InputError("no metric selected");
-  const MetricSelection can = methodMetrics(options.method);
+  MetricSelection can = methodMetrics(options.method);
+  for (const NamedValue<Metric>& metric : metricNames()) {
+    if (methodOptionalMetrics(options.method).has(metric.value)) can.set(metric.value);
+  }
   for (const NamedValue<Metric>& metric : metricNames()) {
     if (asked.has(metric.value) && !can.has(metric.value)) {
       throw InputError("method '" + std::string(toString(options.method)) + "' does not compute " +
@@ -54,6 +59,11 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   }
   if (asked.qtws && !options.task_wrenches) throw InputError("metric qtws needs a task wrench space");
   if (options.task_wrenches && options.task_wrenches->rows() == 0) throw InputError("the task wrench space is empty");
+  if (asked.resistance && !options.resistance_wrench) throw InputError("metric resistance needs a wrench to resist");
+  if (options.resistance_wrench &&
+      (!options.resistance_wrench->allFinite() || options.resistance_wrench->isZero(0.0))) {
+    throw InputError("the wrench to resist must be finite and non-zero");
+  }
 }
 
 GraspedObject::GraspedObject(TriangleMesh mesh) {
@@ -185,6 +195,33 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
       }
       break;
     }
+  }
+  if (metrics.resistance && result.force_closure && result.status == QualityStatus::kOk) {
+    // A ray from the origin along -w to the GWS boundary: Q_K of the one-point set K = {-w}.
+    WrenchPoints opposed(1, 6);
+    opposed.row(0) = -options.resistance_wrench->transpose();
+    opposed.rightCols<3>() /= torque_scale;
+    if (method == Method::kBrute) {
+      result.resistance = bruteForceQuality(gws, opposed, MetricSelection::only(Metric::kQows), options.brute).qows;
+    } else {
+      const PointSetSupport support(opposed);
+      const GraspQuality r = supportQuality(gws, support, Metric::kQtws, partial);
+      result.resistance = r.qtws;
+      result.facets_built += r.facets_built;
+    }
+  }
+  if (metrics.volume) {
+    const GwsVolume v = gwsVolume(gws, options.brute.hull);
+    if (v.status == ConvexHullStatus::kQhullError) {
+      result.status = QualityStatus::kNumericalFailure;
+      result.message = "GWS volume by qhull failed: " + v.message;
+    }
+    result.volume = v.volume;
+  }
+  if (metrics.msv || metrics.isotropy) {
+    const GraspMatrixSingularValues s = graspMatrixSingularValues(gws);
+    result.msv = s.smallest;
+    result.isotropy = s.largest > 0.0 ? s.smallest / s.largest : 0.0;
   }
   result.method = method;
   if (!metrics.q1) result.q1 = 0.0;

@@ -11,6 +11,10 @@ nlohmann::ordered_json qualityRecord(const std::string& id, const GraspQuality& 
   if (metrics.qows) record["qows"] = quality.qows;
   if (metrics.qellipsoid) record["qellipsoid"] = quality.qellipsoid;
   if (metrics.qtws) record["qtws"] = quality.qtws;
+  if (metrics.msv) record["msv"] = quality.msv;
+  if (metrics.isotropy) record["isotropy"] = quality.isotropy;
+  if (metrics.resistance) record["resistance"] = quality.resistance;
+  if (metrics.volume) record["volume"] = quality.volume;
   record["method"] = std::string(toString(quality.method));
   record["status"] = std::string(toString(quality.status));
   record["time_us"] = time_us;

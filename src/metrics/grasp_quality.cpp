@@ -12,11 +12,15 @@ constexpr std::array<NamedValue<QualityStatus>, 4> kStatusNames{{
     {QualityStatus::kNumericalFailure, "numerical_failure"},
 }};
 
-constexpr std::array<NamedValue<Metric>, 4> kMetricNames{{
+constexpr std::array<NamedValue<Metric>, 8> kMetricNames{{
     {Metric::kQ1, "q1"},
     {Metric::kQows, "qows"},
     {Metric::kQellipsoid, "qellipsoid"},
     {Metric::kQtws, "qtws"},
+    {Metric::kMsv, "msv"},
+    {Metric::kIsotropy, "isotropy"},
+    {Metric::kResistance, "resistance"},
+    {Metric::kVolume, "volume"},
 }};
 
 constexpr std::array<NamedValue<Method>, 6> kMethodNames{{
@@ -49,6 +53,10 @@ bool MetricSelection::has(Metric metric) const {
     case Metric::kQows: return qows;
     case Metric::kQellipsoid: return qellipsoid;
     case Metric::kQtws: return qtws;
+    case Metric::kMsv: return msv;
+    case Metric::kIsotropy: return isotropy;
+    case Metric::kResistance: return resistance;
+    case Metric::kVolume: return volume;
   }
   return false;
 }
@@ -59,6 +67,10 @@ void MetricSelection::set(Metric metric, bool on) {
     case Metric::kQows: qows = on; break;
     case Metric::kQellipsoid: qellipsoid = on; break;
     case Metric::kQtws: qtws = on; break;
+    case Metric::kMsv: msv = on; break;
+    case Metric::kIsotropy: isotropy = on; break;
+    case Metric::kResistance: resistance = on; break;
+    case Metric::kVolume: volume = on; break;
   }
 }
 
@@ -100,6 +112,13 @@ MetricSelection methodMetrics(Method method) {
   return MetricSelection::none();
 }
 
+MetricSelection methodOptionalMetrics(Method method) {
+  MetricSelection selection = MetricSelection::none();
+  selection.msv = selection.isotropy = true;
+  selection.resistance = selection.volume = method == Method::kSupport || method == Method::kBrute;
+  return selection;
+}
+
 double GraspQuality::value(Metric metric) const { return const_cast<GraspQuality&>(*this).value(metric); }
 
 double& GraspQuality::value(Metric metric) {
@@ -108,6 +127,10 @@ double& GraspQuality::value(Metric metric) {
     case Metric::kQows: return qows;
     case Metric::kQellipsoid: return qellipsoid;
     case Metric::kQtws: return qtws;
+    case Metric::kMsv: return msv;
+    case Metric::kIsotropy: return isotropy;
+    case Metric::kResistance: return resistance;
+    case Metric::kVolume: return volume;
   }
   return q1;
 }

@@ -189,7 +189,7 @@ TEST(MethodsAgreement, OptionsAreValidated) {
     validateEvaluationOptions(options);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "method 'pqh' does not compute qows (it computes q1)");
+    EXPECT_STREQ(e.what(), "method 'pqh' does not compute qows (it computes q1, msv, isotropy)");
   }
   options.method = Method::kSupport;
   options.metrics = {.q1 = false, .qows = false, .qellipsoid = false, .qtws = true};

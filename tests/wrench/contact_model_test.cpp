@@ -8,11 +8,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <stdexcept>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "graspq/grasp/evaluation.h"
 #include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
@@ -185,8 +190,12 @@ TEST(ContactModel, SoftAntipodalPinchOfACylinderIsForceClosure) {
     const GraspQuality soft = object.evaluate(pinch, options(method, model));
     EXPECT_TRUE(soft.force_closure) << soft.message;
     EXPECT_EQ(soft.status, QualityStatus::kOk);
-    if (method != Method::kPaper) EXPECT_GT(soft.q1, 0.0);
-    if (method != Method::kPqh) EXPECT_GT(soft.qows, 0.0);
+    if (method != Method::kPaper) {
+      EXPECT_GT(soft.q1, 0.0);
+    }
+    if (method != Method::kPqh) {
+      EXPECT_GT(soft.qows, 0.0);
+    }
   }
   // Q1 of the pinch is limited by torsion: it grows with gamma while gamma is small.
   model.contact = ContactModel::kSoft;
@@ -282,7 +291,7 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
   const int edges[] = {4, 6, 8};
   const double frictions[] = {0.2, 0.5, 1.0};
   const double gammas[] = {0.002, 0.02, 0.2};  // times rho
-  std::size_t grasps = 0, force_closure = 0, lp_checked = 0;
+  std::size_t grasps = 0, force_closure = 0, lp_checked = 0, lp_failed = 0;
   double worst_q1 = 0.0, worst_qows = 0.0;
   std::size_t by_model[4] = {0, 0, 0, 0}, fc_by_model[4] = {0, 0, 0, 0};
   for (std::size_t m = 0; m < names.size(); ++m) {
@@ -343,18 +352,30 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
       // Force closure by LP (no hull), away from the boundary band where the two tolerances differ.
       if (g % 5 == 0) {
         const WrenchPoints gws = graspWrenchPoints(contacts, object.properties().center_of_mass, model, rho);
-        const double margin = testing::axisRayMarginLP(gws);
-        if (std::abs(margin) > 1e-8 && (!reference.force_closure || reference.q1 > 1e-8)) {
+        // Each of the 12 axis rays by its own LP (no warm start: the soft points come in pairs
+        // 2 gamma f_n apart, which GLPK's warm-started simplex handles badly).
+        double margin = std::numeric_limits<double>::infinity();
+        bool solved = true;
+        for (int k = 0; k < 12 && solved; ++k) {
+          try {
+            margin = std::min(margin, testing::rayExitScaleLP(gws, (k % 2 ? -1.0 : 1.0) * Wrench::Unit(k / 2)));
+          } catch (const std::runtime_error&) {
+            solved = false;
+          }
+        }
+        if (!solved) ++lp_failed;
+        if (solved && std::abs(margin) > 1e-8 && (!reference.force_closure || reference.q1 > 1e-8)) {
           ++lp_checked;
-          EXPECT_EQ(margin > 0.0, reference.force_closure) << "LP margin " << margin;
+          EXPECT_EQ(margin > 0.0, reference.force_closure) << "LP margin " << margin << ", q1 " << reference.q1;
         }
       }
     }
   }
   std::printf("contact-model sweep: %zu grasps (soft %zu, frictionless %zu, mixed %zu, soft pairs %zu), force closure "
-              "%zu (%zu/%zu/%zu/%zu), LP-checked %zu; worst relative q1 %.3g, qows %.3g\n",
+              "%zu (%zu/%zu/%zu/%zu), LP-checked %zu (GLPK failed on %zu); worst relative q1 %.3g, qows %.3g\n",
               grasps, by_model[0], by_model[1], by_model[2], by_model[3], force_closure, fc_by_model[0], fc_by_model[1],
-              fc_by_model[2], fc_by_model[3], lp_checked, worst_q1, worst_qows);
+              fc_by_model[2], fc_by_model[3], lp_checked, lp_failed, worst_q1, worst_qows);
+  EXPECT_GT(lp_checked, 10 * lp_failed) << "the LP cross-check must cover most grasps";
   EXPECT_GT(fc_by_model[0], grasps / 40) << "the sweep must reach soft force-closure grasps";
   EXPECT_GT(fc_by_model[1], 0u) << "and frictionless ones";
   EXPECT_GT(fc_by_model[3], 0u) << "and two-finger soft ones";

@@ -49,6 +49,9 @@ struct EvaluationOptions {
   /// The task wrench space for metric qtws (rows [f; torque about the centre of mass], torques
   /// not yet scaled), or null.
   std::shared_ptr<const WrenchPoints> task_wrenches;
+  /// The wrench w [f; torque about the centre of mass], torques not yet scaled, for metric
+  /// resistance (the largest t with -t w in the GWS), or unset.
+  std::optional<Wrench> resistance_wrench;
   /// Which disturbance wrenches make up the OWS (docs/ows-model.md): the vertex model of Liu and
   /// Carpin (the default: the reference values are computed with it), or the face model, which
   /// does not depend on how flat faces are tessellated.
@@ -62,7 +65,7 @@ struct EvaluationOptions {
 EvaluationOptions defaultEvaluationOptions(Method method = Method::kSupport);
 
 /// @throws InputError for a metric the method does not compute, no metric, qtws without task
-/// wrenches, an empty task wrench space, a bad friction model or a torque scale <= 0. The
+/// wrenches, resistance without a non-zero finite wrench, an empty task wrench space, a bad friction model or a torque scale <= 0. The
 /// messages name the parameters ("task wrenches"), not the flags of a front end.
 void validateEvaluationOptions(const EvaluationOptions& options);
 

@@ -31,9 +31,14 @@ enum class Metric {
   kQows,        ///< Q_OWS (largest inflation of the OWS inside the GWS)
   kQellipsoid,  ///< largest inflation of the OWS's enclosing ellipsoid (Borst et al.; approximate)
   kQtws,        ///< largest inflation of a task wrench space (given as points) inside the GWS
+  kMsv,         ///< smallest singular value of the grasp matrix G (Dex-Net's min_singular)
+  kIsotropy,    ///< smallest over largest singular value of G (Dex-Net's grasp_isotropy)
+  kResistance,  ///< largest multiple t of a given wrench w with -t w in the GWS (resisted)
+  kVolume,      ///< 6-D volume of the torque-scaled GWS (GraspIt!'s volume, Dex-Net's wrench_volume)
 };
 
-/// "q1", "qows", "qellipsoid", "qtws", in this order (the order of records and tables).
+/// "q1", "qows", "qellipsoid", "qtws", "msv", "isotropy", "resistance", "volume", in this order
+/// (the order of records and tables).
 std::span<const NamedValue<Metric>> metricNames();
 std::string_view toString(Metric metric);
 /// @throws InputError "unknown metric 'x' (available: q1, qows, qellipsoid, qtws)".
@@ -45,14 +50,18 @@ struct MetricSelection {
   bool qows = true;         ///< Metric::kQows
   bool qellipsoid = false;  ///< Metric::kQellipsoid
   bool qtws = false;        ///< Metric::kQtws
+  bool msv = false;         ///< Metric::kMsv
+  bool isotropy = false;    ///< Metric::kIsotropy
+  bool resistance = false;  ///< Metric::kResistance
+  bool volume = false;      ///< Metric::kVolume
 
   /// No metric at all.
-  static MetricSelection none() { return {false, false, false, false}; }
+  static MetricSelection none() { return {false, false, false, false, false, false, false, false}; }
   /// Just `metric`.
   static MetricSelection only(Metric metric);
   bool has(Metric metric) const;
   void set(Metric metric, bool on = true);
-  bool empty() const { return !q1 && !qows && !qellipsoid && !qtws; }
+  bool empty() const { return !q1 && !qows && !qellipsoid && !qtws && !msv && !isotropy && !resistance && !volume; }
   bool operator==(const MetricSelection&) const = default;
 };
 
@@ -77,8 +86,12 @@ std::span<const NamedValue<Method>> methodNames();
 std::string_view toString(Method method);
 /// @throws InputError "unknown method 'x' (available: support, pqh, ...)".
 Method parseMethod(std::string_view name);
-/// The metrics a method can compute.
+/// The metrics a method computes by default (qtws only with task wrenches).
 MetricSelection methodMetrics(Method method);
+/// The metrics a method computes when asked, besides methodMetrics(): msv and isotropy (of the
+/// grasp matrix, by every method), resistance (support and brute; needs a wrench), volume
+/// (support and brute, both by qhull's full hull).
+MetricSelection methodOptionalMetrics(Method method);
 
 /// The names, for messages and test output.
 inline std::ostream& operator<<(std::ostream& out, QualityStatus status) { return out << toString(status); }
@@ -94,6 +107,16 @@ struct GraspQuality {
   double qows = 0.0;
   double qellipsoid = 0.0;  ///< min_j o_j / h_E(n_j), E the OWS's enclosing ellipsoid; <= qows
   double qtws = 0.0;        ///< min_j o_j / h_TWS(n_j); 0 unless force closure
+  /// sigma_6(G), G the 6 x N matrix of the GWS points as columns (docs/design.md, "Grasp
+  /// matrix"); for every grasp, force closure or not (0 when N < 6)
+  double msv = 0.0;
+  double isotropy = 0.0;    ///< sigma_6(G) / sigma_1(G); for every grasp
+  /// max { t : -t w in GWS } for the given wrench w (min_j o_j / (n_j . -w) over facets with
+  /// n_j . -w > 0; w != 0); 0 unless force closure
+  double resistance = 0.0;
+  /// the 6-D volume of the torque-scaled GWS (qhull's, of the full hull); for every grasp, 0 when
+  /// the GWS is flat (rank < 6)
+  double volume = 0.0;
   Method method = Method::kSupport;  ///< the method that computed this
   std::size_t facets_built = 0;      ///< facets the method created (0 for qhull-free formulas)
   std::size_t full_hull_facets = 0;  ///< facets of the full GWS when it was built
