@@ -47,7 +47,7 @@ def test_peer_metrics_match_the_command_line(ellipsoid, cli, tmp_path):
         assert (q.resistance > 0) == q.force_closure
     path = tmp_path / "g.jsonl"
     path.write_text("".join(json.dumps(g.to_dict()) + "\n" for g in grasps))
-    run = cli("eval", str(graspq_mesh(ellipsoid)), "--grasps", str(path), "--metric",
+    run = cli("eval", "--mesh", str(graspq_mesh(ellipsoid)), "--grasps", str(path), "--metric",
               "q1,msv,isotropy,resistance,volume", "--contact-model", "soft", "--torsional-friction", "0.02",
               "--gravity", "0,0,-9.81", "--mass", "0.3")
     assert run.returncode == 0, run.stderr

@@ -116,7 +116,7 @@ TEST(PeerMetricsSweep, MsvIsotropyAndResistanceAgainstSvdAndLp) {
   const double frictions[] = {0.2, 0.5, 1.0};
   MetricSelection metrics = MetricSelection::none();
   metrics.q1 = metrics.msv = metrics.isotropy = metrics.resistance = true;
-  std::size_t grasps = 0, resisted = 0;
+  std::size_t grasps = 0, resisted = 0, qhull_failures = 0;
   double worst_msv = 0.0, worst_isotropy = 0.0, worst_resistance_support = 0.0, worst_resistance_lp = 0.0;
   for (std::size_t m = 0; m < names.size(); ++m) {
     const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / names[m]).mesh);
@@ -160,30 +160,39 @@ TEST(PeerMetricsSweep, MsvIsotropyAndResistanceAgainstSvdAndLp) {
         worst_isotropy = std::max(worst_isotropy, ei);
         EXPECT_LE(ei, 1e-13);
       }
-      ASSERT_EQ(brute.force_closure, support.force_closure) << support.message;
-      if (!brute.force_closure) {
+      if (brute.status == QualityStatus::kNumericalFailure) {
+        // qhull gave up on this GWS (a "dupridge" topology error: soft points come in pairs
+        // 2 gamma f_n apart); the support method's value is then checked by the LP alone.
+        ++qhull_failures;
+        ASSERT_EQ(support.status, QualityStatus::kOk) << support.message;
+      } else {
+        ASSERT_EQ(brute.force_closure, support.force_closure) << support.message << " / " << brute.message;
+      }
+      if (!support.force_closure) {
         EXPECT_EQ(brute.resistance, 0.0);
         EXPECT_EQ(support.resistance, 0.0);
         continue;
       }
       ++resisted;
-      const double es = relativeDifference(support.resistance, brute.resistance);
-      worst_resistance_support = std::max(worst_resistance_support, es);
-      EXPECT_LE(es, 1e-9) << support.resistance << " vs " << brute.resistance;
+      if (brute.status == QualityStatus::kOk) {
+        const double es = relativeDifference(support.resistance, brute.resistance);
+        worst_resistance_support = std::max(worst_resistance_support, es);
+        EXPECT_LE(es, 1e-9) << support.resistance << " vs " << brute.resistance;
+      }
       // The LP: the ray exit scale of -w (torques scaled) in conv(GWS points).
       Wrench v = -w;
       v.tail<3>() /= rho;
       const double lp = testing::rayExitScaleLP(gm.transpose(), v);
-      const double el = relativeDifference(brute.resistance, lp);
+      const double el = relativeDifference(support.resistance, lp);
       worst_resistance_lp = std::max(worst_resistance_lp, el);
-      EXPECT_LE(el, 1e-9) << brute.resistance << " vs LP " << lp;
+      EXPECT_LE(el, 1e-9) << support.resistance << " vs LP " << lp;
       // Resistance and Q1: the ball of radius Q1 is inside, so t |w_scaled| >= Q1.
-      EXPECT_GE(brute.resistance * v.norm(), brute.q1 * (1.0 - 1e-12));
+      EXPECT_GE(support.resistance * v.norm(), support.q1 * (1.0 - 1e-12));
     }
   }
-  std::printf("peer-metric sweep: %zu grasps, %zu force closure; worst msv %.3g (of sigma_1), isotropy %.3g, "
-              "resistance support/brute %.3g, brute/LP %.3g\n",
-              grasps, resisted, worst_msv, worst_isotropy, worst_resistance_support, worst_resistance_lp);
+  std::printf("peer-metric sweep: %zu grasps, %zu force closure, %zu qhull failures; worst msv %.3g (of sigma_1), isotropy %.3g, "
+              "resistance support/brute %.3g, support/LP %.3g\n",
+              grasps, resisted, qhull_failures, worst_msv, worst_isotropy, worst_resistance_support, worst_resistance_lp);
   EXPECT_GT(resisted, grasps / 20);
 }
 

@@ -291,7 +291,7 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
   const int edges[] = {4, 6, 8};
   const double frictions[] = {0.2, 0.5, 1.0};
   const double gammas[] = {0.002, 0.02, 0.2};  // times rho
-  std::size_t grasps = 0, force_closure = 0, lp_checked = 0, lp_failed = 0;
+  std::size_t grasps = 0, force_closure = 0, lp_checked = 0, lp_failed = 0, qhull_failures = 0;
   double worst_q1 = 0.0, worst_qows = 0.0;
   std::size_t by_model[4] = {0, 0, 0, 0}, fc_by_model[4] = {0, 0, 0, 0};
   for (std::size_t m = 0; m < names.size(); ++m) {
@@ -326,7 +326,12 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
       ++grasps;
       ++by_model[kind];
       const GraspQuality reference = object.evaluate(contacts, options(Method::kBrute, model));
-      ASSERT_NE(reference.status, QualityStatus::kNumericalFailure) << reference.message;
+      if (reference.status == QualityStatus::kNumericalFailure) {
+        // qhull gave up on this GWS (a "dupridge" topology error on near-duplicate soft points,
+        // seen once in 5,000 grasps of tests/metrics/peer_metrics_test.cpp): no reference.
+        ++qhull_failures;
+        continue;
+      }
       SCOPED_TRACE(names[m] + " grasp " + std::to_string(g) + " kind " + std::to_string(kind) + " n=" +
                    std::to_string(n) + " d=" + std::to_string(model.cone_edges) + " mu=" + std::to_string(model.friction));
       if (reference.force_closure) {
@@ -372,9 +377,10 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
     }
   }
   std::printf("contact-model sweep: %zu grasps (soft %zu, frictionless %zu, mixed %zu, soft pairs %zu), force closure "
-              "%zu (%zu/%zu/%zu/%zu), LP-checked %zu (GLPK failed on %zu); worst relative q1 %.3g, qows %.3g\n",
+              "%zu (%zu/%zu/%zu/%zu), LP-checked %zu (GLPK failed on %zu), qhull failed on %zu; worst relative q1 %.3g, qows %.3g\n",
               grasps, by_model[0], by_model[1], by_model[2], by_model[3], force_closure, fc_by_model[0], fc_by_model[1],
-              fc_by_model[2], fc_by_model[3], lp_checked, lp_failed, worst_q1, worst_qows);
+              fc_by_model[2], fc_by_model[3], lp_checked, lp_failed, qhull_failures, worst_q1, worst_qows);
+  EXPECT_LE(qhull_failures * 100, grasps) << "the reference must answer almost every grasp";
   EXPECT_GT(lp_checked, 10 * lp_failed) << "the LP cross-check must cover most grasps";
   EXPECT_GT(fc_by_model[0], grasps / 40) << "the sweep must reach soft force-closure grasps";
   EXPECT_GT(fc_by_model[1], 0u) << "and frictionless ones";
