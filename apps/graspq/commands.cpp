@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -115,10 +116,25 @@ int runEval(const EvalArguments& arguments) {
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
   options.friction.convention = parseConeConvention(arguments.cone_convention);
+  options.friction.contact = parseContactModel(arguments.contact_model);
+  options.friction.torsional_friction = arguments.torsional_friction;
   options.torque_scale = arguments.torque_scale;
   options.max_points = arguments.max_points;
   options.max_facets = arguments.max_facets;
   options.time_limit_ms = arguments.time_limit_ms;
+  if (!arguments.wrench.empty()) {
+    options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(arguments.wrench.data()));
+  } else if (!arguments.gravity.empty()) {
+    if (!(arguments.mass && std::isfinite(*arguments.mass) && *arguments.mass > 0.0)) {
+      throw InputError("--mass must be finite and > 0");
+    }
+    Wrench w = Wrench::Zero();  // the weight acts at the centre of mass: no torque about it
+    w.head<3>() = *arguments.mass * Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]);
+    options.resistance_wrench = w;
+  }
+  if (options.metrics.resistance && !options.resistance_wrench) {
+    throw InputError("metric resistance needs a wrench to resist (--wrench, or --gravity with --mass)");
+  }
   if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);
   const ContactCheckOptions check = arguments.contact_check.options();

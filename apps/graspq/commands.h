@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "graspq/grasp/evaluation.h"
 #include "graspq/grasp/grasped_object.h"
@@ -42,6 +43,11 @@ struct EvalArguments {
   int cone_edges = 8;
   std::optional<double> torque_scale;
   std::string cone_convention = "unit-edges";
+  std::string contact_model = "hard";
+  std::vector<double> wrench;   // fx,fy,fz,tx,ty,tz for metric resistance
+  std::vector<double> gravity;  // gx,gy,gz (with mass): the object's weight at its centre of mass
+  std::optional<double> mass;
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   std::string format = "jsonl";
   int threads = 1;
   ContactCheckArguments contact_check;

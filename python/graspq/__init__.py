@@ -50,7 +50,7 @@ from ._graspq import *  # noqa: F401,F403  (the bound library)
 from ._graspq import GraspedObject, InputError  # noqa: F401  (for readers and linters)
 from ._graspq import __version__  # noqa: F401  (GRASPQ_VERSION, from CMake's project(VERSION))
 from .viewer import View, view  # noqa: F401  (graspq view: the HTML page, docs/viewer.md)
-from .names import (AdmissibleCone, ConeConvention, EllipsoidStatus, HullStatus, Method, Metric,  # noqa: F401
+from .names import (AdmissibleCone, ConeConvention, ContactModel, EllipsoidStatus, HullStatus, Method, Metric,  # noqa: F401
                     OwsModel, OwsVertices, RankingMetric, Sampler, Status)
 from .results import DiscordantPair, KendallTau, LimitingDisturbance  # noqa: F401
 from . import _batch

@@ -9,19 +9,20 @@ import numpy as np
 import numpy.typing as npt
 
 from .results import LimitingDisturbance
-from .names import (AdmissibleCone, ConeConvention, Method, Metric, OwsModel, OwsVertices, RankingMetric,
+from .names import (AdmissibleCone, ConeConvention, ContactModel, Method, Metric, OwsModel, OwsVertices, RankingMetric,
                     Sampler)
 
 __version__: str
 PathLike = Union[str, os.PathLike[str]]
 ArrayN3 = npt.ArrayLike  # N x 3 float
 ArrayN6 = npt.ArrayLike  # N x 6 float
-MetricName = Literal["q1", "qows", "qellipsoid", "qtws"]
+MetricName = Literal["q1", "qows", "qellipsoid", "qtws", "msv", "isotropy", "resistance", "volume"]
 Metrics = Union[None, str, Sequence[Union[MetricName, Metric]]]  # "q1,qows" or ["q1", "qows"]
 MethodArg = Union[Literal["support", "pqh", "paper", "brute", "ellipsoid-qhull", "ellipsoid-partial"], Method]
 ConeConventionArg = Union[Literal["unit-edges", "unit-normal"], ConeConvention]
 OwsVerticesArg = Union[Literal["all", "hull"], OwsVertices]
 OwsModelArg = Union[Literal["vertex", "face"], OwsModel]
+ContactModelArg = Union[Literal["hard", "soft", "frictionless"], ContactModel]
 SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
 RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
 AdmissibleConeArg = Union[Literal["polyhedral", "circular"], AdmissibleCone]
@@ -152,6 +153,11 @@ class Quality:
     qows: Optional[float]
     qellipsoid: Optional[float]
     qtws: Optional[float]
+    msv: Optional[float]
+    isotropy: Optional[float]
+    resistance: Optional[float]
+    volume: Optional[float]
+    contact_model: Optional[str]
     method: str
     status: StatusName  # graspq.Status[status] is its code
     time_us: float
@@ -184,6 +190,14 @@ class BatchQuality:
     def qellipsoid(self) -> Optional[npt.NDArray[np.float64]]: ...
     @property
     def qtws(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def msv(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def isotropy(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def resistance(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def volume(self) -> Optional[npt.NDArray[np.float64]]: ...
     @property
     def status(self) -> npt.NDArray[np.int8]: ...  # graspq.Status codes
     @property
@@ -265,7 +279,9 @@ class GraspedObject:
                  torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                  memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0,
+                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
+                 mass: Optional[float] = None,
                  normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, id: str = "") -> Quality: ...
     @overload
     def evaluate_batch(self, positions: BatchContacts, normals: Optional[BatchContacts] = None, *,
@@ -275,7 +291,9 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0,
+                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
+                 mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> BatchQuality: ...
     @overload
     def evaluate_batch(self, positions: Sequence[GraspLike], normals: None = None, *, friction: float = 0.5,
@@ -284,7 +302,9 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0,
+                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
+                 mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> List[Quality]: ...
     # the compiled batch of Grasp objects that evaluate_batch calls (graspq/_batch.py)
     def _evaluate_grasps(self, grasps: Sequence[GraspLike], *, method: MethodArg = "support",
@@ -292,7 +312,9 @@ class GraspedObject:
                          torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                          task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                          memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0,
+                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
+                 mass: Optional[float] = None,
                          normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, threads: Optional[int] = None) -> List[Quality]: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["Method", "Metric", "ConeConvention", "OwsModel", "OwsVertices", "AdmissibleCone", "Sampler",
+__all__ = ["Method", "Metric", "ConeConvention", "ContactModel", "OwsModel", "OwsVertices", "AdmissibleCone", "Sampler",
            "RankingMetric", "Status", "HullStatus", "EllipsoidStatus"]
 
 
@@ -48,6 +48,17 @@ class Metric(_Name):
     QOWS = "qows"              #: Q_OWS (Strandberg and Wahlberg 2006)
     QELLIPSOID = "qellipsoid"  #: the ellipsoid approximation of Q_OWS
     QTWS = "qtws"              #: Q_TWS of a task wrench space
+    MSV = "msv"                #: smallest singular value of the grasp matrix (Dex-Net's min_singular)
+    ISOTROPY = "isotropy"      #: smallest over largest singular value (Dex-Net's grasp_isotropy)
+    RESISTANCE = "resistance"  #: largest multiple of a given wrench the grasp resists
+    VOLUME = "volume"          #: 6-D volume of the torque-scaled GWS (GraspIt!'s volume quality)
+
+
+class ContactModel(_Name):
+    """What a contact transmits (keyword ``contact_model``; docs/design.md, contact models)."""
+    HARD = "hard"                  #: point contact with Coulomb friction
+    SOFT = "soft"                  #: adds a torsional moment about the normal (torsional_friction)
+    FRICTIONLESS = "frictionless"  #: the normal force only
 
 
 class ConeConvention(_Name):
@@ -116,7 +127,7 @@ class EllipsoidStatus(_Name):
 #: The enum of each C++ name table (graspq._graspq._name_tables()), for the consistency test.
 TABLES = {
     "method": Method, "metric": Metric, "status": Status, "cone_convention": ConeConvention,
-    "ows_model": OwsModel, "ows_vertices": OwsVertices, "admissible_cone": AdmissibleCone,
+    "ows_model": OwsModel, "contact_model": ContactModel, "ows_vertices": OwsVertices, "admissible_cone": AdmissibleCone,
     "hull_status": HullStatus, "ellipsoid_status": EllipsoidStatus, "sampler": Sampler,
     "ranking_metric": RankingMetric,
 }

@@ -28,12 +28,7 @@ struct BatchQuality {
       any = any || selected;
       double value = std::numeric_limits<double>::quiet_NaN();
       if (selected) {
-        switch (which) {
-          case Metric::kQ1: value = r.quality().q1; break;
-          case Metric::kQows: value = r.quality().qows; break;
-          case Metric::kQellipsoid: value = r.quality().qellipsoid; break;
-          case Metric::kQtws: value = r.quality().qtws; break;
-        }
+        value = r.quality().value(which);
       }
       values[static_cast<Eigen::Index>(i)] = value;
     }
@@ -64,7 +59,7 @@ void bindBatch(py::module_& m) {
       m, "BatchQuality",
       "Many evaluated grasps (GraspedObject.evaluate_batch with arrays), in input order: one numpy array of "
       "length B per field of the `graspq eval` record, and the records themselves (to_dicts(), to_records()).\n\n"
-      "Fields: id (list of str), force_closure (bool), q1, qows, qellipsoid, qtws (float64; None when the "
+      "Fields: id (list of str), force_closure (bool), q1, qows, qellipsoid, qtws, msv, isotropy, resistance, volume (float64; None when the "
       "metric was not selected (an empty batch: empty arrays), NaN for a grasp that did not select it), status (int8 codes of graspq.Status: "
       "0 ok, 1 not_force_closure, 2 degenerate_input, 3 numerical_failure), time_us (float64, microseconds, "
       "object set-up excluded), facets_built and full_hull_facets (int64), friction (float64, NaN for raw "
@@ -105,6 +100,14 @@ void bindBatch(py::module_& m) {
                              "(B,) float64 ellipsoid approximation of Q_OWS")
       .def_property_readonly("qtws", [](const BatchQuality& b) { return b.metric(Metric::kQtws); },
                              "(B,) float64 Q_TWS for the task wrenches given")
+      .def_property_readonly("msv", [](const BatchQuality& b) { return b.metric(Metric::kMsv); },
+                             "(B,) float64 smallest singular value of the grasp matrix")
+      .def_property_readonly("isotropy", [](const BatchQuality& b) { return b.metric(Metric::kIsotropy); },
+                             "(B,) float64 smallest over largest singular value of the grasp matrix")
+      .def_property_readonly("resistance", [](const BatchQuality& b) { return b.metric(Metric::kResistance); },
+                             "(B,) float64 largest multiple of the given wrench resisted, 0 unless force closure")
+      .def_property_readonly("volume", [](const BatchQuality& b) { return b.metric(Metric::kVolume); },
+                             "(B,) float64 6-D volume of the torque-scaled GWS")
       .def_property_readonly("status", [](const BatchQuality& b) {
         return b.column<std::int8_t>([](const QualityResult& r) { return static_cast<int>(r.quality().status); });
       }, "(B,) int8 codes of graspq.Status (graspq.Status(code).name is the record's 'status')")
@@ -163,6 +166,7 @@ void bindBatch(py::module_& m) {
         out["status"] = names(qualityStatusNames());
         out["cone_convention"] = names(coneConventionNames());
         out["ows_model"] = names(owsModelNames());
+        out["contact_model"] = names(contactModelNames());
         out["ows_vertices"] = names(owsVerticesNames());
         out["admissible_cone"] = names(admissibleConeNames());
         out["hull_status"] = names(convexHullStatusNames());

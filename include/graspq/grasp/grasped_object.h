@@ -55,6 +55,9 @@ struct EvaluationOptions {
   /// The task wrench space for metric qtws (rows [f; torque about the centre of mass], torques
   /// not yet scaled), or null.
   std::shared_ptr<const WrenchPoints> task_wrenches;
+  /// The wrench w [f; torque about the centre of mass], torques not yet scaled, for metric
+  /// resistance (the largest t with -t w in the GWS), or unset.
+  std::optional<Wrench> resistance_wrench;
   /// Which disturbance wrenches make up the OWS (docs/ows-model.md): the vertex model of Liu and
   /// Carpin (the default: the reference values are computed with it), or the face model, which
   /// does not depend on how flat faces are tessellated.
@@ -82,11 +85,11 @@ struct EvaluationOptions {
 EvaluationOptions defaultEvaluationOptions(Method method = Method::kSupport);
 
 /// @throws InputError for a metric the method does not compute, no metric, qtws without task
-/// wrenches, an empty task wrench space, a bad friction model (validateFrictionModel: mu in
-/// (0, 1e6], d in [3, 4096]), a torque scale <= 0, max_points or max_facets 0, or a time limit
-/// that is negative or not finite. The messages name the parameters ("task wrenches"), not the
-/// flags of a front end. Every front end (command line, grasp lines, Python) validates through
-/// this function.
+/// wrenches, resistance without a non-zero finite wrench, an empty task wrench space, a bad
+/// friction model (validateFrictionModel: mu in (0, 1e6], d in [3, 4096]), a torque scale <= 0,
+/// max_points or max_facets 0, or a time limit that is negative or not finite. The messages name
+/// the parameters ("task wrenches"), not the flags of a front end. Every front end (command line,
+/// grasp lines, Python) validates through this function.
 void validateEvaluationOptions(const EvaluationOptions& options);
 
 /// An object with everything grasp evaluation needs from it. Thread-safe: every structure is
