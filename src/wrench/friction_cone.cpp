@@ -38,8 +38,8 @@ void validateFrictionModel(const FrictionModel& model) {
       throw InputError("friction coefficient must be finite and >= 0, at most 1e6, got " + shown.str());
     }
   } else if (!(model.friction > 0.0 && model.friction <= kMaxFriction)) {
-    throw InputError("friction coefficient must be finite and > 0 (or 0 with frictionless contacts), at most 1e6, got " +
-                     shown.str());
+    throw InputError("friction coefficient must be finite and > 0, at most 1e6, got " + shown.str() +
+                     " (0 is valid with frictionless contacts only)");
   }
   if (!std::isfinite(model.torsional_friction) || model.torsional_friction < 0.0) {
     throw InputError("torsional friction must be finite and >= 0, got " + std::to_string(model.torsional_friction));
