@@ -174,14 +174,18 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
           ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                         std::chrono::duration<double, std::milli>(std::min(options.time_limit_ms, 1e12)))
           : kNoDeadline;
-  // Work limits, before anything is built (contacts x d cannot overflow: d <= 4096).
-  const std::size_t points = contacts.size() * static_cast<std::size_t>(model.cone_edges);
+  // Work limits, before anything is built (the count cannot overflow: d <= 4096): d points per
+  // hard contact, 2 d per soft one, 1 per frictionless one.
+  std::size_t points = 0;
+  for (const Contact& c : contacts) {
+    points += static_cast<std::size_t>(contactWrenchCount(contactModelOf(c, model), model.cone_edges));
+  }
   if (points > options.max_points) {
     GraspQuality limited;
     limited.method = options.method;
     limited.status = QualityStatus::kLimitExceeded;
     limited.message = "the grasp wrench space would have " + std::to_string(points) + " points (" +
-                      std::to_string(contacts.size()) + " contacts x " + std::to_string(model.cone_edges) +
+                      std::to_string(contacts.size()) + " contacts, " + std::to_string(model.cone_edges) +
                       " cone edges), more than max_points" + howToRaise(Limit::kPoints, options);
     return limited;
   }

@@ -49,6 +49,22 @@ TEST(WorkLimits, StatusNamesAreInTheTable) {
   EXPECT_EQ(toString(QualityStatus::kTimeLimit), "time_limit");
 }
 
+TEST(WorkLimits, PointsAreCountedByContactModel) {
+  // 4 soft contacts at d = 8 make 64 GWS points, 4 frictionless ones 4: max_points = 40 stops the
+  // first alone, and a hard grasp of 32 points passes.
+  const GraspSpec grasp = ellipsoidGrasp("g", 4);
+  EvaluationOptions options = optionsOf(Method::kSupport);
+  options.max_points = 40;
+  EXPECT_NE(ellipsoid().evaluate(grasp.contacts, options).status, QualityStatus::kLimitExceeded);
+  options.friction.contact = ContactModel::kSoft;
+  const GraspQuality soft = ellipsoid().evaluate(grasp.contacts, options);
+  EXPECT_EQ(soft.status, QualityStatus::kLimitExceeded);
+  EXPECT_NE(soft.message.find("64 points"), std::string::npos) << soft.message;
+  options.friction.contact = ContactModel::kFrictionless;
+  options.max_points = 4;
+  EXPECT_NE(ellipsoid().evaluate(grasp.contacts, options).status, QualityStatus::kLimitExceeded);
+}
+
 TEST(WorkLimits, TooManyPointsIsOneGraspsStatusForEveryMethod) {
   // 4 x 8 = 32 points pass max_points = 100; 4 x 64 = 256 do not.
   const std::vector<GraspSpec> batch = {ellipsoidGrasp("small", 4), ellipsoidGrasp("big", 4, 64),
@@ -63,7 +79,7 @@ TEST(WorkLimits, TooManyPointsIsOneGraspsStatusForEveryMethod) {
     ASSERT_EQ(results.size(), 3u);
     EXPECT_EQ(results[1].quality.status, QualityStatus::kLimitExceeded);
     EXPECT_FALSE(results[1].quality.force_closure);
-    EXPECT_NE(results[1].quality.message.find("256 points (4 contacts x 64 cone edges)"), std::string::npos)
+    EXPECT_NE(results[1].quality.message.find("256 points (4 contacts, 64 cone edges)"), std::string::npos)
         << results[1].quality.message;
     EXPECT_NE(results[1].quality.message.find("--max-points"), std::string::npos) << results[1].quality.message;
     for (const std::size_t i : {0u, 2u}) {
