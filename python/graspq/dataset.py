@@ -39,9 +39,11 @@ PARTIAL_SUFFIX = ".partial"
 # Extensions taken from a folder given to --meshes (a file named explicitly may be in any format
 # graspq reads, assimp's included).
 MESH_EXTENSIONS = (".off", ".stl", ".obj", ".ply", ".dae", ".3ds", ".fbx", ".gltf", ".glb", ".x3d")
-# graspq's evaluation statuses, stored as an HDF5 enum (uint8).
-STATUSES = {"ok": 0, "not_force_closure": 1, "degenerate_input": 2, "numerical_failure": 3}
-ALL_METRICS = ("q1", "qows", "qellipsoid", "qtws")
+# graspq's evaluation statuses (graspq.Status: its names and codes), stored as an HDF5 enum (uint8).
+STATUSES = {"ok": 0, "not_force_closure": 1, "degenerate_input": 2, "numerical_failure": 3, "limit_exceeded": 4,
+            "time_limit": 5}
+# The metrics a dataset may store (resistance needs a wrench per object, which datasets do not set).
+ALL_METRICS = ("q1", "qows", "qellipsoid", "qtws", "msv", "isotropy", "volume")
 
 # The settings that decide the dataset (stored in every file and in the manifest). `chunk`,
 # `workers`, `threads` and `retries` decide only how the work is run, never what is written.
@@ -56,11 +58,14 @@ DEFAULTS: Dict[str, Any] = {
     "cone_convention": "unit-edges",
     "torque_scale": None,      # the object's rho
     "ows_model": "vertex",
+    "contact_model": "hard",
+    "torsional_friction": 0.01,  # soft contacts' gamma, in the mesh's length unit
     "task_wrenches": None,     # a task wrench file (graspq eval's --tws) for metric qtws; every worker reads it
     "lenient_stl": False,
 }
 RUN_DEFAULTS: Dict[str, Any] = {"chunk": 500, "workers": None, "threads": 1, "retries": 3}
-EVALUATION_KEYS = ("method", "friction", "cone_edges", "cone_convention", "torque_scale", "ows_model", "task_wrenches")
+EVALUATION_KEYS = ("method", "friction", "cone_edges", "cone_convention", "torque_scale", "ows_model", "contact_model",
+                   "torsional_friction", "task_wrenches")
 
 
 # ---- settings -----------------------------------------------------------------------------------
@@ -96,6 +101,7 @@ def normalise_settings(settings: Dict[str, Any]) -> Dict[str, Any]:
     if out["contacts"] < 1 or out["grasps"] < 1 or out["seed"] < 0:
         raise ValueError("contacts and grasps must be >= 1 and seed >= 0")
     out["friction"] = float(out["friction"])
+    out["torsional_friction"] = float(out["torsional_friction"])
     if out["torque_scale"] is not None:
         out["torque_scale"] = float(out["torque_scale"])
     out["lenient_stl"] = bool(out["lenient_stl"])
@@ -706,6 +712,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--cone-convention", help="unit-edges or unit-normal (unit-edges)")
     p.add_argument("--torque-scale", type=float, help="torque scale for Q1 (the object's rho)")
     p.add_argument("--ows-model", help="vertex or face (vertex)")
+    p.add_argument("--contact-model", help="hard, soft or frictionless (hard)")
+    p.add_argument("--torsional-friction", type=float, help="soft contacts' torsional friction, a length (0.01)")
     p.add_argument("--lenient-stl", action="store_true", default=None, help="accept STL files with minor defects")
     p.add_argument("--workers", type=int, help="LocalCluster processes (default: the cores)")
     p.add_argument("--threads", type=int, help="threads per worker (1)")

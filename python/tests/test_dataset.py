@@ -107,7 +107,9 @@ def test_a_worker_killed_mid_run(clusters, meshes, reference, tmp_path):
         os.kill(pid, signal.SIGKILL)
         killed.append(pid)
 
-    manifest = dataset.run(meshes, tmp_path, SETTINGS, scheduler=clusters[2], chunk=CHUNK, on_result=kill_a_busy_worker)
+    # Small chunks (the output does not depend on them): many tasks, so that some are still in flight
+    # when the first result arrives, however fast this machine is.
+    manifest = dataset.run(meshes, tmp_path, SETTINGS, scheduler=clusters[2], chunk=2, on_result=kill_a_busy_worker)
     assert killed
     assert (manifest["complete"], manifest["failed"]) == (4, 0)
     assert file_hashes(tmp_path) == reference[1]
@@ -166,7 +168,16 @@ def test_bad_settings_are_refused_before_any_work(meshes, tmp_path):
         dataset.normalise_settings({"grasp": 10})
     with pytest.raises(ValueError, match="friction"):
         dataset.normalise_settings({"friction": -1})
+    with pytest.raises(ValueError, match="contact model"):
+        dataset.normalise_settings({"contact_model": "sticky"})
     assert not list(tmp_path.iterdir())
+
+
+def test_statuses_and_metrics_are_graspqs():
+    assert dataset.STATUSES == {s.name: s.value for s in graspq.Status}
+    assert set(dataset.ALL_METRICS) == {m.value for m in graspq.Metric} - {"resistance"}
+    soft = dataset.normalise_settings({"contact_model": "soft", "contacts": 2, "metrics": "q1,msv"})
+    assert soft["contact_model"] == "soft" and soft["metrics"] == ["q1", "msv"]
 
 
 def test_command_line_with_a_toml_config(clusters, meshes, reference, tmp_path):
