@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       ->default_val("all");
   addOwsModelOption(eval_command, eval.ows_model);
   addContactCheckOptions(eval_command, eval.contact_check);
-  eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for CH(OWS) with --ows-vertices hull")
+  eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for the OWS points (a grasp past it: limit_exceeded) and for CH(OWS) with --ows-vertices hull")
       ->default_val(8192);
   eval_command->add_option("--tws", eval.tws,
                            "task wrench space: a file of wrenches, one 'fx fy fz tx ty tz' a line (metric qtws)");

@@ -151,9 +151,16 @@ const SurfaceLocator& GraspedObject::surfaceLocator() const {
   return *locator_;
 }
 
+std::size_t GraspedObject::owsBytesBound(const FrictionModel& model, OwsModel ows_model) const {
+  const std::size_t places = ows_model == OwsModel::kFace ? 3 * static_cast<std::size_t>(mesh_.triangles.rows())
+                                                          : static_cast<std::size_t>(mesh_.vertices.rows());
+  return places * static_cast<std::size_t>(std::max(model.cone_edges, 0)) * 6 * sizeof(double);
+}
+
 void GraspedObject::prepare(const EvaluationOptions& options) const {
   const MetricSelection& m = options.metrics;
   if (!m.qows && !m.qellipsoid) return;
+  if (owsBytesBound(options.friction, options.ows_model) > options.memory_budget_bytes) return;  // evaluate() says so
   const ObjectWrenchSpace& ows = objectWrenchSpace(options.friction, torqueScale(options), options.ows_model);
   if (ows.empty()) return;
   if (options.method == Method::kSupport && m.qows) ows.supportIndex();
@@ -194,6 +201,20 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   const MetricSelection& metrics = options.metrics;
   const Method method = options.method;
   const bool needs_ows = metrics.qows || metrics.qellipsoid;
+  if (needs_ows) {
+    if (const std::size_t bytes = owsBytesBound(model, options.ows_model); bytes > options.memory_budget_bytes) {
+      GraspQuality limited;
+      limited.method = method;
+      limited.status = QualityStatus::kLimitExceeded;
+      std::ostringstream os;
+      os << "the object wrench space would take up to " << (bytes >> 20) << " MiB (" << model.cone_edges
+         << " cone edges at each " << (options.ows_model == OwsModel::kFace ? "triangle corner" : "vertex")
+         << "), more than the memory budget of " << (options.memory_budget_bytes >> 20)
+         << " MiB; lower the cone edges, or raise it with --memory-budget (memory_budget_mib= in Python)";
+      limited.message = os.str();
+      return limited;
+    }
+  }
   const ObjectWrenchSpace* ows = needs_ows ? &objectWrenchSpace(model, torque_scale, options.ows_model) : nullptr;
   if (ows != nullptr && ows->empty()) {
     return degenerate(method, "the object wrench space is empty (no vertex has a usable normal)");

@@ -65,6 +65,33 @@ TEST(WorkLimits, PointsAreCountedByContactModel) {
   EXPECT_NE(ellipsoid().evaluate(grasp.contacts, options).status, QualityStatus::kLimitExceeded);
 }
 
+TEST(WorkLimits, AnObjectWrenchSpaceOverTheMemoryBudgetIsOneGraspsStatus) {
+  // The OWS of d = 64 is 8 times that of d = 8: a budget between the two refuses the grasp that
+  // asks for d = 64 alone, before its OWS is built, for every method that needs the OWS.
+  const GraspedObject& object = ellipsoid();
+  FrictionModel small, big;
+  big.cone_edges = 64;
+  ASSERT_EQ(object.owsBytesBound(big, OwsModel::kVertex), 8 * object.owsBytesBound(small, OwsModel::kVertex));
+  const std::vector<GraspSpec> batch = {ellipsoidGrasp("d8", 4), ellipsoidGrasp("d64", 4, 64), ellipsoidGrasp("d8 again", 4)};
+  for (const Method method : {Method::kSupport, Method::kPaper, Method::kBrute, Method::kEllipsoidPartial}) {
+    SCOPED_TRACE(toString(method));
+    EvaluationOptions options = optionsOf(method);
+    options.memory_budget_bytes = 2 * object.owsBytesBound(small, OwsModel::kVertex);
+    const std::vector<GraspEvaluation> results = evaluateGrasps(object, batch, options, 2);
+    ASSERT_EQ(results.size(), 3u);
+    EXPECT_EQ(results[0].quality.status, QualityStatus::kOk) << results[0].quality.message;
+    EXPECT_EQ(results[1].quality.status, QualityStatus::kLimitExceeded);
+    EXPECT_NE(results[1].quality.message.find("more than the memory budget"), std::string::npos)
+        << results[1].quality.message;
+    EXPECT_NE(results[1].quality.message.find("--memory-budget"), std::string::npos);
+    EXPECT_EQ(results[2].quality.status, QualityStatus::kOk);
+  }
+  // Q1 needs no OWS: the budget does not apply to it.
+  EvaluationOptions q1 = optionsOf(Method::kPqh);
+  q1.memory_budget_bytes = 1;
+  EXPECT_EQ(evaluateGrasps(object, {batch.data() + 1, 1}, q1, 1)[0].quality.status, QualityStatus::kOk);
+}
+
 TEST(WorkLimits, TooManyPointsIsOneGraspsStatusForEveryMethod) {
   // 4 x 8 = 32 points pass max_points = 100; 4 x 64 = 256 do not.
   const std::vector<GraspSpec> batch = {ellipsoidGrasp("small", 4), ellipsoidGrasp("big", 4, 64),

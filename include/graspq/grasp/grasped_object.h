@@ -63,7 +63,8 @@ struct EvaluationOptions {
   /// does not depend on how flat faces are tessellated.
   OwsModel ows_model = OwsModel::kVertex;
   OwsVertices ows_vertices = OwsVertices::kAll;
-  std::size_t memory_budget_bytes = std::size_t{8} << 30;  ///< for CH(OWS) with kHull
+  /// For the OWS points (owsBytesBound()) and for CH(OWS) with kHull.
+  std::size_t memory_budget_bytes = std::size_t{8} << 30;
   BruteForceOptions brute;  ///< tolerances of the reference method (shared by all)
   /// Bounds on one grasp's work. A grasp past one is not evaluated further: its status is
   /// kLimitExceeded or kTimeLimit, its message says which limit and how to raise it, and the
@@ -115,6 +116,12 @@ class GraspedObject {
   /// (mu, d, convention, torque_scale, OWS model) and cached.
   const ObjectWrenchSpace& objectWrenchSpace(const FrictionModel& model, double torque_scale,
                                              OwsModel ows_model = OwsModel::kVertex) const;
+  /// An upper bound on the bytes of the OWS points of (model, OWS model), known before it is
+  /// built: 48 bytes (6 doubles) per point, d points per vertex (vertex model) or per triangle
+  /// corner (face model). evaluate() refuses a grasp whose OWS would exceed
+  /// EvaluationOptions::memory_budget_bytes (QualityStatus::kLimitExceeded), and prepare() does
+  /// not build it.
+  std::size_t owsBytesBound(const FrictionModel& model, OwsModel ows_model) const;
   /// Its points.
   const WrenchPoints& objectWrenchPoints(const FrictionModel& model, double torque_scale,
                                          OwsModel ows_model = OwsModel::kVertex) const {
