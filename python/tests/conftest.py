@@ -76,3 +76,12 @@ def ellipsoid_grasps():
 def without_time(records):
     """Records without time_us, the one field that differs from run to run."""
     return [{k: v for k, v in r.items() if k != "time_us"} for r in records]
+
+
+def cli_error(cli, *args):
+    """The message of `graspq ... ` failing with exit code 1, without its 'graspq: error: ' prefix."""
+    result = cli(*args, check=False)
+    assert result.returncode == 1, result
+    line = result.stderr.strip().splitlines()[-1]
+    assert line.startswith("graspq: error: ")
+    return line[len("graspq: error: "):]

@@ -6,20 +6,11 @@ import numpy as np
 import pytest
 
 import graspq
-from conftest import ELLIPSOID, ELLIPSOID_GRASPS
+from conftest import ELLIPSOID, ELLIPSOID_GRASPS, cli_error
 
 TRIPOD = (np.array([[0.06, 0, 0], [-0.03, 0.034641016151, 0], [-0.03, -0.034641016151, 0]]),
           np.array([[1.0, 0, 0], [-0.3592106040535496, 0.9332565252573828, 0],
                     [-0.35921060405355015, -0.9332565252573826, 0]]))
-
-
-def cli_error(cli, *args):
-    """The message of `graspq ... ` failing with exit code 1, without its 'graspq: error: ' prefix."""
-    result = cli(*args, check=False)
-    assert result.returncode == 1, result
-    line = result.stderr.strip().splitlines()[-1]
-    assert line.startswith("graspq: error: ")
-    return line[len("graspq: error: "):]
 
 
 def test_input_error_is_a_value_error():

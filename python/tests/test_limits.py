@@ -4,18 +4,11 @@ import numpy as np
 import pytest
 
 import graspq
-from conftest import ELLIPSOID, ELLIPSOID_GRASPS
+from conftest import ELLIPSOID, ELLIPSOID_GRASPS, cli_error
 
 FOUR = (np.array([[0.06, 0, 0], [-0.06, 0, 0], [0, 0.04, 0], [0, 0, 0.03]]),
         np.array([[1.0, 0, 0], [-1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]))
 
-
-def cli_error(cli, *args):
-    result = cli(*args, check=False)
-    assert result.returncode == 1, result
-    line = result.stderr.strip().splitlines()[-1]
-    assert line.startswith("graspq: error: ")
-    return line[len("graspq: error: "):]
 
 
 @pytest.mark.parametrize("flags,kwargs", [

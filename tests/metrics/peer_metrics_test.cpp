@@ -20,6 +20,7 @@
 #include "graspq/metrics/grasp_matrix.h"
 #include "graspq/metrics/gws_volume.h"
 #include "support/lp_ray.h"
+#include "support/grasp_sweep.h"
 #include "support/paths.h"
 
 extern "C" {
@@ -103,13 +104,8 @@ TEST(PeerMetrics, BadRequestsAreRefused) {
   EXPECT_THROW(parseMetric("volumes"), InputError);
 }
 
-std::size_t sweepSize(std::size_t fallback) {
-  const char* text = std::getenv("GRASPQ_PEER_METRIC_GRASPS");
-  return text != nullptr ? static_cast<std::size_t>(std::strtoull(text, nullptr, 10)) : fallback;
-}
-
 TEST(PeerMetricsSweep, MsvIsotropyAndResistanceAgainstSvdAndLp) {
-  const std::size_t total = sweepSize(500);
+  const std::size_t total = testing::sweepSize("GRASPQ_PEER_METRIC_GRASPS", 500);
   const std::vector<std::string> names = {"joint.off", "oblong.off", "anchor.off", "spool.off", "rotor.off", "elephant.off"};
   std::mt19937_64 random(4242);
   const int edges[] = {4, 6, 8};
@@ -270,7 +266,7 @@ TEST(GwsVolume, KnownPolytopes) {
 }
 
 TEST(GwsVolume, GraspsAgainstTheSimplexSumAndTheTorqueScale) {
-  const std::size_t total = sweepSize(120);
+  const std::size_t total = testing::sweepSize("GRASPQ_PEER_METRIC_GRASPS", 120);
   const std::vector<std::string> names = {"joint.off", "anchor.off", "elephant.off"};
   std::mt19937_64 random(99);
   double worst = 0.0;

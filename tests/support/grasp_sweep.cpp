@@ -1,5 +1,7 @@
 #include "support/grasp_sweep.h"
 
+#include <cstdlib>
+
 namespace graspq::testing {
 
 std::string_view toString(Degeneracy degeneracy) {
@@ -45,6 +47,11 @@ std::vector<Contact> sweepGrasp(const SurfaceSampler& sampler, int n, Degeneracy
       break;
   }
   return contacts;
+}
+
+std::size_t sweepSize(const char* variable, std::size_t fallback) {
+  const char* text = std::getenv(variable);
+  return text != nullptr ? static_cast<std::size_t>(std::strtoull(text, nullptr, 10)) : fallback;
 }
 
 }  // namespace graspq::testing

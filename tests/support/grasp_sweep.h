@@ -2,6 +2,7 @@
 // program): contacts uniform by area with face normals, and hand-made degenerate variants.
 #pragma once
 
+#include <cstddef>
 #include <random>
 #include <string_view>
 #include <vector>
@@ -23,5 +24,9 @@ std::string_view toString(Degeneracy degeneracy);
 /// - kParallelNormals: every contact takes the first contact's normal, or its opposite;
 /// - kOnePoint: every contact sits at the first contact's position (normals kept).
 std::vector<Contact> sweepGrasp(const SurfaceSampler& sampler, int n, Degeneracy degeneracy, std::mt19937_64& random);
+
+/// The number of grasps of a sweep: the environment variable `variable` when it is set (a longer
+/// run on demand, e.g. GRASPQ_CONTACT_MODEL_GRASPS=5000), else `fallback`.
+std::size_t sweepSize(const char* variable, std::size_t fallback);
 
 }  // namespace graspq::testing

@@ -25,6 +25,7 @@
 #include "graspq/metrics/brute_force.h"
 #include "graspq/wrench/wrench_space.h"
 #include "support/lp_ray.h"
+#include "support/grasp_sweep.h"
 #include "support/paths.h"
 
 namespace graspq {
@@ -279,13 +280,8 @@ TEST(ContactModel, FrictionlessKnownCases) {
 
 // ---- the exactness sweep -------------------------------------------------------------------
 
-std::size_t sweepSize(std::size_t fallback) {
-  const char* text = std::getenv("GRASPQ_CONTACT_MODEL_GRASPS");
-  return text != nullptr ? static_cast<std::size_t>(std::strtoull(text, nullptr, 10)) : fallback;
-}
-
 TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
-  const std::size_t total = sweepSize(500);
+  const std::size_t total = testing::sweepSize("GRASPQ_CONTACT_MODEL_GRASPS", 500);
   const std::vector<std::string> names = {"joint.off", "oblong.off", "anchor.off", "spool.off", "rotor.off", "elephant.off"};
   std::mt19937_64 random(20261216);
   const int edges[] = {4, 6, 8};
