@@ -535,7 +535,7 @@ int runBench(const BenchArguments& a) {
   // worst grasp-by-grasp time ratio against brute over the force-closure grasps.
   for (std::size_t j = 0; j < width; ++j) {
     const std::ptrdiff_t brute = column("brute", methods[j].ows_model);
-    std::vector<double> exact, bounds, nodes, slowest;
+    std::vector<double> exact, bounds, nodes, scanned, expansions, slowest;
     for (std::size_t g = 0; g < count; ++g) {
       const Cell& c = cells[g * width + j];
       if (c.stats.evaluations == 0) continue;
@@ -543,6 +543,8 @@ int runBench(const BenchArguments& a) {
       exact.push_back(static_cast<double>(c.stats.exact_queries));
       bounds.push_back(static_cast<double>(c.stats.bound_queries));
       if (queries > 0) nodes.push_back(static_cast<double>(c.stats.nodes_visited) / queries);
+      scanned.push_back(static_cast<double>(c.stats.points_scanned));
+      expansions.push_back(static_cast<double>(c.stats.expansions));
       if (brute >= 0 && c.quality.force_closure) slowest.push_back(c.time_us / cells[g * width + static_cast<std::size_t>(brute)].time_us);
     }
     if (exact.empty()) continue;
@@ -550,12 +552,16 @@ int runBench(const BenchArguments& a) {
     std::cout << nameOf(methods[j]) << ": ";
     if (!nodes.empty()) {
       std::cout << "per grasp (medians) " << fixed(quantile(exact, 0.5), 0) << " exact and " << fixed(quantile(bounds, 0.5), 0)
-                << " bound support queries, " << fixed(quantile(nodes, 0.5), 1) << " index nodes per query; ";
+                << " bound support queries, " << fixed(quantile(nodes, 0.5), 1) << " index nodes per query, "
+                << fixed(quantile(scanned, 0.5), 0) << " OWS points scanned, " << fixed(quantile(expansions, 0.5), 0)
+                << " expansions; ";
     }
     std::cout << "worst grasp " << (slowest.empty() ? "-" : fixed(1.0 / worst_ratio, 2) + "x brute") << "\n";
     per_method[nameOf(methods[j])]["median_exact_queries"] = quantile(exact, 0.5);
     per_method[nameOf(methods[j])]["median_bound_queries"] = quantile(bounds, 0.5);
     if (!nodes.empty()) per_method[nameOf(methods[j])]["median_nodes_per_query"] = quantile(nodes, 0.5);
+    per_method[nameOf(methods[j])]["median_points_scanned"] = quantile(scanned, 0.5);
+    per_method[nameOf(methods[j])]["median_expansions"] = quantile(expansions, 0.5);
     if (!slowest.empty()) per_method[nameOf(methods[j])]["worst_speedup_vs_brute"] = 1.0 / worst_ratio;
   }
   report["methods"] = per_method;

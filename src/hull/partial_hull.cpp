@@ -57,6 +57,7 @@ FacetId PartialHull::allocateFacet() {
   f.farthest_point = -1;
   f.farthest_distance = 0.0;
   f.outside_count = 0;
+  f.support_bound = std::numeric_limits<double>::infinity();
   f.neighbors.fill(kNoFacet);
   ++key_version_[static_cast<std::size_t>(id)];
   ++alive_count_;
@@ -163,6 +164,13 @@ bool PartialHull::rotatePlane(HullFacet& facet, const HullFacet& visible, const 
     if (residual <= options_.plane_tolerance * scale_ && n.dot(interior_) < offset) {
       facet.normal = n;
       facet.offset = offset;
+      // Sublinearity of support functions (HullFacet::support_bound): kept only for weights
+      // x + y <= 2, so that the rounding of n stays below what the key's slack covers.
+      const double x = visible_distance / norm, y = -kept_distance / norm;
+      if (y >= 0.0 && x + y <= 2.0 && kept.support_bound < std::numeric_limits<double>::infinity() &&
+          visible.support_bound < std::numeric_limits<double>::infinity()) {
+        facet.support_bound = x * kept.support_bound + y * visible.support_bound;
+      }
       return true;
     }
   }
@@ -239,6 +247,8 @@ bool PartialHull::pastDeadline() {
 void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
   heap_.clear();
+  // a support bound belongs to the key that computed it
+  for (HullFacet& f : facets_) f.support_bound = std::numeric_limits<double>::infinity();
   for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
     // keys may be costly (support queries): the time limit is checked every 256 facets
     if ((slot & 255) == 255 && pastDeadline()) return;

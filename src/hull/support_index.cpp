@@ -129,6 +129,10 @@ double SupportIndex::upperBound(const Wrench& n) const {
   return upper;
 }
 
+double SupportIndex::magnitude() const {
+  return nodes_[0].hi.cwiseAbs().cwiseMax(nodes_[0].lo.cwiseAbs()).sum();
+}
+
 std::size_t SupportIndex::memoryBytes() const {
   return static_cast<std::size_t>(points_.size()) * sizeof(double) + 2 * order_.size() * sizeof(int) +
          nodes_.size() * sizeof(Node) + cut_.size() * sizeof(int);

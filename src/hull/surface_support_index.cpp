@@ -433,6 +433,10 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   return result;
 }
 
+double SurfaceSupportIndex::magnitude() const {
+  return nodes_[0].hi.cwiseAbs().cwiseMax(nodes_[0].lo.cwiseAbs()).sum();
+}
+
 std::size_t SurfaceSupportIndex::memoryBytes() const {
   return static_cast<std::size_t>(points_.size()) * sizeof(double) + 2 * order_.size() * sizeof(int) +
          nodes_.size() * sizeof(Node) + static_cast<std::size_t>(flat_arms_.size() + flat_edges_.size()) * sizeof(double);

@@ -147,6 +147,7 @@ SupportStats& SupportStats::operator+=(const SupportStats& o) {
   evaluations += o.evaluations;
   exact_queries += o.exact_queries;
   bound_queries += o.bound_queries;
+  inherited_bounds += o.inherited_bounds;
   nodes_visited += o.nodes_visited;
   points_scanned += o.points_scanned;
   facets_built += o.facets_built;
@@ -215,12 +216,26 @@ double EllipsoidSupport::operator()(const Wrench& direction) const {
 double SupportKey::operator()(const HullFacet& facet) const {
   if (SupportStats* stats = active_stats) ++stats->exact_queries;
   const double h = support_(facet.normal);
+  facet.support_bound = h;
   return h > 0.0 ? facet.offset / h : kInf;
 }
 
 double SupportKey::bound(const HullFacet& facet, int level) const {
+  if (level == 0 && facet.support_bound < kInf && magnitude_ < kInf) {
+    // Inherited from the two planes this facet was rotated from (HullFacet::support_bound),
+    // plus the rounding of the normal and of that sum: both are below 1e-15 S (weights <= 2),
+    // and |h(n + e) - h(n)| <= S max |e_k|.
+    if (SupportStats* stats = active_stats) ++stats->inherited_bounds;
+    const double h = facet.support_bound + 1e-12 * magnitude_;
+    facet.support_bound = h;
+    return h > 0.0 ? facet.offset / h : kInf;
+  }
   if (SupportStats* stats = active_stats) ++stats->bound_queries;
-  const double h = support_.upperBound(facet.normal, level);
+  // At a later level the facet's bound is one this key computed (with its slack); at level 0 it
+  // may be a raw inherited one, unused without a magnitude.
+  double h = support_.upperBound(facet.normal, level);
+  if (level > 0) h = std::min(h, facet.support_bound);
+  facet.support_bound = h;
   return h > 0.0 ? facet.offset / h : kInf;
 }
 

@@ -638,5 +638,96 @@ TEST(SupportMethod, StatisticsAreCollectedOnlyInsideAScope) {
   EXPECT_EQ(sum.facets_built, outer.facets_built + inner.facets_built);
 }
 
+// A round OWS of `groups` sphere points with radial normals, and its arms (for SurfaceSupportIndex).
+struct RoundOws {
+  WrenchPoints points;
+  Points3 arms;
+};
+
+RoundOws roundOws(int groups, int d, std::mt19937_64& random) {
+  std::vector<Wrench> rows;
+  RoundOws ows;
+  ows.arms.resize(groups, 3);
+  for (int i = 0; i < groups; ++i) {
+    const Eigen::Vector3d p = randomUnit(random);
+    appendCone(p, p, 0.5, d, rows);
+    ows.arms.row(i) = p.transpose();
+  }
+  ows.points = toPoints(rows);
+  return ows;
+}
+
+// Inherited first-level bounds (HullFacet::support_bound, sublinearity of h): after a run, every
+// alive facet's bound is at least the exact support at its normal, on a flat-scanned OWS and on a
+// tree-searched one; and the bounds were inherited (the test would pass vacuously otherwise).
+TEST(SupportMethod, InheritedSupportBoundsAreUpperBounds) {
+  std::mt19937_64 random(2027);
+  const int d = 8;
+  for (const int groups : {60, 400}) {  // 480 points: flat scan; 3,200: the tree
+    const RoundOws ows = roundOws(groups, d, random);
+    const SurfaceSupportIndex index(ows.points, d, ows.arms);
+    const IndexedPointSupport indexed(index);
+    const PointSetSupport scan(ows.points);
+    ASSERT_GT(indexed.magnitude(), 0.0);
+    ASSERT_LT(indexed.magnitude(), 1e3);
+    PartialHull engine;
+    std::size_t inherited_alive = 0, inherited_queries = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const WrenchPoints gws = randomGws(3 + trial % 3, d, 0.5, 0.3, random);
+      SupportStats stats;
+      GraspQuality fast;
+      {
+        const SupportStatsScope scope(stats);
+        fast = supportQuality(engine, gws, indexed, Metric::kQows);
+      }
+      inherited_queries += stats.inherited_bounds;
+      if (fast.force_closure) {
+        for (const FacetId id : engine.aliveFacets()) {
+          const HullFacet& f = engine.facet(id);
+          if (!(f.support_bound < std::numeric_limits<double>::infinity())) continue;
+          ++inherited_alive;
+          ASSERT_GE(f.support_bound, scan(f.normal) - 1e-14 * indexed.magnitude()) << groups << " " << trial;
+        }
+      }
+      const GraspQuality slow = supportQuality(engine, gws, scan, Metric::kQows);
+      ASSERT_EQ(fast.force_closure, slow.force_closure);
+      if (fast.force_closure) {
+        EXPECT_TRUE(relativelyEqual(fast.qows, slow.qows, 1e-12)) << trial;
+      }
+    }
+    EXPECT_GT(inherited_alive, 100u) << groups;
+    EXPECT_GT(inherited_queries, 100u) << groups;
+  }
+}
+
+// A support bound belongs to the key that computed it: a second minimize on the same hull with
+// another support function starts from none. (A tiny ball first leaves bounds far below the OWS's
+// support on the facets; inheriting them would give a wrong, too large Q_OWS.)
+TEST(SupportMethod, SupportBoundsDoNotLeakBetweenKeys) {
+  std::mt19937_64 random(99);
+  const int d = 8;
+  const RoundOws ows = roundOws(100, d, random);
+  const SurfaceSupportIndex index(ows.points, d, ows.arms);
+  const IndexedPointSupport indexed(index);
+  const PointSetSupport scan(ows.points);
+  const BallSupport tiny(1e-3);
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const WrenchPoints gws = randomGws(4, d, 0.5, 0.3, random);
+    const GraspQuality reference = supportQuality(gws, scan, Metric::kQows);
+    if (!reference.force_closure) continue;
+    PartialHull engine;
+    ASSERT_EQ(engine.reset(gws), PartialHullStatus::kOk);
+    ASSERT_EQ(engine.containOrigin(1e-10), PartialHullStatus::kOk);
+    const SupportKey first(tiny), second(indexed);
+    ASSERT_TRUE(engine.minimize(first).converged);
+    const MinimizeResult r = engine.minimize(second);
+    ASSERT_TRUE(r.converged);
+    EXPECT_TRUE(relativelyEqual(r.key, reference.qows, 1e-12)) << trial << ": " << r.key << " vs " << reference.qows;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
 }  // namespace
 }  // namespace graspq

@@ -138,6 +138,14 @@ struct HullFacet {
   std::int32_t outside_count = 0;  ///< size of the outside set
   bool alive = false;
   std::uint64_t serial = 0;  ///< creation number (1-based); distinguishes reused slots
+  /// An upper bound of a support function h at `normal`, for keys of the form o / h(n)
+  /// (SupportKey): +inf when none is known. The key writes it when it computes a bound or the
+  /// exact value (a cache: mutable, the key sees facets as const). A new facet whose plane was
+  /// rotated about a horizon ridge, n = (d_V n_N - d_N n_V) / L with both coefficients >= 0,
+  /// inherits (d_V B_N - d_N B_V) / L from the bounds B_V, B_N of the two planes: a support
+  /// function is sublinear, h(x n_N + y n_V) <= x h(n_N) + y h(n_V) for x, y >= 0. The key adds
+  /// the rounding of n and of this sum (docs/support-index.md, "Inherited bounds").
+  mutable double support_bound = std::numeric_limits<double>::infinity();
   bool hasOutside() const { return farthest_point >= 0; }
 };
 

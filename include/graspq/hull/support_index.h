@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "graspq/types.h"
@@ -50,6 +51,10 @@ class SupportQueries {
   virtual std::size_t size() const = 0;
   /// Memory held by the index, in bytes.
   virtual std::size_t memoryBytes() const = 0;
+  /// S = sum over the 6 coordinates of the largest |v_k| over the points, so that
+  /// |v . e| <= S max_k |e_k| for every point v: the scale of the rounding slack of bounds built
+  /// from other bounds (HullFacet::support_bound). +inf when the index does not know it.
+  virtual double magnitude() const { return std::numeric_limits<double>::infinity(); }
 };
 
 /// A bounding-volume tree of 6-D boxes and balls over any fixed point set, built once
@@ -67,6 +72,7 @@ class SupportIndex final : public SupportQueries {
   std::size_t size() const override { return order_.size(); }
   std::size_t nodeCount() const { return nodes_.size(); }
   std::size_t memoryBytes() const override;
+  double magnitude() const override;
 
  private:
   struct Node {

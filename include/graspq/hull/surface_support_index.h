@@ -44,6 +44,7 @@ class SurfaceSupportIndex final : public SupportQueries {
   SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
   std::size_t size() const override { return static_cast<std::size_t>(points_.cols()); }
   std::size_t memoryBytes() const override;
+  double magnitude() const override;
   std::size_t nodeCount() const { return nodes_.size(); }
 
  private:

@@ -29,6 +29,7 @@ class IndexedPointSupport final : public SupportFunction {
     return search(direction, bound_budgets_.at(static_cast<std::size_t>(level)));
   }
   int boundLevels() const override { return static_cast<int>(bound_budgets_.size()); }
+  double magnitude() const override { return index_.magnitude(); }
   const SupportQueries& index() const { return index_; }
 
  private:

@@ -40,6 +40,7 @@ struct SupportStats {
   std::size_t evaluations = 0;     ///< calls of supportQuality / supportMethodQuality / partialHullQ1
   std::size_t exact_queries = 0;   ///< exact support evaluations h(n) (SupportKey, exact level)
   std::size_t bound_queries = 0;   ///< cheaper upper bounds H_l(n) (SupportKey, other levels)
+  std::size_t inherited_bounds = 0;  ///< first-level bounds inherited from parent planes (no query)
   std::size_t nodes_visited = 0;   ///< support-index nodes visited by those queries
   std::size_t points_scanned = 0;  ///< OWS points scanned by those queries (leaves or plain scans)
   std::size_t facets_built = 0;    ///< facets the engine created (as GraspQuality::facets_built)
@@ -78,6 +79,10 @@ class SupportFunction {
   virtual int boundLevels() const { return 0; }
   /// An upper bound H(n) >= h_K(n) at `level` < boundLevels() (later levels usually tighter).
   virtual double upperBound(const Wrench& direction, int /*level*/) const { return (*this)(direction); }
+  /// S with |h_K(n) - h_K(m)| <= S max_k |n_k - m_k| (for a point set: the sum over the
+  /// coordinates of the largest |x_k|), the scale of the rounding slack of bounds that SupportKey
+  /// builds from other facets' bounds (HullFacet::support_bound). +inf: SupportKey builds none.
+  virtual double magnitude() const { return std::numeric_limits<double>::infinity(); }
 };
 
 /// K = the ball of radius r centred at the origin: h(n) = r. With r = 1, Q_K = Q1.
@@ -128,7 +133,7 @@ class EllipsoidSupport final : public SupportFunction {
 class SupportKey final : public FacetKey {
  public:
   /// Keeps a reference: `support` must outlive the key.
-  explicit SupportKey(const SupportFunction& support) : support_(support) {}
+  explicit SupportKey(const SupportFunction& support) : support_(support), magnitude_(support.magnitude()) {}
   /// o_F / h(n_F), exact.
   double operator()(const HullFacet& facet) const override;
   /// o_F / H_level(n_F) with the support function's upper bounds, cheapest first.
@@ -137,6 +142,7 @@ class SupportKey final : public FacetKey {
 
  private:
   const SupportFunction& support_;
+  double magnitude_;  // support_.magnitude()
 };
 
 /// Tolerances of the partial-hull methods.
