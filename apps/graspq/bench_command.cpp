@@ -111,8 +111,11 @@ std::vector<BenchMethod> withOwsModels(const std::vector<BenchMethod>& methods, 
   return out;
 }
 
-EvaluationOptions optionsOf(const BenchMethod& m, const FrictionModel& model) {
+EvaluationOptions optionsOf(const BenchMethod& m, const FrictionModel& model, GwsNorm gws = GwsNorm::kL1,
+                            std::size_t max_facets = kDefaultMaxFacets) {
   EvaluationOptions options;
+  options.gws = gws;
+  options.max_facets = max_facets;
   options.method = m.method;
   options.metrics = MetricSelection::only(m.metric);
   options.friction = model;
@@ -323,12 +326,12 @@ std::vector<std::vector<Contact>> sampleForceClosureGrasps(const GraspedObject& 
 /// Phase 3: every method on every grasp, interleaved (grasp by grasp, the method order rotating)
 /// so that machine drift hits all methods alike. cells[g * methods + j].
 std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std::vector<Contact>>& grasps,
-                              const std::vector<BenchMethod>& methods, const FrictionModel& model, int threads,
-                              double& wall_s) {
+                              const std::vector<BenchMethod>& methods, const FrictionModel& model, GwsNorm gws,
+                              std::size_t max_facets, int threads, double& wall_s) {
   const std::size_t count = grasps.size(), width = methods.size();
   std::vector<EvaluationOptions> options;
   for (const BenchMethod& m : methods) {
-    options.push_back(optionsOf(m, model));
+    options.push_back(optionsOf(m, model, gws, max_facets));
     object.prepare(options.back());  // object structures built before timing
   }
   std::vector<Cell> cells(count * width);
@@ -440,7 +443,20 @@ int runBench(const BenchArguments& a) {
   model.contact = parseContactModel(a.contact_model);
   model.torsional_friction = a.torsional_friction;
   validateFrictionModel(model);
-  const std::vector<BenchMethod> methods = withOwsModels(parseMethods(a.methods), a.ows_models);
+  const GwsNorm gws = parseGwsNorm(a.gws);
+  // linf: the methods that compute it (the sampling of force-closure grasps by pqh is the same:
+  // force closure does not depend on the norm).
+  const std::vector<BenchMethod> methods = withOwsModels(
+      parseMethods(gws == GwsNorm::kLinf && a.methods == BenchArguments{}.methods ? "brute,support,qhull-q1,support-q1"
+                                                                                  : a.methods),
+      a.ows_models);
+  for (const BenchMethod& m : methods) {
+    if (gws == GwsNorm::kLinf && m.method != Method::kSupport && m.method != Method::kBrute) {
+      throw InputError("--gws linf: method '" + std::string(m.label) +
+                       "' does not compute the L-infinity GWS (brute, support, qhull-q1, support-q1, msv, "
+                       "resistance and volume do)");
+    }
+  }
   const auto owned = loadObject(a.mesh);
   const GraspedObject& object = *owned;
   nlohmann::ordered_json report;
@@ -456,6 +472,8 @@ int runBench(const BenchArguments& a) {
   report["seed"] = a.seed;
   report["threads"] = a.threads;
   report["ows_models"] = a.ows_models;
+  report["gws"] = a.gws;
+  report["max_facets"] = a.max_facets;
 
   const bool any_ows = std::any_of(methods.begin(), methods.end(), [](const BenchMethod& m) {
     return m.metric == Metric::kQows || m.metric == Metric::kQellipsoid;
@@ -466,7 +484,7 @@ int runBench(const BenchArguments& a) {
   report["grasps"] = grasps.size();
   report["candidates"] = candidates;
   double wall_s = 0.0;
-  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, a.threads, wall_s);
+  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, gws, a.max_facets, a.threads, wall_s);
   const std::size_t count = grasps.size(), width = methods.size();
   report["wall_seconds"] = wall_s;
   report["throughput_grasps_per_second"] = static_cast<double>(count) / wall_s;
@@ -516,7 +534,8 @@ int runBench(const BenchArguments& a) {
 
   std::cout << a.mesh.mesh << ": " << object.mesh().vertices.rows() << " vertices, " << report["ows_points"].get<std::size_t>()
             << " OWS points; " << count << " force-closure grasps of " << a.contacts << " contacts (" << candidates
-            << " candidates), mu = " << a.friction << ", d = " << a.cone_edges << ", " << a.threads << " thread(s)\n";
+            << " candidates), mu = " << a.friction << ", d = " << a.cone_edges << (gws == GwsNorm::kLinf ? ", GWS linf" : "") << ", " << a.threads
+            << " thread(s)\n";
   if (report.contains("setup")) {
     const auto& s = report["setup"];
     std::cout << "object set-up: graspq (OWS + support index) " << fixed(s["graspq_seconds"].get<double>() * 1e3, 2)

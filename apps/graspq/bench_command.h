@@ -20,6 +20,7 @@ struct BenchArguments {
   double torsional_friction = 0.01;
   std::string methods = "brute,ellipsoid-qhull,ellipsoid-partial,paper,support,qhull-q1,pqh";
   std::string ows_models = "vertex";  // comma-separated: each OWS method once per model
+  std::string gws = "l1";  // every method's GWS norm; linf: the methods that compute it (default: brute,support,qhull-q1,support-q1)
   std::uint64_t seed = 1;
   int threads = 1;
   std::string csv;
@@ -29,6 +30,7 @@ struct BenchArguments {
   double setup_timeout_s = 60.0;
   std::size_t setup_memory_mib = 8192;
   int max_candidates = 0;  // 0: 1000 per wanted grasp
+  std::size_t max_facets = 200000;  // per grasp and method (EvaluationOptions::max_facets)
 };
 
 int runBench(const BenchArguments& arguments);

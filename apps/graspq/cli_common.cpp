@@ -52,6 +52,15 @@ void addOwsModelOption(CLI::App* command, std::string& ows_model) {
       ->default_val("vertex");
 }
 
+void addGwsOption(CLI::App* command, std::string& gws) {
+  command
+      ->add_option("--gws", gws,
+                   "grasp wrench space: l1 (the normal forces sum to at most 1: the hull of the contacts' wrenches) "
+                   "or linf (each normal force at most 1: GraspIt!'s L-infinity GWS, methods support and brute)")
+      ->check(CLI::IsMember({"l1", "linf"}))
+      ->default_val("l1");
+}
+
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {
   LoadedObject loaded;
   try {

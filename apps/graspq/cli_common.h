@@ -48,6 +48,9 @@ void addContactCheckOptions(CLI::App* command, ContactCheckArguments& arguments)
 /// Adds --ows-model vertex|face (docs/ows-model.md), one definition for every subcommand.
 void addOwsModelOption(CLI::App* command, std::string& ows_model);
 
+/// Adds --gws l1|linf (the norm of the contact forces; docs/design.md, "The L-infinity GWS").
+void addGwsOption(CLI::App* command, std::string& gws);
+
 /// Loads the mesh and prints its warnings (the loader's and the library's objectWarnings()).
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments);
 

@@ -112,6 +112,7 @@ int runEval(const EvalArguments& arguments) {
   }
   options.ows_vertices = parseOwsVertices(arguments.ows_vertices);
   options.ows_model = parseOwsModel(arguments.ows_model);
+  options.gws = parseGwsNorm(arguments.gws);
   options.memory_budget_bytes = arguments.memory_budget_mib << 20;
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;

@@ -37,6 +37,7 @@ struct EvalArguments {
   std::string method = "support";
   std::string ows_vertices = "all";
   std::string ows_model = "vertex";
+  std::string gws = "l1";
   std::size_t memory_budget_mib = 8192;
   std::string tws;
   double friction = 0.5;

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "hull"}))
       ->default_val("all");
   addOwsModelOption(eval_command, eval.ows_model);
+  addGwsOption(eval_command, eval.gws);
   addContactCheckOptions(eval_command, eval.contact_check);
   eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for the OWS points (a grasp past it: limit_exceeded) and for CH(OWS) with --ows-vertices hull")
       ->default_val(8192);
@@ -120,6 +121,11 @@ int main(int argc, char** argv) {
                    "OWS models of the OWS methods, comma-separated: vertex, face or vertex,face (each OWS method is "
                    "timed once per model, the face rows named method/face; docs/ows-model.md)")
       ->default_val("vertex");
+  addGwsOption(bench_command, bench.gws);
+  bench_command->add_option("--max-facets", bench.max_facets,
+                            "hull facets a method may create per grasp (as eval; qhull's full hull of the L-infinity GWS "
+                            "of 4 contacts at d = 8 has about 460,000)")
+      ->default_val(200000);
   bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")->default_val(1);
   bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);
   bench_command->add_option("--csv", bench.csv, "write one row per grasp and method");

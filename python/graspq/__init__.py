@@ -16,7 +16,7 @@ basis, centre of mass, torque scale, what a non-force-closure grasp returns) are
 Batches of arrays: ``obj.evaluate_batch(P, N)`` with P and N of shape B x n x 3 (or lists of
 n_i x 3 arrays) returns a BatchQuality of numpy arrays (q1, qows, force_closure, status, ...) and
 the CLI's records (to_dicts(), to_records()). Names: the enums of graspq.names (Method, Metric,
-ConeConvention, OwsModel, OwsVertices, AdmissibleCone, Sampler, RankingMetric, Status,
+ConeConvention, OwsModel, GwsNorm, OwsVertices, AdmissibleCone, Sampler, RankingMetric, Status,
 HullStatus, EllipsoidStatus) hold exactly the names the keywords take and the results return.
 
 Functions and classes: GraspedObject (evaluate, evaluate_batch, object_wrench_space, ows_points,
@@ -50,8 +50,8 @@ from ._graspq import *  # noqa: F401,F403  (the bound library)
 from ._graspq import GraspedObject, InputError  # noqa: F401  (for readers and linters)
 from ._graspq import __version__  # noqa: F401  (GRASPQ_VERSION, from CMake's project(VERSION))
 from .viewer import View, view  # noqa: F401  (graspq view: the HTML page, docs/viewer.md)
-from .names import (AdmissibleCone, ConeConvention, ContactModel, EllipsoidStatus, HullStatus, Method, Metric,  # noqa: F401
-                    OwsModel, OwsVertices, RankingMetric, Sampler, Status)
+from .names import (AdmissibleCone, ConeConvention, ContactModel, EllipsoidStatus, GwsNorm, HullStatus, Method,  # noqa: F401
+                    Metric, OwsModel, OwsVertices, RankingMetric, Sampler, Status)
 from .results import DiscordantPair, KendallTau, LimitingDisturbance  # noqa: F401
 from . import _batch
 from . import names as _names

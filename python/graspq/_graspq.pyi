@@ -9,7 +9,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .results import LimitingDisturbance
-from .names import (AdmissibleCone, ConeConvention, ContactModel, Method, Metric, OwsModel, OwsVertices, RankingMetric,
+from .names import (AdmissibleCone, ConeConvention, ContactModel, GwsNorm, Method, Metric, OwsModel, OwsVertices, RankingMetric,
                     Sampler)
 
 __version__: str
@@ -22,6 +22,7 @@ MethodArg = Union[Literal["support", "pqh", "paper", "brute", "ellipsoid-qhull",
 ConeConventionArg = Union[Literal["unit-edges", "unit-normal"], ConeConvention]
 OwsVerticesArg = Union[Literal["all", "hull"], OwsVertices]
 OwsModelArg = Union[Literal["vertex", "face"], OwsModel]
+GwsNormArg = Union[Literal["l1", "linf"], GwsNorm]
 ContactModelArg = Union[Literal["hard", "soft", "frictionless"], ContactModel]
 SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
 RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
@@ -278,7 +279,7 @@ class GraspedObject:
                  method: MethodArg = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
                  torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                 memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                 memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
                  time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
@@ -290,7 +291,7 @@ class GraspedObject:
                        method: MethodArg = "support", metrics: Metrics = None, torque_scale: Optional[float] = None,
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
                  time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
@@ -301,7 +302,7 @@ class GraspedObject:
                        metrics: Metrics = None, torque_scale: Optional[float] = None,
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                       memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
                  time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
@@ -311,7 +312,7 @@ class GraspedObject:
                          metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
                          torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                          task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
-                         memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
+                         memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
                  time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,

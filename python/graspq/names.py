@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["Method", "Metric", "ConeConvention", "ContactModel", "OwsModel", "OwsVertices", "AdmissibleCone", "Sampler",
+__all__ = ["Method", "Metric", "ConeConvention", "ContactModel", "OwsModel", "GwsNorm", "OwsVertices", "AdmissibleCone", "Sampler",
            "RankingMetric", "Status", "HullStatus", "EllipsoidStatus"]
 
 
@@ -71,6 +71,12 @@ class OwsModel(_Name):
     """Which normals the object wrench space's cones use (keyword ``ows_model``)."""
     VERTEX = "vertex"  #: the vertex normals (Liu and Carpin's model, the default)
     FACE = "face"      #: each triangle's own normal at its corners (independent of tessellation)
+
+
+class GwsNorm(_Name):
+    """Which norm of the contact forces bounds the grasp wrench space (keyword ``gws``)."""
+    L1 = "l1"      #: the normal forces sum to at most 1: the hull of the contacts' wrenches (the default)
+    LINF = "linf"  #: each normal force at most 1: GraspIt!'s L-infinity GWS (methods support and brute)
 
 
 class OwsVertices(_Name):
@@ -127,7 +133,7 @@ class EllipsoidStatus(_Name):
 #: The enum of each C++ name table (graspq._graspq._name_tables()), for the consistency test.
 TABLES = {
     "method": Method, "metric": Metric, "status": Status, "cone_convention": ConeConvention,
-    "ows_model": OwsModel, "contact_model": ContactModel, "ows_vertices": OwsVertices, "admissible_cone": AdmissibleCone,
+    "ows_model": OwsModel, "gws": GwsNorm, "contact_model": ContactModel, "ows_vertices": OwsVertices, "admissible_cone": AdmissibleCone,
     "hull_status": HullStatus, "ellipsoid_status": EllipsoidStatus, "sampler": Sampler,
     "ranking_metric": RankingMetric,
 }

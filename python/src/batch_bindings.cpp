@@ -166,6 +166,7 @@ void bindBatch(py::module_& m) {
         out["status"] = names(qualityStatusNames());
         out["cone_convention"] = names(coneConventionNames());
         out["ows_model"] = names(owsModelNames());
+        out["gws"] = names(gwsNormNames());
         out["contact_model"] = names(contactModelNames());
         out["ows_vertices"] = names(owsVerticesNames());
         out["admissible_cone"] = names(admissibleConeNames());

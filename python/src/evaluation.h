@@ -41,7 +41,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         const std::string& ows_model, const std::string& contact_model = "hard",
                                         double torsional_friction = FrictionModel::kDefaultTorsionalFriction,
                                         const py::handle& wrench = py::none(), const py::handle& gravity = py::none(),
-                                        std::optional<double> mass = std::nullopt);
+                                        std::optional<double> mass = std::nullopt, const std::string& gws = "l1");
 
 /// graspq.GraspedObject: a GraspedObject (not movable: it owns mutexes) with where it came from
 /// and the warnings the library reports about it.

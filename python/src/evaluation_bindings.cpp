@@ -94,7 +94,7 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
   py::arg("method") = "support", py::arg("metrics") = py::none(), py::arg("friction") = 0.5,                 \
       py::arg("cone_edges") = 8, py::arg("torque_scale") = py::none(), py::arg("cone_convention") = "unit-edges", \
       py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
-      py::arg("ows_model") = "vertex", py::arg("max_points") = kDefaultMaxPoints,                                \
+      py::arg("ows_model") = "vertex", py::arg("gws") = "l1", py::arg("max_points") = kDefaultMaxPoints,        \
       py::arg("max_facets") = kDefaultMaxFacets, py::arg("time_limit_ms") = 0.0,                              \
       py::arg("contact_model") = "hard", py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, \
       py::arg("wrench") = py::none(), py::arg("gravity") = py::none(), py::arg("mass") = py::none()
@@ -127,6 +127,8 @@ constexpr const char* kEvalArgsDoc =
     "      CH(OWS) with ows_vertices='hull' (8192).\n"
     "  ows_model: 'vertex' (cones of the vertex normals, the default) or 'face' (cones of each triangle's\n"
     "      own normal at its corners: independent of how flat faces are tessellated).\n"
+    "  gws: 'l1' (the normal forces sum to at most 1: the hull of the contacts' wrenches, the default) or\n"
+    "      'linf' (each normal force at most 1: GraspIt!'s L-infinity GWS; methods 'support' and 'brute').\n"
     "  max_points, max_facets: per grasp, the most GWS points (65535) and hull facets (200000) a\n"
     "      method may use; beyond, the grasp's status is 'limit_exceeded'.\n"
     "  time_limit_ms: per grasp, stop a method after this many ms, status 'time_limit' (0: none).\n"
@@ -194,7 +196,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
                                         const std::string& ows_model, const std::string& contact_model,
                                         double torsional_friction, const py::handle& wrench,
-                                        const py::handle& gravity, std::optional<double> mass) {
+                                        const py::handle& gravity, std::optional<double> mass, const std::string& gws) {
   EvaluationOptions options;
   if (!wrench.is_none()) {
     if (!gravity.is_none()) throw InputError("pass wrench= or gravity= with mass=, not both");
@@ -224,6 +226,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
   }
   options.ows_vertices = parseOwsVertices(ows_vertices);
   options.ows_model = parseOwsModel(ows_model);
+  options.gws = parseGwsNorm(gws);
   options.memory_budget_bytes = memory_budget_mib << 20;
   options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention),
                                    parseContactModel(contact_model), torsional_friction};
@@ -507,7 +510,7 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::handle& positions, const py::handle& normals, const std::string& method,
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
-             std::size_t memory_budget_mib, const std::string& ows_model, std::size_t max_points,
+             std::size_t memory_budget_mib, const std::string& ows_model, const std::string& gws, std::size_t max_points,
              std::size_t max_facets, double time_limit_ms, const std::string& contact_model,
              double torsional_friction, const py::handle& wrench, const py::handle& gravity,
              std::optional<double> mass, double normal_tolerance_deg, std::optional<double> distance_tolerance,
@@ -515,7 +518,7 @@ void bindEvaluation(py::module_& m) {
             const EvaluationOptions options = withWorkLimits(
                 makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale, cone_convention,
                                       task_wrenches, ows_vertices, memory_budget_mib, ows_model, contact_model,
-                                      torsional_friction, wrench, gravity, mass),
+                                      torsional_friction, wrench, gravity, mass, gws),
                 max_points, max_facets, time_limit_ms);
             const ContactCheckOptions check{.enabled = true, .normal_tolerance_deg = normal_tolerance_deg,
                                             .distance_tolerance = distance_tolerance};
@@ -528,7 +531,7 @@ void bindEvaluation(py::module_& m) {
           py::arg("normal_tolerance_deg") = 30.0, py::arg("distance_tolerance") = py::none(), py::arg("id") = "",
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
-                       "memory_budget_mib=8192, ows_model='vertex', max_points=65535, max_facets=200000, "
+                       "memory_budget_mib=8192, ows_model='vertex', gws='l1', max_points=65535, max_facets=200000, "
                        "time_limit_ms=0.0, contact_model='hard', torsional_friction=0.01, wrench=None, gravity=None, "
                        "mass=None, normal_tolerance_deg=30.0, distance_tolerance=None, id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
@@ -545,14 +548,15 @@ void bindEvaluation(py::module_& m) {
           [](const PyGraspedObject& o, const py::sequence& grasps, const std::string& method, const py::handle& metrics,
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
-             const std::string& ows_model, std::size_t max_points, std::size_t max_facets, double time_limit_ms,
+             const std::string& ows_model, const std::string& gws, std::size_t max_points, std::size_t max_facets,
+             double time_limit_ms,
              const std::string& contact_model, double torsional_friction, const py::handle& wrench,
              const py::handle& gravity, std::optional<double> mass, double normal_tolerance_deg,
              std::optional<double> distance_tolerance, std::optional<int> threads) {
             const EvaluationOptions options = withWorkLimits(
                 makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale, cone_convention,
                                       task_wrenches, ows_vertices, memory_budget_mib, ows_model, contact_model,
-                                      torsional_friction, wrench, gravity, mass),
+                                      torsional_friction, wrench, gravity, mass, gws),
                 max_points, max_facets, time_limit_ms);
             if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
             const ContactCheckOptions check{.enabled = true, .normal_tolerance_deg = normal_tolerance_deg,

@@ -194,6 +194,7 @@ GraspEvaluation evaluateChecked(const GraspedObject& object, const GraspSpec& gr
   const EvaluationOptions options = resolveGraspOptions(grasp, defaults);
   out.model = options.friction;
   out.ows_model = options.ows_model;
+  out.gws = options.gws;
   for (std::string& w : checkContacts(object, grasp, check)) out.warnings.push_back(std::move(w));  // not timed
   object.prepare(options);  // object set-up, not timed
   GraspSpec snapped = grasp;
@@ -366,6 +367,7 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
   if (evaluation.ows_model != OwsModel::kVertex && (metrics.qows || metrics.qellipsoid)) {
     record["ows_model"] = std::string(toString(evaluation.ows_model));
   }
+  if (evaluation.gws != GwsNorm::kL1) record["gws"] = std::string(toString(evaluation.gws));
   if (!evaluation.snapped.empty()) record["snapped"] = snappedJson(evaluation.snapped);
   if (!evaluation.warnings.empty()) record["warnings"] = evaluation.warnings;
   return record;

@@ -4,7 +4,9 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "graspq/metrics/ellipsoid.h"
 #include "graspq/metrics/force_closure.h"
@@ -63,6 +65,40 @@ std::string howToRaise(Limit limit, const EvaluationOptions& options) {
   return os.str();
 }
 
+/// The GWS rows of each contact (graspWrenchPoints() order).
+std::vector<int> contactGroupSizes(std::span<const Contact> contacts, const FrictionModel& model) {
+  std::vector<int> sizes;
+  sizes.reserve(contacts.size());
+  for (const Contact& c : contacts) sizes.push_back(contactWrenchCount(contactModelOf(c, model), model.cone_edges));
+  return sizes;
+}
+
+/// The metrics of the L-infinity GWS (metrics/linf_quality.h): Q1, Q_OWS, Q_TWS and resistance
+/// by the implicit hull (support) or by enumeration and qhull (brute); volume, msv and isotropy
+/// are left to the caller.
+GraspQuality evaluateLinf(std::span<const Contact> contacts, const WrenchPoints& gws, const ObjectWrenchSpace* ows,
+                          const WrenchPoints& tws, const EvaluationOptions& options,
+                          const SupportMethodOptions& partial, const BruteForceOptions& brute, double torque_scale) {
+  const MetricSelection& metrics = options.metrics;
+  const std::vector<int> sizes = contactGroupSizes(contacts, options.friction);
+  WrenchPoints opposed(metrics.resistance ? 1 : 0, 6);
+  if (metrics.resistance) {
+    opposed.row(0) = -options.resistance_wrench->transpose();
+    opposed.rightCols<3>() /= torque_scale;
+  }
+  if (options.method == Method::kBrute) {
+    static const WrenchPoints kNoPoints(0, 6);
+    return linfBruteQuality(gws, sizes, metrics.qows ? ows->points() : kNoPoints, tws, opposed, metrics, brute);
+  }
+  std::optional<IndexedPointSupport> ows_support;
+  std::optional<PointSetSupport> tws_support, resist_support;
+  LinfDisturbances k;
+  if (metrics.qows) k.ows = &ows_support.emplace(ows->supportIndex());
+  if (metrics.qtws) k.tws = &tws_support.emplace(tws);
+  if (metrics.resistance) k.resist = &resist_support.emplace(opposed);
+  return linfSupportQuality(gws, sizes, k, metrics.q1, partial);
+}
+
 }  // namespace
 
 std::span<const NamedValue<OwsVertices>> owsVerticesNames() { return kOwsVerticesNames; }
@@ -100,6 +136,10 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   if (options.max_facets == 0) throw InputError("max_facets must be >= 1");
   if (!(std::isfinite(options.time_limit_ms) && options.time_limit_ms >= 0.0)) {
     throw InputError("the time limit must be finite and >= 0 ms (0: none)");
+  }
+  if (options.gws == GwsNorm::kLinf && options.method != Method::kSupport && options.method != Method::kBrute) {
+    throw InputError("the L-infinity GWS (gws linf) is computed by methods support and brute, not '" +
+                     std::string(toString(options.method)) + "'");
   }
   if (asked.resistance && !options.resistance_wrench) throw InputError("metric resistance needs a wrench to resist");
   if (options.resistance_wrench &&
@@ -235,10 +275,13 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   brute.hull.deadline = deadline;
   // Beyond the partial hull's 65,535 points (max_points raised): qhull's full hull, within the
   // same limits, for the same exact values.
-  const Method engine = points > PartialHull::kMaxPoints ? qhullCounterpart(method) : method;
+  const Method engine =
+      points > PartialHull::kMaxPoints && options.gws == GwsNorm::kL1 ? qhullCounterpart(method) : method;
 
   GraspQuality result;
-  switch (engine) {
+  if (options.gws == GwsNorm::kLinf) {
+    result = evaluateLinf(contacts, gws, ows, tws, options, partial, brute, torque_scale);
+  } else switch (engine) {
     case Method::kBrute: {
       static const WrenchPoints kNoPoints(0, 6);
       result = bruteForceQuality(gws, metrics.qows ? ows->points() : kNoPoints, metrics, brute);
@@ -297,7 +340,8 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
       break;
     }
   }
-  if (metrics.resistance && result.force_closure && result.status == QualityStatus::kOk) {
+  if (metrics.resistance && result.force_closure && result.status == QualityStatus::kOk &&
+      options.gws == GwsNorm::kL1) {
     // A ray from the origin along -w to the GWS boundary: Q_K of the one-point set K = {-w}.
     WrenchPoints opposed(1, 6);
     opposed.row(0) = -options.resistance_wrench->transpose();
@@ -312,7 +356,9 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
     }
   }
   if (metrics.volume) {
-    const GwsVolume v = gwsVolume(gws, options.brute.hull);
+    const GwsVolume v = options.gws == GwsNorm::kLinf
+                            ? gwsVolume(linfGwsPoints(gws, contactGroupSizes(contacts, model)), options.brute.hull)
+                            : gwsVolume(gws, options.brute.hull);
     if (v.status == ConvexHullStatus::kQhullError) {
       result.status = QualityStatus::kNumericalFailure;
       result.message = "GWS volume by qhull failed: " + v.message;

@@ -101,6 +101,7 @@ struct GraspEvaluation {
   GraspQuality quality;
   FrictionModel model;             ///< the grasp's resolved friction model
   OwsModel ows_model = OwsModel::kVertex;  ///< the OWS model of its options
+  GwsNorm gws = GwsNorm::kL1;              ///< the GWS norm of its options
   double time_us = 0.0;            ///< the metrics' own compute time (object set-up excluded)
   std::vector<SnapRecord> snapped;  ///< contacts moved onto the surface before evaluation
   std::vector<Contact> contacts;   ///< the contacts as evaluated (after snapping)
@@ -147,7 +148,7 @@ std::vector<Contact> sampleUniformGrasp(const SurfaceSampler& sampler, int conta
 nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped);
 
 /// The `graspq eval` record of an evaluation (qualityRecord(), "ows_model" when it is not the
-/// default vertex model and an OWS metric was computed, "snapped", "warnings" when there are
+/// default vertex model and an OWS metric was computed, "gws": "linf" for the L-infinity GWS, "snapped", "warnings" when there are
 /// any), or its error record (with its "warnings") when the grasp was invalid.
 nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const MetricSelection& metrics);
 

@@ -17,6 +17,7 @@
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/disturbance_surface.h"
 #include "graspq/metrics/grasp_quality.h"
+#include "graspq/metrics/linf_quality.h"
 #include "graspq/names.h"
 #include "graspq/wrench/object_wrench_space.h"
 #include "graspq/wrench/ows_model.h"
@@ -63,6 +64,10 @@ struct EvaluationOptions {
   /// does not depend on how flat faces are tessellated.
   OwsModel ows_model = OwsModel::kVertex;
   OwsVertices ows_vertices = OwsVertices::kAll;
+  /// The norm of the contact forces that bounds the GWS (metrics/linf_quality.h): l1, the hull
+  /// of the contacts' wrenches (the default), or linf, GraspIt!'s L-infinity GWS (methods support
+  /// and brute; brute and the volume enumerate at most kLinfEnumerationLimit points).
+  GwsNorm gws = GwsNorm::kL1;
   /// For the OWS points (owsBytesBound()) and for CH(OWS) with kHull.
   std::size_t memory_budget_bytes = std::size_t{8} << 30;
   BruteForceOptions brute;  ///< tolerances of the reference method (shared by all)

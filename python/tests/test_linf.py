@@ -1,0 +1,56 @@
+"""The L-infinity GWS from Python: keyword gws= of evaluate and evaluate_batch (graspq.GwsNorm), the
+"gws" record key, support against brute (enumeration and qhull), the values equal to the command
+line's, and l1 <= linf <= n l1."""
+import json
+
+import numpy as np
+import pytest
+
+import graspq
+
+
+def test_support_agrees_with_brute_and_contains_l1(ellipsoid):
+    grasps = ellipsoid.sample_grasps(12, contacts=3, seed=9)
+    keywords = dict(cone_edges=4, metrics="q1,qows")
+    fast = ellipsoid.evaluate_batch(grasps, gws="linf", **keywords)
+    brute = ellipsoid.evaluate_batch(grasps, gws=graspq.GwsNorm.LINF, method="brute", **keywords)
+    l1 = ellipsoid.evaluate_batch(grasps, **keywords)
+    closure = 0
+    for f, b, a in zip(fast, brute, l1):
+        assert f.force_closure == b.force_closure == a.force_closure
+        assert f.to_dict()["gws"] == "linf" and "gws" not in a.to_dict()
+        if not f.force_closure:
+            continue
+        closure += 1
+        for key in ("q1", "qows"):
+            assert getattr(f, key) == pytest.approx(getattr(b, key), rel=1e-9)
+            assert getattr(a, key) * (1 - 1e-9) <= getattr(f, key) <= 3 * getattr(a, key) * (1 + 1e-9)
+    assert closure > 2
+
+
+def test_arrays_and_the_command_line_agree(ellipsoid, cli, tmp_path):
+    grasps = ellipsoid.sample_grasps(6, contacts=4, seed=3)
+    positions = np.stack([g.positions for g in grasps])
+    normals = np.stack([g.normals for g in grasps])
+    batch = ellipsoid.evaluate_batch(positions, normals, gws="linf", cone_edges=4)
+    path = tmp_path / "g.jsonl"
+    path.write_text("".join(json.dumps(g.to_dict()) + "\n" for g in grasps))
+    run = cli("eval", "--mesh", ellipsoid.source, "--grasps", str(path), "--gws", "linf", "-d", "4")
+    lines = [json.loads(line) for line in run.stdout.splitlines()]
+    assert [line["gws"] for line in lines] == ["linf"] * 6
+    for i, line in enumerate(lines):
+        assert batch.q1[i] == line["q1"] and batch.qows[i] == line["qows"]
+        one = ellipsoid.evaluate(grasps[i], gws="linf", cone_edges=4)
+        assert one.q1 == line["q1"]
+
+
+def test_bad_values_are_refused(ellipsoid):
+    grasp = ellipsoid.sample_grasps(1, contacts=3, seed=1)[0]
+    with pytest.raises(graspq.InputError, match=r"unknown GWS norm 'l2' \(available: l1, linf\)"):
+        ellipsoid.evaluate(grasp, gws="l2")
+    with pytest.raises(graspq.InputError, match="methods support and brute"):
+        ellipsoid.evaluate(grasp, gws="linf", method="pqh")
+    big = ellipsoid.sample_grasps(1, contacts=6, seed=1)[0]
+    with pytest.raises(graspq.InputError, match="531441 points.*limit of 200000"):
+        ellipsoid.evaluate(big, gws="linf", method="brute", metrics="q1")
+    assert [n.value for n in graspq.GwsNorm] == ["l1", "linf"]
