@@ -10,8 +10,11 @@ import graspq
 
 
 def test_support_agrees_with_brute_and_contains_l1(ellipsoid):
-    grasps = ellipsoid.sample_grasps(12, contacts=3, seed=9)
-    keywords = dict(cone_edges=4, metrics="q1,qows")
+    keywords = dict(cone_edges=3, friction=1.0, metrics="q1,qows")  # brute's full hull of the sums grows fast with d
+    candidates = ellipsoid.sample_grasps(200, contacts=3, seed=9)
+    screened = ellipsoid.evaluate_batch(candidates, **keywords)  # l1: force closure does not depend on the norm
+    closed = [g for g, q in zip(candidates, screened) if q.force_closure]
+    grasps = closed[:6] + [g for g, q in zip(candidates, screened) if not q.force_closure][:2]
     fast = ellipsoid.evaluate_batch(grasps, gws="linf", **keywords)
     brute = ellipsoid.evaluate_batch(grasps, gws=graspq.GwsNorm.LINF, method="brute", **keywords)
     l1 = ellipsoid.evaluate_batch(grasps, **keywords)
@@ -25,7 +28,7 @@ def test_support_agrees_with_brute_and_contains_l1(ellipsoid):
         for key in ("q1", "qows"):
             assert getattr(f, key) == pytest.approx(getattr(b, key), rel=1e-9)
             assert getattr(a, key) * (1 - 1e-9) <= getattr(f, key) <= 3 * getattr(a, key) * (1 + 1e-9)
-    assert closure > 2
+    assert closure == min(6, len(closed)) and closure >= 3
 
 
 def test_arrays_and_the_command_line_agree(ellipsoid, cli, tmp_path):

@@ -23,12 +23,14 @@ class LinfCli : public testing::CliTest {
     testing::CliTest::SetUp();
     directory_ = std::filesystem::temp_directory_path() / ("graspq-linf-" + std::to_string(getpid()));
     std::filesystem::create_directories(directory_);
-    // The example grasps but the one with 16 cone edges (17^4 points for brute).
+    // The example grasps of 2 and 3 contacts (qhull's full hull of the sums of 4 contacts at d = 3
+    // already has 20,000 facets), and power.jsonl with the 5-contact one alone.
     std::ifstream in(example("ellipsoid.grasps.jsonl"));
     std::ofstream out(grasps()), power((directory_ / "power.jsonl").string());
     for (std::string line; std::getline(in, line);) {
-      if (line.find("four-finger-d16") == std::string::npos) out << line << "\n";
-      if (line.find("\"power\"") != std::string::npos) power << line << "\n";
+      const bool is_power = line.find("\"power\"") != std::string::npos;
+      if (line.find("\"pinch\"") != std::string::npos || line.find("\"tripod") != std::string::npos) out << line << "\n";
+      if (is_power) power << line << "\n";
     }
   }
   void TearDown() override { std::filesystem::remove_all(directory_); }
@@ -37,7 +39,7 @@ class LinfCli : public testing::CliTest {
 };
 
 TEST_F(LinfCli, EvalSupportAgreesWithEnumerationAndIsNamedInRecords) {
-  const std::string files = " -d 4 --mesh " + example("ellipsoid.off") + " --grasps " + grasps();
+  const std::string files = " -d 3 --mesh " + example("ellipsoid.off") + " --grasps " + grasps();
   const auto support = graspq("eval --gws linf" + files);
   const auto brute = graspq("eval --gws linf --method brute" + files);
   const auto l1 = graspq("eval" + files);
@@ -45,20 +47,14 @@ TEST_F(LinfCli, EvalSupportAgreesWithEnumerationAndIsNamedInRecords) {
   ASSERT_EQ(brute.exit_code, 0) << brute.err;
   ASSERT_EQ(l1.exit_code, 0) << l1.err;
   const auto s = jsonLines(support.out), b = jsonLines(brute.out), l = jsonLines(l1.out);
-  ASSERT_EQ(s.size(), 9u);
+  ASSERT_EQ(s.size(), 3u);
   ASSERT_EQ(b.size(), s.size());
-  int closure = 0, limited = 0;
+  int closure = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     SCOPED_TRACE(s[i]["id"].get<std::string>());
     EXPECT_EQ(s[i]["gws"], "linf");
     EXPECT_EQ(b[i]["gws"], "linf");
     EXPECT_FALSE(l[i].contains("gws")) << "the default l1 is not written";
-    if (b[i]["status"] == "limit_exceeded") {
-      // qhull's full hull of the 5^5 sums of "power" passes 200,000 facets; support needs no hull
-      ++limited;
-      EXPECT_EQ(s[i]["status"], "ok");
-      continue;
-    }
     EXPECT_EQ(s[i]["force_closure"], b[i]["force_closure"]);
     EXPECT_EQ(s[i]["force_closure"], l[i]["force_closure"]) << "force closure does not depend on the norm";
     if (!s[i]["force_closure"].get<bool>()) continue;
@@ -67,11 +63,10 @@ TEST_F(LinfCli, EvalSupportAgreesWithEnumerationAndIsNamedInRecords) {
       const double qs = s[i][metric].get<double>(), qb = b[i][metric].get<double>(), ql = l[i][metric].get<double>();
       EXPECT_NEAR(qs, qb, 1e-9 * qb) << metric;
       EXPECT_GE(qs, ql * (1 - 1e-9)) << metric << ": the l1 GWS is inside the linf GWS";
-      EXPECT_GT(qs, ql * (1 + 1e-6)) << metric << ": strictly larger for these grasps of 3 to 5 contacts";
+      EXPECT_GT(qs, ql * (1 + 1e-6)) << metric << ": strictly larger for these grasps of 3 contacts";
     }
   }
-  EXPECT_GT(closure, 3);
-  EXPECT_LE(limited, 1);
+  EXPECT_EQ(closure, 2) << "the tripods; the hard pinch has rank 5";
 }
 
 TEST_F(LinfCli, BadRequestsAreClearErrors) {
@@ -93,7 +88,7 @@ TEST_F(LinfCli, BadRequestsAreClearErrors) {
 TEST_F(LinfCli, BenchTimesTheLinfMethods) {
   const std::string json = (directory_ / "bench.json").string();
   const auto run = graspq("bench --gws linf --mesh " + example("ellipsoid.off") +
-                          " --grasps 3 -d 4 --no-setup --seed 2 --json " + json);
+                          " --grasps 2 --contacts 3 -d 3 --no-setup --seed 2 --json " + json);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("GWS linf"), std::string::npos) << run.out;
   std::ifstream in(json);

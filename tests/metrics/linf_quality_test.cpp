@@ -216,7 +216,7 @@ TEST(LinfGws, Q1AgainstLpRayExits) {
 }
 
 TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
-  const std::size_t total = testing::sweepSize("GRASPQ_LINF_GRASPS", 90);
+  const std::size_t total = testing::sweepSize("GRASPQ_LINF_GRASPS", 24);
   const std::vector<std::string> names = {"joint.off", "oblong.off", "anchor.off", "spool.off", "rotor.off", "sphere.off"};
   std::mt19937_64 random(1414);
   MetricSelection metrics = MetricSelection::none();
@@ -228,19 +228,28 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
     const SurfaceSampler sampler(object.mesh(), object.properties());
     const double rho = object.properties().rho;
     const std::size_t share = total / names.size() + (m < total % names.size() ? 1 : 0);
-    for (std::size_t g = 0; g < share; ++g) {
-      FrictionModel model{0.5 + 0.25 * static_cast<double>(random() % 3), 3 + static_cast<int>(random() % 2)};
+    // Candidates are screened by the l1 support method (cheap; force closure does not depend on the
+    // norm): every force-closure one is kept, one in four of the others.
+    std::size_t g = 0;
+    for (std::size_t candidate = 0; g < share && candidate < 400 * share; ++candidate) {
+      // One (mu, d) per mesh: one OWS to build. Few small contacts: brute's full hull of the
+      // enumerated sums grows very fast (3 hard contacts at d = 3: 64 points, about 2,500 facets;
+      // 4 at d = 3: 256 points, 20,000 facets; 4 at d = 8: 6,561 points, 460,000 facets).
+      FrictionModel model{0.6 + 0.2 * static_cast<double>(m % 3), 3};
       model.contact = static_cast<ContactModel>(random() % 3);
       model.torsional_friction = 0.03 * rho;
-      const int n = model.contact == ContactModel::kFrictionless ? 7 + static_cast<int>(random() % 2)
-                                                                 : (model.contact == ContactModel::kSoft ? 2 + static_cast<int>(random() % 2)
-                                                                                                         : 3 + static_cast<int>(random() % 2));
+      const int n = model.contact == ContactModel::kFrictionless ? 9 : (model.contact == ContactModel::kSoft ? 2 : 3);
       std::vector<Contact> contacts;
       for (int i = 0; i < n; ++i) {
         const SurfacePoint p = sampler.sample(random);
         contacts.push_back({p.position, p.normal});
       }
       if (model.contact == ContactModel::kHard && random() % 4 == 0) contacts[0].model = ContactModel::kSoft;  // mixed
+      EvaluationOptions screen;
+      screen.friction = model;
+      screen.metrics = MetricSelection::only(Metric::kQ1);
+      if (!object.evaluate(contacts, screen).force_closure && candidate % 4 != 0) continue;
+      ++g;
       EvaluationOptions o = linfOptions(Method::kBrute, model, metrics);
       auto tws = std::make_shared<WrenchPoints>(WrenchPoints::Random(6, 6));
       tws->rightCols<3>() *= rho;
@@ -248,7 +257,7 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
       Wrench w = Wrench::Random();
       w.tail<3>() *= rho;
       o.resistance_wrench = w;
-      SCOPED_TRACE(names[m] + " grasp " + std::to_string(g) + " model " + std::string(toString(model.contact)) +
+      SCOPED_TRACE(names[m] + " candidate " + std::to_string(candidate) + " model " + std::string(toString(model.contact)) +
                    " n " + std::to_string(n));
       const GraspQuality brute = object.evaluate(contacts, o);
       o.method = Method::kSupport;
@@ -285,7 +294,8 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
   std::printf("linf sweep: %zu grasps, %zu force closure, %zu qhull failures; worst relative q1 %.3g, qows %.3g, "
               "qtws %.3g, resistance %.3g\n",
               grasps, closure, qhull_failures, worst[0], worst[1], worst[2], worst[3]);
-  EXPECT_GT(closure, grasps / 8);
+  EXPECT_EQ(grasps, total) << "too few candidates";
+  EXPECT_GT(closure, grasps / 4);
   EXPECT_LE(qhull_failures, grasps / 10);
 }
 
