@@ -147,7 +147,9 @@ bool ImplicitHull::computePlane(HullFacet& facet) const {
   // complete pivoting.
   const Wrench& v0 = points_[static_cast<std::size_t>(facet.vertices[0])];
   Eigen::Matrix<double, 5, 6> e;
-  for (int k = 0; k < 5; ++k) e.row(k) = (points_[static_cast<std::size_t>(facet.vertices[static_cast<std::size_t>(k + 1)])] - v0).transpose();
+  for (int k = 0; k < 5; ++k) {
+    e.row(k) = (points_[static_cast<std::size_t>(facet.vertices[static_cast<std::size_t>(k + 1)])] - v0).transpose();
+  }
   std::array<int, 6> perm{0, 1, 2, 3, 4, 5};
   for (int k = 0; k < 5; ++k) {
     int pr = k, pc = k;

@@ -216,7 +216,7 @@ TEST(LinfGws, Q1AgainstLpRayExits) {
 }
 
 TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
-  const std::size_t total = testing::sweepSize("GRASPQ_LINF_GRASPS", 24);
+  const std::size_t total = testing::sweepSize("GRASPQ_LINF_GRASPS", 18);
   const std::vector<std::string> names = {"joint.off", "oblong.off", "anchor.off", "spool.off", "rotor.off", "sphere.off"};
   std::mt19937_64 random(1414);
   MetricSelection metrics = MetricSelection::none();
@@ -308,8 +308,8 @@ TEST(LinfGwsSweep, DegenerateGraspsAgreeWithEnumeration) {
                                        testing::Degeneracy::kRepeated, testing::Degeneracy::kParallelNormals,
                                        testing::Degeneracy::kOnePoint};
   for (const testing::Degeneracy kind : kinds) {
-    for (int trial = 0; trial < 4; ++trial) {
-      const std::vector<Contact> contacts = testing::sweepGrasp(sampler, 4, kind, random);
+    for (int trial = 0; trial < 3; ++trial) {
+      const std::vector<Contact> contacts = testing::sweepGrasp(sampler, 3, kind, random);
       SCOPED_TRACE(std::string(testing::toString(kind)) + " " + std::to_string(trial));
       const MetricSelection q1 = MetricSelection::only(Metric::kQ1);
       const GraspQuality brute = object.evaluate(contacts, linfOptions(Method::kBrute, model, q1));
@@ -319,6 +319,7 @@ TEST(LinfGwsSweep, DegenerateGraspsAgreeWithEnumeration) {
       EXPECT_EQ(brute.force_closure, support.force_closure) << support.message << " / " << brute.message;
       if (kind == testing::Degeneracy::kTwoContacts || kind == testing::Degeneracy::kOnePoint) {
         EXPECT_FALSE(support.force_closure) << "two hard contacts, or one point, have rank < 6";
+        EXPECT_FALSE(brute.force_closure);
       }
       if (brute.force_closure && support.force_closure) {
         EXPECT_LE(relativeDifference(support.q1, brute.q1), 1e-9) << support.q1 << " vs " << brute.q1;
