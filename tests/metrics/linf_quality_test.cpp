@@ -19,6 +19,7 @@
 #include "graspq/hull/implicit_hull.h"
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/surface_sampling.h"
+#include "graspq/metrics/gws_volume.h"
 #include "support/grasp_sweep.h"
 #include "support/lp_ray.h"
 #include "support/paths.h"
@@ -103,6 +104,15 @@ TEST(LinfGws, SizeGuardNamesTheCountAndTheLimit) {
     EXPECT_NE(std::string(e.what()).find("531441 points"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("200000"), std::string::npos) << e.what();
   }
+  // Metric volume of the L-infinity GWS: the enumerated sums' hull, as the brute reference.
+  const std::vector<Contact> three(contacts.begin(), contacts.begin() + 3);
+  const FrictionModel small{0.5, 3};
+  EvaluationOptions volume = linfOptions(Method::kSupport, small, MetricSelection::only(Metric::kVolume));
+  const double rho = object.properties().rho;
+  const WrenchPoints w3 = graspWrenchPoints(three, object.properties().center_of_mass, small, rho);
+  const double expected = gwsVolume(linfGwsPoints(w3, std::vector<int>{3, 3, 3})).volume;
+  EXPECT_GT(expected, gwsVolume(w3).volume) << "the linf GWS contains the l1 GWS";
+  EXPECT_NEAR(object.evaluate(three, volume).volume, expected, 1e-12 * expected);
   // The support method needs no enumeration.
   const GraspQuality q = object.evaluate(contacts, linfOptions(Method::kSupport, model, MetricSelection::only(Metric::kQ1)));
   EXPECT_NE(q.status, QualityStatus::kNumericalFailure) << q.message;
@@ -137,6 +147,7 @@ TEST(LinfGws, ClosedFormCube) {
     EXPECT_NEAR(b.q1, 1.0, 1e-12);
     EXPECT_NEAR(b.qtws, 2.0, 1e-12);
     EXPECT_NEAR(convexHull6(w).offsets.minCoeff(), 1.0 / std::sqrt(6.0), 1e-12) << "the l1 GWS of the same wrenches";
+    EXPECT_NEAR(gwsVolume(linfGwsPoints(w, sizes)).volume, 64.0, 1e-9) << "the cube [-1, 1]^6";
   }
 }
 
