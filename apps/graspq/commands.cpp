@@ -116,7 +116,10 @@ int runEval(const EvalArguments& arguments) {
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
   options.friction.convention = parseConeConvention(arguments.cone_convention);
-  options.friction.contact = parseContactModel(arguments.contact_model);
+  if (!arguments.contact_model.empty()) {  // a named model applies to jaw grasps too
+    options.friction.contact = parseContactModel(arguments.contact_model);
+    options.jaw_contact_model = options.friction.contact;
+  }
   options.friction.torsional_friction = arguments.torsional_friction;
   options.torque_scale = arguments.torque_scale;
   options.max_points = arguments.max_points;
@@ -152,7 +155,7 @@ int runEval(const EvalArguments& arguments) {
   std::vector<std::vector<std::string>> rows = {header};
   std::vector<std::string> notes;  // a table's last column: snapped contacts, warnings
   GraspWarnings warnings;
-  std::size_t ok = 0, not_closure = 0, limited = 0, failed = 0, errors = 0;
+  std::size_t ok = 0, not_closure = 0, limited = 0, failed = 0, errors = 0, jaws_open = 0;
   double total_us = 0.0;
   auto write = [&](const GraspLine& line, const GraspEvaluation* evaluation) {
     nlohmann::ordered_json record;
@@ -173,6 +176,8 @@ int runEval(const EvalArguments& arguments) {
           case QualityStatus::kNotForceClosure: ++not_closure; break;
           case QualityStatus::kLimitExceeded:
           case QualityStatus::kTimeLimit: ++limited; break;
+          case QualityStatus::kJawsMiss:
+          case QualityStatus::kJawsCannotClose: ++jaws_open; break;
           default: ++failed; break;
         }
       }
@@ -246,6 +251,7 @@ int runEval(const EvalArguments& arguments) {
   std::cout.flush();
   std::cerr << "graspq: " << done << " grasps: " << ok << " force closure, " << not_closure
             << " not force closure, " << limited << " stopped by a limit, " << failed << " numerical failures, "
+            << (jaws_open > 0 ? std::to_string(jaws_open) + " jaw grasps whose jaws did not close, " : std::string())
             << errors << " malformed; method " << toString(options.method) << ", " << formatValue(total_us / 1000.0)
             << " ms in metrics (object set-up excluded)\n";
   if (const int signal = evalInterrupted(); signal != 0) {

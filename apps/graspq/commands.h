@@ -43,7 +43,7 @@ struct EvalArguments {
   int cone_edges = 8;
   std::optional<double> torque_scale;
   std::string cone_convention = "unit-edges";
-  std::string contact_model = "hard";
+  std::string contact_model;  ///< empty: not named (hard; jaw grasps soft)
   std::vector<double> wrench;   // fx,fy,fz,tx,ty,tz for metric resistance
   std::vector<double> gravity;  // gx,gy,gz (with mass): the object's weight at its centre of mass
   std::optional<double> mass;

@@ -59,9 +59,9 @@ int main(int argc, char** argv) {
   eval_command->add_option("--contact-model", eval.contact_model,
                            "hard (point contact with friction), soft (adds a torsional moment about the normal, "
                            "|tau| <= --torsional-friction times the normal force) or frictionless (normal force only; "
-                           "--friction 0 allowed); a grasp's or contact's \"contact_model\" overrides")
-      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
-      ->default_val("hard");
+                           "--friction 0 allowed); default hard, and soft for jaw grasps; a grasp's or contact's \"contact_model\" "
+                           "overrides")
+      ->check(CLI::IsMember({"hard", "soft", "frictionless"}));
   eval_command->add_option("--torsional-friction", eval.torsional_friction,
                            "soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the normal "
                            "force (a grasp's \"torsional_friction\" overrides)")

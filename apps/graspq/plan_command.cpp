@@ -140,14 +140,28 @@ PlanOptions planOptions(const PlanArguments& arguments) {
     throw InputError("--min-separation must be finite and >= 0");
   }
   PlanOptions options;
-  options.contacts = arguments.contacts;
+  options.gripper = parseGripper(arguments.gripper);
+  if (options.gripper == Gripper::kJaw) {  // jaws: an antipodal pair each
+    if (arguments.contacts && *arguments.contacts != 2) {
+      throw InputError("--gripper jaw grasps with 2 contacts, got --contacts " + std::to_string(*arguments.contacts));
+    }
+    if (!(std::isfinite(arguments.max_width) && arguments.max_width > 0.0)) {
+      throw InputError("--gripper jaw needs --max-width, finite and > 0");
+    }
+    options.contacts = 2;
+    options.max_width = arguments.max_width;
+  } else if (!arguments.contacts) {
+    throw InputError("--contacts is required (unless --gripper jaw)");
+  } else {
+    options.contacts = *arguments.contacts;
+  }
   options.samples = static_cast<std::size_t>(arguments.samples);
   options.top = static_cast<std::size_t>(arguments.top);
   options.metric = parseRankingMetric(arguments.metric);
   options.seed = arguments.seed;
   options.threads = arguments.threads;
   options.min_separation = arguments.min_separation;
-  options.sampler = parseContactSampler(arguments.sampler);
+  options.sampler = options.gripper == Gripper::kJaw ? ContactSampler::kAntipodal : parseContactSampler(arguments.sampler);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
   options.ows_model = parseOwsModel(arguments.ows_model);
@@ -161,7 +175,8 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
   CLI::App* command = addMeshCommand(
       app, "plan", "sample candidate grasps, evaluate them in parallel, write the best K as JSON Lines (eval records)",
       arguments.mesh);
-  command->add_option("--contacts,-n", arguments.contacts, "contacts per grasp (antipodal: 2 or 3)")->required();
+  command->add_option("--contacts,-n", arguments.contacts,
+                      "contacts per grasp (antipodal: 2 or 3); required but for --gripper jaw");
   command->add_option("--samples,-s", arguments.samples, "candidate grasps to draw")->default_val(1000);
   command->add_option("--top,-k", arguments.top, "best grasps to keep and write")->default_val(10);
   command->add_option("--metric", arguments.metric, "rank by qows or q1 (both are computed and written)")
@@ -182,6 +197,13 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
   command->add_option("--cone-edges,-d", arguments.cone_edges, "friction cone edges d >= 3")->default_val(8);
   addOwsModelOption(command, arguments.ows_model);
   command
+      ->add_option("--gripper", arguments.gripper,
+                   "contacts (n point contacts) or jaw (parallel-jaw grasps around antipodal pairs, soft contacts; "
+                   "needs --max-width)")
+      ->check(CLI::IsMember({"contacts", "jaw"}))
+      ->default_val("contacts");
+  command->add_option("--max-width", arguments.max_width, "--gripper jaw: the widest the jaws open (mesh units)");
+  command
       ->add_option("--progress-interval", arguments.progress_interval_s,
                    "seconds between progress lines when stderr is not a terminal")
       ->default_val(5.0);
@@ -193,17 +215,18 @@ int runPlan(const PlanArguments& arguments) {
   const InterruptStopsPlanning interrupt_stops;
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
-  if (options.contacts <= 2) {
+  if (options.contacts <= 2 && options.gripper == Gripper::kContacts) {
     warn(std::to_string(options.contacts) + " point contact" + (options.contacts == 1 ? "" : "s") +
          " never give force closure (the grasp wrench space has rank < 6): the ranking will be empty");
   }
   // Object set-up before the clock starts (planGrasps would build the same on its first line).
   const auto setup_start = std::chrono::steady_clock::now();
-  object.prepare(planEvaluationOptions(options.friction, options.ows_model));
+  object.prepare(planEvaluationOptions(candidateFriction(options), options.ows_model));
   if (options.sampler == ContactSampler::kAntipodal) object.surfaceLocator();
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
-  std::cerr << "graspq: plan: " << options.samples << " candidates of " << options.contacts << " contacts ("
-            << toString(options.sampler) << "), " << planThreadCount(options)
+  std::cerr << "graspq: plan: " << options.samples << " candidates of "
+            << (options.gripper == Gripper::kJaw ? std::string("jaws") : std::to_string(options.contacts) + " contacts")
+            << " (" << toString(options.sampler) << "), " << planThreadCount(options)
             << " threads, object set-up " << formatDuration(setup_s) << "; Ctrl-C stops and writes the ranking so far"
             << std::endl;
 
@@ -220,9 +243,11 @@ int runPlan(const PlanArguments& arguments) {
 
   const double rate = result.seconds > 0.0 ? static_cast<double>(result.evaluated) / result.seconds : 0.0;
   std::cerr << "graspq: plan: " << result.candidates << " candidates";
-  if (result.rejected_too_close + result.rejected_ray_missed > 0) {
+  if (result.rejected_too_close + result.rejected_ray_missed + result.rejected_jaws > 0) {
     std::cerr << " (" << result.rejected_too_close << " rejected by --min-separation, " << result.rejected_ray_missed
-              << " antipodal rays without a far side)";
+              << " antipodal rays without a far side";
+    if (options.gripper == Gripper::kJaw) std::cerr << ", " << result.rejected_jaws << " jaws that did not close";
+    std::cerr << ")";
   }
   std::cerr << ", " << result.evaluated << " evaluated: " << result.force_closure << " force closure, "
             << result.not_force_closure << " not force closure, " << result.failed << " failed; " << formatValue(rate)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -15,7 +16,7 @@ namespace graspq::cli {
 
 struct PlanArguments {
   MeshArguments mesh;
-  int contacts = 4;
+  std::optional<int> contacts;  // required for --gripper contacts; jaws: 2
   long long samples = 1000;  // signed, so that a negative value gets a clear message
   long long top = 10;
   std::string metric = "qows";
@@ -26,6 +27,8 @@ struct PlanArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string ows_model = "vertex";
+  std::string gripper = "contacts";
+  double max_width = 0.0;  // --gripper jaw
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
 };
 

@@ -27,7 +27,7 @@ SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
 RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
 AdmissibleConeArg = Union[Literal["polyhedral", "circular"], AdmissibleCone]
 StatusName = Literal["ok", "not_force_closure", "degenerate_input", "numerical_failure", "limit_exceeded",
-                     "time_limit"]
+                     "time_limit", "jaws_miss", "jaws_cannot_close"]
 #: positions / normals of a batch: B x n x 3, or B arrays of n_i x 3 (ragged)
 BatchContacts = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
@@ -230,6 +230,12 @@ class Grasp:
     def positions(self) -> np.ndarray: ...
     @property
     def normals(self) -> np.ndarray: ...
+    @property
+    def jaw(self) -> Optional[Dict[str, Any]]: ...
+    @staticmethod
+    def from_jaw(center: npt.ArrayLike, axis: npt.ArrayLike, width: float, approach: npt.ArrayLike, id: str = "",
+                 friction: Optional[float] = None, cone_edges: Optional[int] = None,
+                 contact_model: Optional[ContactModelArg] = None) -> Grasp: ...
     def __len__(self) -> int: ...
     def to_dict(self) -> Dict[str, Any]: ...
     def to_json(self) -> str: ...
@@ -237,6 +243,21 @@ class Grasp:
     def from_dict(grasp: Dict[str, Any]) -> Grasp: ...
     @staticmethod
     def from_json(line: str) -> Grasp: ...
+
+
+class JawClosure:
+    @property
+    def status(self) -> StatusName: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def message(self) -> Optional[str]: ...
+    @property
+    def positions(self) -> np.ndarray: ...
+    @property
+    def normals(self) -> np.ndarray: ...
+    @property
+    def travel(self) -> Tuple[float, float]: ...
 
 
 class GraspLine:
@@ -279,7 +300,7 @@ class GraspedObject:
                  torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                  memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                  normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, id: str = "") -> Quality: ...
@@ -291,7 +312,7 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> BatchQuality: ...
@@ -302,7 +323,7 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> List[Quality]: ...
@@ -312,10 +333,11 @@ class GraspedObject:
                          torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                          task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                          memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                          normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, threads: Optional[int] = None) -> List[Quality]: ...
+    def close_jaws(self, grasp: Grasp) -> JawClosure: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...
     # (positions, normals, distances, triangles)

@@ -41,7 +41,7 @@ PARTIAL_SUFFIX = ".partial"
 MESH_EXTENSIONS = (".off", ".stl", ".obj", ".ply", ".dae", ".3ds", ".fbx", ".gltf", ".glb", ".x3d")
 # graspq's evaluation statuses (graspq.Status: its names and codes), stored as an HDF5 enum (uint8).
 STATUSES = {"ok": 0, "not_force_closure": 1, "degenerate_input": 2, "numerical_failure": 3, "limit_exceeded": 4,
-            "time_limit": 5}
+            "time_limit": 5, "jaws_miss": 6, "jaws_cannot_close": 7}
 # The metrics a dataset may store (resistance needs a wrench per object, which datasets do not set).
 ALL_METRICS = ("q1", "qows", "qellipsoid", "qtws", "msv", "isotropy", "volume")
 

@@ -105,6 +105,8 @@ class Status(enum.IntEnum):
     numerical_failure = 3  #: the hull computation failed; message says how; metrics 0
     limit_exceeded = 4     #: past max_points or max_facets; message says which and how to raise it; metrics 0
     time_limit = 5         #: stopped at time_limit_ms; metrics 0
+    jaws_miss = 6          #: a jaw grasp whose jaws meet no surface within their width: metrics 0
+    jaws_cannot_close = 7  #: a jaw grasp with a jaw starting inside the object (wider than the width): metrics 0
 
 
 class HullStatus(_Name):

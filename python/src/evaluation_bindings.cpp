@@ -17,6 +17,7 @@
 #include "evaluation.h"
 #include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/quality_record.h"
+#include "graspq/grasp/jaw.h"
 #include "graspq/grasp/task_wrench_file.h"
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/surface_sampling.h"
@@ -96,7 +97,7 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
       py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
       py::arg("ows_model") = "vertex", py::arg("max_points") = kDefaultMaxPoints,                                \
       py::arg("max_facets") = kDefaultMaxFacets, py::arg("time_limit_ms") = 0.0,                              \
-      py::arg("contact_model") = "hard", py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, \
+      py::arg("contact_model") = py::none(), py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, \
       py::arg("wrench") = py::none(), py::arg("gravity") = py::none(), py::arg("mass") = py::none()
 
 /// The per-grasp work limits of the keyword arguments, validated with the rest.
@@ -130,9 +131,10 @@ constexpr const char* kEvalArgsDoc =
     "  max_points, max_facets: per grasp, the most GWS points (65535) and hull facets (200000) a\n"
     "      method may use; beyond, the grasp's status is 'limit_exceeded'.\n"
     "  time_limit_ms: per grasp, stop a method after this many ms, status 'time_limit' (0: none).\n"
-    "  contact_model: 'hard' (point contact with friction, the default), 'soft' (adds a torsional\n"
-    "      moment about the normal, |tau| <= torsional_friction * f_n) or 'frictionless' (normal force\n"
-    "      only; friction may then be 0). A Grasp's or contact's own contact_model overrides it.\n"
+    "  contact_model: 'hard' (point contact with friction), 'soft' (adds a torsional moment about\n"
+    "      the normal, |tau| <= torsional_friction * f_n) or 'frictionless' (normal force only;\n"
+    "      friction may then be 0). None (the default): hard, and soft for a jaw grasp's contacts. A\n"
+    "      Grasp's or contact's own contact_model overrides it.\n"
     "  torsional_friction: gamma >= 0 of soft contacts, a length in the mesh's unit (0.01).\n"
     "  wrench: [fx, fy, fz, tx, ty, tz] to resist (metric resistance; torque about the centre of mass),\n"
     "      or gravity=[gx, gy, gz] with mass=m: the object's weight at its centre of mass.\n"
@@ -149,6 +151,7 @@ GraspSpec graspArgument(const py::handle& grasp_or_positions, const py::handle& 
 }
 
 void validateGrasp(const GraspSpec& grasp, const std::string& at) {
+  if (grasp.jaw) return;  // validated when made (validateJaw)
   if (grasp.contacts.empty()) throw InputError(at + ": a grasp needs at least 1 contact");
   std::size_t next_without = 0;
   for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
@@ -192,7 +195,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         int cone_edges, std::optional<double> torque_scale,
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
-                                        const std::string& ows_model, const std::string& contact_model,
+                                        const std::string& ows_model, const std::optional<std::string>& contact_model,
                                         double torsional_friction, const py::handle& wrench,
                                         const py::handle& gravity, std::optional<double> mass) {
   EvaluationOptions options;
@@ -225,8 +228,10 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
   options.ows_vertices = parseOwsVertices(ows_vertices);
   options.ows_model = parseOwsModel(ows_model);
   options.memory_budget_bytes = memory_budget_mib << 20;
+  // contact_model=None: hard, and soft for jaw grasps; a named model applies to both.
   options.friction = FrictionModel{friction, cone_edges, parseConeConvention(cone_convention),
-                                   parseContactModel(contact_model), torsional_friction};
+                                   parseContactModel(contact_model.value_or("hard")), torsional_friction};
+  if (contact_model) options.jaw_contact_model = options.friction.contact;
   options.torque_scale = torque_scale;
   validateEvaluationOptions(options);
   return options;
@@ -337,7 +342,8 @@ void bindEvaluation(py::module_& m) {
       }, "the contact model of the grasp's contacts ('hard', 'soft', 'frictionless'; None for raw wrench points)")
       .def_property_readonly("method", [](const QualityResult& r) { return std::string(toString(r.quality().method)); }, "the method name (graspq.Method)")
       .def_property_readonly("status", [](const QualityResult& r) { return std::string(toString(r.quality().status)); },
-                             "'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure', 'limit_exceeded' or 'time_limit'")
+                             "'ok', 'not_force_closure', 'degenerate_input', 'numerical_failure', 'limit_exceeded', 'time_limit', "
+                             "'jaws_miss' or 'jaws_cannot_close'")
       .def_property_readonly("time_us", [](const QualityResult& r) { return r.evaluation.time_us; }, "this grasp's compute time (object set-up excluded)")
       .def_property_readonly("facets_built", [](const QualityResult& r) { return r.quality().facets_built; }, "hull facets the method built")
       .def_property_readonly("full_hull_facets", [](const QualityResult& r) { return r.quality().full_hull_facets; }, "facets of the full hull (methods that build it; 0 otherwise)")
@@ -387,6 +393,43 @@ void bindEvaluation(py::module_& m) {
       .def_readonly("cone_edges", &GraspSpec::cone_edges, "its own friction cone edges d, or None (the evaluation's apply)")
       .def_readonly("contacts_without_normal", &GraspSpec::contacts_without_normal,
                     "indices of the contacts given without a normal (snapped to the surface when evaluated)")
+      .def_static(
+          "from_jaw",
+          [](const py::handle& center, const py::handle& axis, double width, const py::handle& approach,
+             const std::string& id, std::optional<double> friction, std::optional<int> cone_edges,
+             const std::optional<std::string>& contact_model) {
+            GraspSpec grasp;
+            grasp.id = id;
+            JawSpec jaw;
+            jaw.center = toVector3(center, "center");
+            jaw.axis = toVector3(axis, "axis");
+            jaw.width = width;
+            jaw.approach = toVector3(approach, "approach");
+            const std::string at = "grasp " + id + ": jaw";
+            validateJaw(jaw, at, &grasp.warnings);
+            grasp.jaw = jaw;
+            if (friction && !(std::isfinite(*friction) && *friction > 0.0)) {
+              throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
+            }
+            if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
+              throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
+            }
+            grasp.friction = friction;
+            grasp.cone_edges = cone_edges;
+            if (contact_model) grasp.contact_model = parseContactModel(*contact_model);
+            return grasp;
+          },
+          py::arg("center"), py::arg("axis"), py::arg("width"), py::arg("approach"), py::arg("id") = "",
+          py::arg("friction") = py::none(), py::arg("cone_edges") = py::none(), py::arg("contact_model") = py::none(),
+          "Grasp.from_jaw(center, axis, width, approach, id='', friction=None, cone_edges=None, contact_model=None) "
+          "-> Grasp\n\nA parallel-jaw grasp (a grasp file's \"jaw\"): the jaws start at center -/+ axis * width / 2 "
+          "and close along the axis; approach is the direction the gripper travels, orthogonal to the axis (a "
+          "component along the axis is removed, with a warning kept in the evaluation's .warnings). Its two "
+          "contacts are found when it is evaluated (GraspedObject.close_jaws); they are soft unless "
+          "contact_model (here or evaluate's) says otherwise. Raises InputError for a bad field.")
+      .def_property_readonly("jaw", [](const GraspSpec& g) {
+        return g.jaw ? py::object(toPython(jawToJson(*g.jaw))) : py::object(py::none());
+      }, "a jaw grasp's {'center', 'axis', 'width', 'approach'} (unit axis and approach), or None")
       .def("__len__", [](const GraspSpec& g) { return g.contacts.size(); })
       .def("to_dict", [](const GraspSpec& g) { return toPython(graspToJson(g)); },
            "The grasp-file form: {'id', 'contacts': [{'position', 'normal'}, ...], ['friction'], ['cone_edges']}.")
@@ -405,8 +448,30 @@ void bindEvaluation(py::module_& m) {
           },
           py::arg("line"), "A Grasp from one line of a grasp file.")
       .def("__repr__", [](const GraspSpec& g) {
+        if (g.jaw) return "Grasp(id='" + g.id + "', jaw of width " + formatValue(g.jaw->width) + ")";
         return "Grasp(id='" + g.id + "', " + std::to_string(g.contacts.size()) + " contacts)";
       });
+
+  py::class_<JawClosure>(m, "JawClosure", "What closing a jaw grasp's jaws on the surface found (close_jaws).")
+      .def_property_readonly("status", [](const JawClosure& c) { return std::string(toString(c.status)); },
+                             "'ok' (both jaws touch), 'jaws_miss' or 'jaws_cannot_close'")
+      .def_property_readonly("ok", &JawClosure::ok, "both jaws touch the object")
+      .def_property_readonly("message", [](const JawClosure& c) {
+        return c.message.empty() ? std::nullopt : std::optional<std::string>(c.message);
+      }, "why the jaws did not close, or None")
+      .def_property_readonly("positions", [](const JawClosure& c) {
+        Points3 rows(c.ok() ? 2 : 0, 3);
+        for (Eigen::Index k = 0; k < rows.rows(); ++k) rows.row(k) = c.contacts[static_cast<std::size_t>(k)].position;
+        return rows;
+      }, "2 x 3: where jaw 0 (starting at center - axis * width / 2) and jaw 1 touch (0 x 3 unless ok)")
+      .def_property_readonly("normals", [](const JawClosure& c) {
+        Points3 rows(c.ok() ? 2 : 0, 3);
+        for (Eigen::Index k = 0; k < rows.rows(); ++k) rows.row(k) = c.contacts[static_cast<std::size_t>(k)].normal;
+        return rows;
+      }, "2 x 3: the outward unit normals of the triangles hit (0 x 3 unless ok)")
+      .def_property_readonly("travel", [](const JawClosure& c) { return py::make_tuple(c.travel[0], c.travel[1]); },
+                             "how far each jaw moved from its start to its contact")
+      .def("__repr__", [](const JawClosure& c) { return "JawClosure(status='" + std::string(toString(c.status)) + "')"; });
 
   py::class_<GraspLine>(m, "GraspLine", "One line of a grasp file: a grasp, or the error that line produced.")
       .def_readonly("line", &GraspLine::line, "1-based line number")
@@ -508,7 +573,7 @@ void bindEvaluation(py::module_& m) {
              const py::handle& metrics, double friction, int cone_edges, std::optional<double> torque_scale,
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
              std::size_t memory_budget_mib, const std::string& ows_model, std::size_t max_points,
-             std::size_t max_facets, double time_limit_ms, const std::string& contact_model,
+             std::size_t max_facets, double time_limit_ms, const std::optional<std::string>& contact_model,
              double torsional_friction, const py::handle& wrench, const py::handle& gravity,
              std::optional<double> mass, double normal_tolerance_deg, std::optional<double> distance_tolerance,
              const std::string& id) {
@@ -529,7 +594,7 @@ void bindEvaluation(py::module_& m) {
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
                        "memory_budget_mib=8192, ows_model='vertex', max_points=65535, max_facets=200000, "
-                       "time_limit_ms=0.0, contact_model='hard', torsional_friction=0.01, wrench=None, gravity=None, "
+                       "time_limit_ms=0.0, contact_model=None, torsional_friction=0.01, wrench=None, gravity=None, "
                        "mass=None, normal_tolerance_deg=30.0, distance_tolerance=None, id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
@@ -546,7 +611,7 @@ void bindEvaluation(py::module_& m) {
              double friction, int cone_edges, std::optional<double> torque_scale, const std::string& cone_convention,
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
              const std::string& ows_model, std::size_t max_points, std::size_t max_facets, double time_limit_ms,
-             const std::string& contact_model, double torsional_friction, const py::handle& wrench,
+             const std::optional<std::string>& contact_model, double torsional_friction, const py::handle& wrench,
              const py::handle& gravity, std::optional<double> mass, double normal_tolerance_deg,
              std::optional<double> distance_tolerance, std::optional<int> threads) {
             const EvaluationOptions options = withWorkLimits(
@@ -578,6 +643,17 @@ void bindEvaluation(py::module_& m) {
                        "any is evaluated. normal_tolerance_deg, distance_tolerance: the contact check of evaluate().\n\n") +
            kEvalArgsDoc)
               .c_str())
+      .def(
+          "close_jaws",
+          [](const PyGraspedObject& o, const GraspSpec& grasp) {
+            if (!grasp.jaw) throw InputError("grasp " + grasp.id + " is not a jaw grasp (Grasp.from_jaw)");
+            py::gil_scoped_release release;
+            return closeJaws(o.object().surfaceLocator(), *grasp.jaw);
+          },
+          py::arg("grasp"),
+          "close_jaws(grasp) -> JawClosure\n\nCloses the jaws of a jaw grasp (Grasp.from_jaw) on the surface, as "
+          "evaluate does: each jaw's contact is its first surface hit from outside along the axis, within the "
+          "width. status 'jaws_miss' or 'jaws_cannot_close' (a jaw starts inside the object) when they do not close.")
       .def(
           "sample_surface",
           [](const PyGraspedObject& o, std::size_t count, std::uint64_t seed) {

@@ -42,3 +42,13 @@ def analysis(obj: graspq.GraspedObject, grasp: graspq.Grasp) -> float:
     plots.plot_pair(obj, grasp, grasp, surfaces=True)
     del admitted, plan
     return lowest + (limit.intensity if limit is not None else 0.0) + (tau.tau_b or 0.0) + (surface.qows or 0.0)
+
+
+def jaws(obj: graspq.GraspedObject) -> float:
+    grasp = graspq.Grasp.from_jaw([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.08, [0.0, 0.0, 1.0], id="pinch")
+    closure: graspq.JawClosure = obj.close_jaws(grasp)
+    status: str = closure.status
+    travel: Tuple[float, float] = closure.travel
+    quality = obj.evaluate(grasp, contact_model=graspq.ContactModel.SOFT)
+    del status
+    return travel[0] + (quality.q1 or 0.0)

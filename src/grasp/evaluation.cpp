@@ -11,6 +11,7 @@
 #include <set>
 #include <tuple>
 
+#include "graspq/grasp/jaw.h"
 #include "graspq/grasp/quality_record.h"
 
 namespace graspq {
@@ -59,6 +60,7 @@ EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOp
   EvaluationOptions options = defaults;
   if (grasp.friction) options.friction.friction = *grasp.friction;
   if (grasp.cone_edges) options.friction.cone_edges = *grasp.cone_edges;
+  if (grasp.jaw) options.friction.contact = defaults.jaw_contact_model;
   if (grasp.contact_model) options.friction.contact = *grasp.contact_model;
   if (grasp.torsional_friction) options.friction.torsional_friction = *grasp.torsional_friction;
   return options;
@@ -196,6 +198,21 @@ GraspEvaluation evaluateChecked(const GraspedObject& object, const GraspSpec& gr
   out.ows_model = options.ows_model;
   for (std::string& w : checkContacts(object, grasp, check)) out.warnings.push_back(std::move(w));  // not timed
   object.prepare(options);  // object set-up, not timed
+  if (grasp.jaw) {
+    out.jaw = grasp.jaw;
+    const JawClosure closure = closeJaws(object.surfaceLocator(), *grasp.jaw);  // not timed, as snapping
+    if (!closure.ok()) {
+      out.quality.status = closure.status;
+      out.quality.method = options.method;
+      out.quality.message = closure.message;
+      return out;
+    }
+    out.contacts.assign(closure.contacts.begin(), closure.contacts.end());
+    const auto start = std::chrono::steady_clock::now();
+    out.quality = object.evaluate(out.contacts, options);
+    out.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
   GraspSpec snapped = grasp;
   out.snapped = snapGrasp(snapped, object);  // not timed either
   if (check.enabled) {
@@ -240,7 +257,7 @@ std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::sp
   const ResolvedCheck check = resolveCheck(object, check_options);
   // The surface locator, before the parallel loop, when a contact will need it.
   const bool locate = std::any_of(grasps.begin(), grasps.end(), [&](const GraspSpec& g) {
-    return !g.contacts_without_normal.empty() || (check.enabled && !g.contacts.empty());
+    return g.jaw || !g.contacts_without_normal.empty() || (check.enabled && !g.contacts.empty());
   });
   if (locate) object.surfaceLocator();
   // Object set-up for every friction model of the batch, once, before the parallel loop: the
@@ -313,6 +330,12 @@ nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped) {
   return moved;
 }
 
+nlohmann::ordered_json contactsJson(std::span<const Contact> contacts) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const Contact& c : contacts) out.push_back({{"position", toJson(c.position)}, {"normal", toJson(c.normal)}});
+  return out;
+}
+
 nlohmann::ordered_json surfaceReportInModel(const nlohmann::ordered_json& report, const GraspedObject& object,
                                            std::span<const Contact> contacts, const FrictionModel& model,
                                            OwsModel ows_model) {
@@ -354,7 +377,8 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
     own_models = own_models || c.model.has_value();
     soft = soft || c.model == ContactModel::kSoft;
   }
-  if (evaluation.model.contact != ContactModel::kHard || own_models) {
+  // (always for a jaw grasp, whose default is soft: so that its record reads back the same)
+  if (evaluation.model.contact != ContactModel::kHard || own_models || evaluation.jaw) {
     record["contact_model"] = std::string(toString(evaluation.model.contact));
   }
   if (own_models) {
@@ -367,6 +391,12 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
     record["ows_model"] = std::string(toString(evaluation.ows_model));
   }
   if (!evaluation.snapped.empty()) record["snapped"] = snappedJson(evaluation.snapped);
+  if (evaluation.jaw) {
+    const JawSpec& jaw = *evaluation.jaw;
+    record["jaw"] = {{"center", toJson(jaw.center)}, {"axis", toJson(jaw.axis)}, {"width", jaw.width},
+                     {"approach", toJson(jaw.approach)}};
+    record["jaw_contacts"] = contactsJson(evaluation.contacts);
+  }
   if (!evaluation.warnings.empty()) record["warnings"] = evaluation.warnings;
   return record;
 }

@@ -1,6 +1,7 @@
 #include "graspq/grasp/grasp_file.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <limits>
 #include <cmath>
@@ -97,13 +98,14 @@ Eigen::Vector3d readVector3(const nlohmann::json& object, const char* key, const
 
 // The keys a grasp line may set, those of a contact, and the keys graspq's own records add (eval,
 // plan), which a grasp line read back may carry and which are ignored without a word.
-constexpr std::array<std::string_view, 6> kGraspKeys{"id", "contacts", "friction", "cone_edges", "contact_model",
-                                                     "torsional_friction"};
+constexpr std::array<std::string_view, 7> kGraspKeys{"id", "contacts", "friction", "cone_edges", "contact_model",
+                                                     "torsional_friction", "jaw"};
+constexpr std::array<std::string_view, 4> kJawKeys{"center", "axis", "width", "approach"};
 constexpr std::array<std::string_view, 3> kContactKeys{"position", "normal", "contact_model"};
-constexpr std::array<std::string_view, 21> kRecordKeys{
+constexpr std::array<std::string_view, 22> kRecordKeys{
     "force_closure", "q1",       "qows",     "qellipsoid", "qtws",           "msv",           "isotropy",
     "resistance",    "volume",   "method",   "status",     "message",        "time_us",       "facets_built",
-    "full_hull_facets", "ows_model", "contact_models", "snapped", "warnings", "rank", "candidate"};
+    "full_hull_facets", "ows_model", "contact_models", "snapped", "warnings", "rank", "candidate", "jaw_contacts"};
 
 std::size_t levenshtein(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -147,7 +149,66 @@ ContactModel readContactModel(const nlohmann::json& value, const std::string& wh
   }
 }
 
+/// "(x, y, z)" with 6 significant digits.
+std::string vectorText(const Eigen::Vector3d& v) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g, %.6g)", v.x(), v.y(), v.z());
+  return buffer;
+}
+
+JawSpec readJaw(const nlohmann::json& value, const std::string& at, const std::string& where,
+                std::vector<std::string>& warnings) {
+  const std::string jaw_where = at + ": jaw";
+  if (!value.is_object()) {
+    throw InputError(jaw_where + ": must be an object with \"center\", \"axis\", \"width\" and \"approach\"");
+  }
+  warnUnknownKeys(value, kJawKeys, {}, where + ": jaw", warnings);
+  JawSpec jaw;
+  jaw.center = readVector3(value, "center", jaw_where);
+  jaw.axis = readVector3(value, "axis", jaw_where);
+  const auto width = value.find("width");
+  if (width == value.end()) throw InputError(jaw_where + ": missing \"width\"");
+  if (!width->is_number()) throw InputError(jaw_where + ": \"width\" must be a number");
+  jaw.width = width->get<double>();
+  jaw.approach = readVector3(value, "approach", jaw_where);
+  validateJaw(jaw, jaw_where, &warnings);
+  return jaw;
+}
+
 }  // namespace
+
+void validateJaw(JawSpec& jaw, const std::string& where, std::vector<std::string>* warnings) {
+  if (!jaw.center.allFinite()) throw InputError(where + ": \"center\" is not finite");
+  if (!(std::isfinite(jaw.width) && jaw.width > 0.0 && jaw.width <= kMaxCoordinate)) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.6g", jaw.width);
+    throw InputError(where + ": \"width\" must be in (0, 1e9], got " + buffer);
+  }
+  const auto unit = [&](Eigen::Vector3d& v, const char* key) {
+    if (!v.allFinite()) throw InputError(where + ": \"" + key + "\" is not finite");
+    const double length = v.norm();
+    if (!(length > 0.0)) throw InputError(where + ": \"" + key + "\" has zero length");
+    if (std::abs(length - 1.0) > 1e-12) v /= length;
+  };
+  unit(jaw.axis, "axis");
+  unit(jaw.approach, "approach");
+  const double cosine = jaw.axis.dot(jaw.approach);
+  // sin(1 degree)
+  if (jaw.axis.cross(jaw.approach).norm() < 0.0174524064372835) {
+    throw InputError(where + ": \"approach\" " + vectorText(jaw.approach) + " is parallel to the \"axis\" " +
+                     vectorText(jaw.axis) + " (within 1 degree): it must be orthogonal to it");
+  }
+  if (std::abs(cosine) > 1e-9) {
+    jaw.approach = (jaw.approach - cosine * jaw.axis).normalized();
+    if (warnings != nullptr) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%.3g", 90.0 - std::acos(std::min(1.0, std::abs(cosine))) * 57.29577951308232);
+      warnings->push_back(where + ": \"approach\" is " + buffer +
+                          " degrees off orthogonal to the axis: its component along the axis was removed, giving " +
+                          vectorText(jaw.approach));
+    }
+  }
+}
 
 std::string closestKey(std::string_view key, std::span<const std::string_view> known) {
   // A key far longer than every known one is no typo of them (and is not worth the quadratic cost).
@@ -181,9 +242,19 @@ GraspSpec parseGrasp(const nlohmann::json& object, const std::string& where, con
   const std::string at = where + ": grasp " + grasp.id;
   warnUnknownKeys(object, kGraspKeys, kRecordKeys, where, grasp.warnings);
   const auto contacts = object.find("contacts");
-  if (contacts == object.end() || !contacts->is_array()) throw InputError(at + ": missing \"contacts\" array");
-  if (contacts->empty()) throw InputError(at + ": a grasp needs at least 1 contact");
-  for (std::size_t i = 0; i < contacts->size(); ++i) {
+  const auto jaw = object.find("jaw");
+  if (jaw != object.end() && contacts != object.end()) {
+    throw InputError(at + ": give either \"contacts\" or \"jaw\", not both (a jaw grasp's contacts are found by "
+                     "closing the jaws)");
+  }
+  if (jaw != object.end()) {
+    grasp.jaw = readJaw(*jaw, at, where, grasp.warnings);
+  } else if (contacts == object.end() || !contacts->is_array()) {
+    throw InputError(at + ": missing \"contacts\" array (or a \"jaw\")");
+  } else if (contacts->empty()) {
+    throw InputError(at + ": a grasp needs at least 1 contact");
+  }
+  for (std::size_t i = 0; !grasp.jaw && i < contacts->size(); ++i) {
     const nlohmann::json& c = (*contacts)[i];
     const std::string contact_where = at + ": contact " + std::to_string(i);
     if (!c.is_object()) throw InputError(contact_where + ": must be an object with \"position\" and \"normal\"");
@@ -318,12 +389,22 @@ nlohmann::json graspToJson(const GraspSpec& grasp) {
     if (c.model) contact["contact_model"] = std::string(toString(*c.model));
     contacts.push_back(std::move(contact));
   }
-  nlohmann::json out = {{"id", grasp.id}, {"contacts", contacts}};
+  nlohmann::json out = {{"id", grasp.id}};
+  if (grasp.jaw) {
+    out["jaw"] = jawToJson(*grasp.jaw);
+  } else {
+    out["contacts"] = contacts;
+  }
   if (grasp.friction) out["friction"] = *grasp.friction;
   if (grasp.cone_edges) out["cone_edges"] = *grasp.cone_edges;
   if (grasp.contact_model) out["contact_model"] = std::string(toString(*grasp.contact_model));
   if (grasp.torsional_friction) out["torsional_friction"] = *grasp.torsional_friction;
   return out;
+}
+
+nlohmann::json jawToJson(const JawSpec& jaw) {
+  const auto array = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  return {{"center", array(jaw.center)}, {"axis", array(jaw.axis)}, {"width", jaw.width}, {"approach", array(jaw.approach)}};
 }
 
 std::vector<SnappedContact> snapContactsWithoutNormal(GraspSpec& grasp, const SurfaceLocator& locator) {

@@ -5,13 +5,15 @@
 namespace graspq {
 namespace {
 
-constexpr std::array<NamedValue<QualityStatus>, 6> kStatusNames{{
+constexpr std::array<NamedValue<QualityStatus>, 8> kStatusNames{{
     {QualityStatus::kOk, "ok"},
     {QualityStatus::kNotForceClosure, "not_force_closure"},
     {QualityStatus::kDegenerateInput, "degenerate_input"},
     {QualityStatus::kNumericalFailure, "numerical_failure"},
     {QualityStatus::kLimitExceeded, "limit_exceeded"},
     {QualityStatus::kTimeLimit, "time_limit"},
+    {QualityStatus::kJawsMiss, "jaws_miss"},
+    {QualityStatus::kJawsCannotClose, "jaws_cannot_close"},
 }};
 
 constexpr std::array<NamedValue<Metric>, 8> kMetricNames{{

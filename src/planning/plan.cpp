@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "graspq/grasp/evaluation.h"
+#include "graspq/grasp/jaw.h"
 #include "graspq/grasp/quality_record.h"
 
 namespace graspq {
@@ -76,7 +77,7 @@ struct WorkerState {
   explicit WorkerState(std::size_t top, RankingMetric metric) : best(top, metric) {}
   TopGrasps best;
   std::size_t candidates = 0, evaluated = 0, force_closure = 0, not_force_closure = 0, failed = 0;
-  std::size_t too_close = 0, ray_missed = 0;
+  std::size_t too_close = 0, ray_missed = 0, jaws = 0;
 };
 
 const PlanOptions& validated(const PlanOptions& options) {
@@ -101,6 +102,10 @@ constexpr std::array<NamedValue<ContactSampler>, 2> kSamplerNames{{
     {ContactSampler::kUniform, "uniform"},
     {ContactSampler::kAntipodal, "antipodal"},
 }};
+constexpr std::array<NamedValue<Gripper>, 2> kGripperNames{{
+    {Gripper::kContacts, "contacts"},
+    {Gripper::kJaw, "jaw"},
+}};
 constexpr std::array<NamedValue<RankingMetric>, 2> kRankingMetricNames{{
     {RankingMetric::kQows, "qows"},
     {RankingMetric::kQ1, "q1"},
@@ -114,6 +119,12 @@ ContactSampler parseContactSampler(std::string_view name) {
 RankingMetric parseRankingMetric(std::string_view name) {
   return parseName(std::span<const NamedValue<RankingMetric>>(kRankingMetricNames), name, "ranking metric");
 }
+
+Gripper parseGripper(std::string_view name) {
+  return parseName(std::span<const NamedValue<Gripper>>(kGripperNames), name, "gripper");
+}
+
+std::string_view toString(Gripper gripper) { return nameOf(std::span<const NamedValue<Gripper>>(kGripperNames), gripper); }
 
 std::string_view toString(ContactSampler sampler) {
   return nameOf(std::span<const NamedValue<ContactSampler>>(kSamplerNames), sampler);
@@ -139,7 +150,25 @@ void validatePlanOptions(const PlanOptions& options) {
     throw InputError("the antipodal sampler draws 2 or 3 contacts, got contacts " + std::to_string(options.contacts) +
                      " (use the uniform sampler)");
   }
+  if (options.gripper == Gripper::kJaw) {
+    if (options.sampler != ContactSampler::kAntipodal || options.contacts != 2) {
+      throw InputError("jaw grasps are drawn by the antipodal sampler with 2 contacts");
+    }
+    if (!(std::isfinite(options.max_width) && options.max_width > 0.0)) {
+      throw InputError("jaw grasps need a max width that is finite and > 0, got " + std::to_string(options.max_width));
+    }
+    if (options.jaw_margin && !(std::isfinite(*options.jaw_margin) && *options.jaw_margin >= 0.0)) {
+      throw InputError("the jaw margin must be finite and >= 0");
+    }
+  }
   validateFrictionModel(options.friction);
+  validateFrictionModel(candidateFriction(options));
+}
+
+FrictionModel candidateFriction(const PlanOptions& options) {
+  FrictionModel model = options.friction;
+  if (options.gripper == Gripper::kJaw) model.contact = options.jaw_contact_model;
+  return model;
 }
 
 std::mt19937_64 candidateGenerator(std::uint64_t seed, std::size_t index) { return sampleGenerator(seed, index); }
@@ -151,6 +180,7 @@ CandidateDrawer::CandidateDrawer(const GraspedObject& object, const PlanOptions&
       // Far below any mesh feature, far above the rounding of a ray's own starting triangle.
       self_hit_distance_(1e-9 * object.properties().rho) {
   if (options_.sampler == ContactSampler::kAntipodal) locator_ = &object_.surfaceLocator();
+  jaw_margin_ = options_.jaw_margin.value_or(0.05 * object.properties().rho);
 }
 
 Candidate CandidateDrawer::draw(std::size_t index) const {
@@ -185,6 +215,30 @@ Candidate CandidateDrawer::draw(std::size_t index) const {
       candidate.contacts.push_back({hits.back().point.position, hits.back().point.normal});
     }
   }
+  if (options_.gripper == Gripper::kJaw) {
+    const Eigen::Vector3d p = candidate.contacts[0].position, q = candidate.contacts[1].position;
+    const double distance = (q - p).norm();
+    if (!(distance > 0.0)) {
+      candidate.rejection = CandidateRejection::kRayMissed;
+      return candidate;
+    }
+    JawSpec jaw;
+    jaw.center = 0.5 * (p + q);
+    jaw.axis = (q - p) / distance;
+    jaw.width = std::min(options_.max_width, distance + jaw_margin_);
+    Eigen::Vector3d t1, t2;
+    tangentBasis(jaw.axis, t1, t2);
+    const double angle = 2.0 * std::numbers::pi * std::uniform_real_distribution<double>(0.0, 1.0)(random);
+    jaw.approach = std::cos(angle) * t1 + std::sin(angle) * t2;
+    validateJaw(jaw, "candidate " + std::to_string(index));  // as eval reads it back: the same numbers
+    const JawClosure closure = closeJaws(*locator_, jaw);
+    candidate.jaw = jaw;
+    if (!closure.ok()) {
+      candidate.rejection = CandidateRejection::kJawsDidNotClose;
+      return candidate;
+    }
+    candidate.contacts.assign(closure.contacts.begin(), closure.contacts.end());
+  }
   if (tooClose(candidate.contacts, options_.min_separation)) candidate.rejection = CandidateRejection::kTooClose;
   return candidate;
 }
@@ -205,7 +259,7 @@ EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel 
 PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, const std::atomic<bool>* stop,
                       PlanProgress* progress) {
   validatePlanOptions(options);
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
+  const EvaluationOptions evaluation = planEvaluationOptions(candidateFriction(options), options.ows_model);
   validateEvaluationOptions(evaluation);
   // Object set-up, built once here and then only read by every thread: the OWS and its support
   // index, and (antipodal) the surface locator inside the drawer.
@@ -238,7 +292,7 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
           ++state.force_closure;
           if (progress != nullptr) progress->force_closure.fetch_add(1, std::memory_order_relaxed);
           if (state.best.admits(rankValue(quality, options.metric), i)) {
-            state.best.offer({i, std::move(candidate.contacts), std::move(quality), time_us});
+            state.best.offer({i, std::move(candidate.contacts), candidate.jaw, std::move(quality), time_us});
           }
         } else if (quality.status == QualityStatus::kNotForceClosure) {
           ++state.not_force_closure;
@@ -247,6 +301,8 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
         }
       } else if (candidate.rejection == CandidateRejection::kTooClose) {
         ++state.too_close;
+      } else if (candidate.rejection == CandidateRejection::kJawsDidNotClose) {
+        ++state.jaws;
       } else {
         ++state.ray_missed;
       }
@@ -269,6 +325,7 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
     result.failed += state.failed;
     result.rejected_too_close += state.too_close;
     result.rejected_ray_missed += state.ray_missed;
+    result.rejected_jaws += state.jaws;
     for (PlannedGrasp& grasp : state.best.takeUnsorted()) best.offer(std::move(grasp));
   }
   result.ranking = best.takeSorted();
@@ -282,12 +339,21 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   spec.contacts = grasp.contacts;
   spec.friction = options.friction.friction;
   spec.cone_edges = options.friction.cone_edges;
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
-  nlohmann::ordered_json record =
-      qualityRecord(spec.id, grasp.quality, evaluation.metrics, options.friction, grasp.time_us);
+  const FrictionModel friction = candidateFriction(options);
+  const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model);
+  nlohmann::ordered_json record = qualityRecord(spec.id, grasp.quality, evaluation.metrics, friction, grasp.time_us);
   if (options.ows_model != OwsModel::kVertex) record["ows_model"] = std::string(toString(options.ows_model));
   record["rank"] = rank;
   record["candidate"] = grasp.candidate;
+  if (grasp.jaw) {
+    record["contact_model"] = std::string(toString(friction.contact));
+    if (friction.contact == ContactModel::kSoft) record["torsional_friction"] = friction.torsional_friction;
+    const JawSpec& jaw = *grasp.jaw;
+    record["jaw"] = {{"center", toJson(jaw.center)}, {"axis", toJson(jaw.axis)}, {"width", jaw.width},
+                     {"approach", toJson(jaw.approach)}};
+    record["jaw_contacts"] = contactsJson(grasp.contacts);
+    return record;
+  }
   record["contacts"] = nlohmann::ordered_json(graspToJson(spec)["contacts"]);
   return record;
 }

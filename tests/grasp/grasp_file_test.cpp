@@ -150,7 +150,7 @@ TEST(GraspFile, JsonArraysAndPrettyPrintedGraspsReadLikeJsonLines) {
   ASSERT_EQ(mixed.size(), 3u);
   EXPECT_TRUE(mixed[0].grasp && mixed[2].grasp);
   EXPECT_FALSE(mixed[1].grasp);
-  EXPECT_EQ(mixed[1].error, "m.json: grasp 1: grasp c: missing \"contacts\" array");
+  EXPECT_EQ(mixed[1].error, "m.json: grasp 1: grasp c: missing \"contacts\" array (or a \"jaw\")");
   // A broken array is one clear message, not an error a line.
   try {
     readGraspText("[\n" + a + ",\n" + b + "\n", "broken.json");

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "graspq/grasp/jaw.h"
 #include "graspq/input_file.h"
 #include "graspq/types.h"
 
@@ -131,6 +132,10 @@ ViewGrasp makeViewGrasp(GraspSpec grasp, const GraspedObject& object, double fri
   view.friction = grasp.friction.value_or(friction);
   view.cone_edges = grasp.cone_edges.value_or(cone_edges);
   if (!grasp.contacts_without_normal.empty()) view.snapped = snapContactsWithoutNormal(grasp, object.surfaceLocator());
+  if (grasp.jaw) {  // a jaw grasp is drawn by the contacts its jaws find (none when they do not close)
+    const JawClosure closure = closeJaws(object.surfaceLocator(), *grasp.jaw);
+    if (closure.ok()) grasp.contacts.assign(closure.contacts.begin(), closure.contacts.end());
+  }
   view.grasp = std::move(grasp);
   return view;
 }
@@ -345,6 +350,7 @@ nlohmann::json viewData(const ViewInput& input) {
     nlohmann::json item = {{"id", g.grasp.id}, {"friction", g.friction}, {"cone_edges", g.cone_edges},
                            {"contacts", std::move(contacts)}, {"result", g.result}};
     if (g.line > 0) item["line"] = g.line;
+    if (g.grasp.jaw) item["jaw"] = jawToJson(*g.grasp.jaw);
     grasps.push_back(std::move(item));
   }
   data["grasps"] = std::move(grasps);

@@ -44,8 +44,10 @@ LoadedObject loadObject(const std::filesystem::path& path, const MeshLoadOptions
 
 // ---- grasps ---------------------------------------------------------------------------------
 
-/// The evaluation options of one grasp: `defaults` with the grasp's own "friction" and
-/// "cone_edges" (the only parameters a grasp line may set).
+/// The evaluation options of one grasp: `defaults` with the grasp's own "friction",
+/// "cone_edges", "contact_model" and "torsional_friction". The contact model of a jaw grasp is
+/// its own "contact_model", else defaults.jaw_contact_model (soft unless the user named a model);
+/// a contact's own model still overrides either.
 EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOptions& defaults);
 
 /// A contact given without a normal and moved onto the surface (snapContactsWithoutNormal()).
@@ -103,7 +105,10 @@ struct GraspEvaluation {
   OwsModel ows_model = OwsModel::kVertex;  ///< the OWS model of its options
   double time_us = 0.0;            ///< the metrics' own compute time (object set-up excluded)
   std::vector<SnapRecord> snapped;  ///< contacts moved onto the surface before evaluation
-  std::vector<Contact> contacts;   ///< the contacts as evaluated (after snapping)
+  std::vector<Contact> contacts;   ///< the contacts as evaluated (after snapping; a jaw grasp's: closeJaws())
+  /// A jaw grasp's jaw; its contacts are empty when the jaws did not close (quality.status
+  /// kJawsMiss or kJawsCannotClose, with its message).
+  std::optional<JawSpec> jaw;
   /// The grasp's own (GraspSpec::warnings: unknown keys), then the contact check's, each naming
   /// where; kept with an error record too.
   std::vector<std::string> warnings;
@@ -114,7 +119,9 @@ struct GraspEvaluation {
 };
 
 /// One grasp: resolves its options, checks its contacts against the surface (`check`; not timed),
-/// snaps contacts without a normal, prepares the object (not timed), evaluates and times.
+/// snaps contacts without a normal or closes a jaw grasp's jaws (closeJaws(); not timed), prepares
+/// the object (not timed), evaluates and times. Jaws that miss the object or cannot close on it
+/// give that status (metrics 0, nothing evaluated), not an error.
 /// @throws InputError for invalid contacts or options, a normal pointing into the object.
 GraspEvaluation evaluateGrasp(const GraspedObject& object, const GraspSpec& grasp, const EvaluationOptions& defaults,
                               const ContactCheckOptions& check = {});
@@ -146,9 +153,14 @@ std::vector<Contact> sampleUniformGrasp(const SurfaceSampler& sampler, int conta
 /// The "snapped" array of a record: [{"contact", "distance", "position", "normal"}].
 nlohmann::ordered_json snappedJson(std::span<const SnapRecord> snapped);
 
+/// [{"position", "normal"}] of contacts (a jaw grasp's "jaw_contacts").
+nlohmann::ordered_json contactsJson(std::span<const Contact> contacts);
+
 /// The `graspq eval` record of an evaluation (qualityRecord(), "ows_model" when it is not the
-/// default vertex model and an OWS metric was computed, "snapped", "warnings" when there are
-/// any), or its error record (with its "warnings") when the grasp was invalid.
+/// default vertex model and an OWS metric was computed, "snapped", for a jaw grasp its "jaw" and
+/// the "jaw_contacts" found ([{"position", "normal"}], empty when the jaws did not close),
+/// "warnings" when there are any), or its error record (with its "warnings") when the grasp was
+/// invalid.
 nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const MetricSelection& metrics);
 
 /// A `graspq surface` report (surfaceReport()) with its "q_ows" in `ows_model`: for the face model,

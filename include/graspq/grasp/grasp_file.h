@@ -4,6 +4,9 @@
 /// {"id": "g0", "contacts": [{"position": [x,y,z], "normal": [x,y,z]}, ...],
 ///  "friction": 0.5, "cone_edges": 8, "contact_model": "soft", "torsional_friction": 0.01}
 /// A contact may carry its own "contact_model" ("hard", "soft" or "frictionless").
+/// Instead of "contacts", a parallel-jaw grasp gives its jaws (JawSpec):
+/// {"id": "j0", "jaw": {"center": [x,y,z], "axis": [x,y,z], "width": w, "approach": [x,y,z]}}
+/// and its two contacts are found by closing the jaws on the surface (closeJaws(), grasp/jaw.h).
 /// `normal` is the outward unit surface normal at the contact. It may be omitted: such a contact is
 /// snapped to the surface before it is evaluated (snapContactsWithoutNormal). `friction`,
 /// `cone_edges`, `contact_model` and `torsional_friction` are optional and override the defaults for that grasp; `id` is optional (default
@@ -24,6 +27,25 @@ namespace graspq {
 
 class SurfaceLocator;
 
+/// A parallel-jaw gripper placed around the object: its two jaws start at center -/+ axis *
+/// width / 2 and close along the axis towards each other; `approach` is the direction the gripper
+/// travels towards the object (used by pose perturbations and the viewer, not by closing).
+struct JawSpec {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();      ///< unit
+  double width = 0.0;                                   ///< > 0, the jaws' opening
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();  ///< unit, orthogonal to axis
+};
+
+/// Makes `jaw` valid or says why it cannot be (docs/inputs.md): every number finite, axis and
+/// approach non-zero, width in (0, 1e9]. axis and approach are divided by their length unless
+/// already unit to 1e-12 (so that a line graspq wrote reads back bit for bit). An approach more
+/// than 1e-9 (in cosine) off orthogonal to the axis has its component along the axis removed
+/// (Gram-Schmidt), with a warning in `warnings` naming `where`; an approach within 1 degree of
+/// the axis (or of its opposite) is refused: it does not say which way the gripper comes.
+/// @throws InputError naming `where` and the field.
+void validateJaw(JawSpec& jaw, const std::string& where, std::vector<std::string>* warnings = nullptr);
+
 /// One grasp as read from a file.
 struct GraspSpec {
   std::string id;
@@ -42,6 +64,8 @@ struct GraspSpec {
   /// kept in Contact::model, overrides this one).
   std::optional<ContactModel> contact_model;
   std::optional<double> torsional_friction;  ///< "torsional_friction": overrides the default gamma
+  /// "jaw": a parallel-jaw grasp (then `contacts` is empty until closeJaws() finds them).
+  std::optional<JawSpec> jaw;
 };
 
 /// Parses one grasp object. `where` names the source ("file.jsonl:3") for messages. A key it does
@@ -75,8 +99,12 @@ std::vector<GraspLine> readGraspFile(const std::filesystem::path& path);
 std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name);
 
 /// The JSON form of a grasp (the input format), so that outputs can be fed back to `eval`.
-/// A contact of contacts_without_normal is written without "normal".
+/// A contact of contacts_without_normal is written without "normal"; a jaw grasp is written with
+/// its "jaw" (jawToJson()) and without "contacts".
 nlohmann::json graspToJson(const GraspSpec& grasp);
+
+/// {"center", "axis", "width", "approach"}.
+nlohmann::json jawToJson(const JawSpec& jaw);
 
 /// A contact moved onto the surface.
 struct SnappedContact {

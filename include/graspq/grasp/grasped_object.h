@@ -80,6 +80,9 @@ struct EvaluationOptions {
   /// partial-hull expansion, every ~1,000 facets qhull creates and every 2,048 OWS points of
   /// brute's support function.
   double time_limit_ms = 0.0;
+  /// The contact model of a jaw grasp's contacts when its grasp line names none (grasp/jaw.h,
+  /// resolveGraspOptions()); a front end whose user names a model sets it here too.
+  ContactModel jaw_contact_model = ContactModel::kSoft;
 };
 
 /// The options of `method` with every metric it computes (qtws only with task wrenches).

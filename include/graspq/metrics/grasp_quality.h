@@ -26,10 +26,15 @@ enum class QualityStatus {
   /// the method was stopped at the per-grasp time limit (EvaluationOptions::time_limit_ms);
   /// metrics 0
   kTimeLimit,
+  /// a jaw grasp (grasp/jaw.h) whose jaws meet no surface between them: no contact; metrics 0
+  kJawsMiss,
+  /// a jaw grasp whose jaws cannot close on the object: a jaw starts inside it (the object is
+  /// wider than the jaws' width along their axis there); metrics 0
+  kJawsCannotClose,
 };
 
 /// "ok", "not_force_closure", "degenerate_input", "numerical_failure", "limit_exceeded",
-/// "time_limit".
+/// "time_limit", "jaws_miss", "jaws_cannot_close".
 std::span<const NamedValue<QualityStatus>> qualityStatusNames();
 std::string_view toString(QualityStatus status);
 

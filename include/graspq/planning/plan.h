@@ -10,12 +10,14 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/grasped_object.h"
 
 namespace graspq {
@@ -31,6 +33,16 @@ enum class ContactSampler {
   kAntipodal,
 };
 
+/// What holds the object: point contacts, or a parallel-jaw gripper (JawSpec, grasp/jaw.h).
+enum class Gripper {
+  kContacts,  ///< n contacts drawn by the sampler
+  /// a jaw grasp around each antipodal pair (the antipodal sampler with n = 2): center at the
+  /// pair's midpoint, axis along it, width min(max_width, pair distance + jaw margin), approach a
+  /// random direction orthogonal to the axis (from the candidate's generator); its contacts are
+  /// found by closing the jaws (closeJaws()), not taken from the pair
+  kJaw,
+};
+
 /// Which value ranks the grasps.
 enum class RankingMetric { kQows, kQ1 };
 
@@ -38,6 +50,9 @@ enum class RankingMetric { kQows, kQ1 };
 ContactSampler parseContactSampler(std::string_view name);
 /// "qows" / "q1"; @throws InputError naming the known metrics.
 RankingMetric parseRankingMetric(std::string_view name);
+/// "contacts" / "jaw"; @throws InputError naming the known grippers.
+Gripper parseGripper(std::string_view name);
+std::string_view toString(Gripper gripper);
 std::string_view toString(ContactSampler sampler);
 std::string_view toString(RankingMetric metric);
 
@@ -53,13 +68,22 @@ struct PlanOptions {
   ContactSampler sampler = ContactSampler::kUniform;
   FrictionModel friction;  ///< mu and d of every candidate (default 0.5, 8)
   OwsModel ows_model = OwsModel::kVertex;  ///< the OWS of Q_OWS (docs/ows-model.md)
+  Gripper gripper = Gripper::kContacts;
+  /// kJaw: the widest the jaws open, > 0 (mesh length unit).
+  double max_width = 0.0;
+  /// kJaw: how much wider than the antipodal pair the jaws open, >= 0; unset: 5% of the
+  /// object's rho.
+  std::optional<double> jaw_margin;
+  /// kJaw: the contact model of the jaws' contacts (friction.contact is that of point contacts).
+  ContactModel jaw_contact_model = ContactModel::kSoft;
   /// Candidates a worker takes at a time (the grain of tbb::parallel_for); a stop request is
   /// seen between candidates, so it only bounds scheduling overhead.
   std::size_t chunk = 16;
 };
 
 /// @throws InputError naming the first bad option (n < 1, S < 1, K < 1, antipodal with n other
-/// than 2 or 3, negative or non-finite min_separation, threads < 0, a bad friction model).
+/// than 2 or 3, negative or non-finite min_separation, threads < 0, a bad friction model; for
+/// jaws: not the antipodal sampler with n = 2, max_width not finite and > 0, a negative margin).
 void validatePlanOptions(const PlanOptions& options);
 
 /// Why a candidate was not evaluated.
@@ -67,12 +91,14 @@ enum class CandidateRejection {
   kNone,
   kTooClose,   ///< two contacts closer than min_separation
   kRayMissed,  ///< antipodal: a ray from the first contact found no far side
+  kJawsDidNotClose,  ///< jaw: the jaws missed the object or could not close on it (closeJaws())
 };
 
 /// One drawn candidate.
 struct Candidate {
   std::vector<Contact> contacts;  ///< on the surface, outward unit face normals
   CandidateRejection rejection = CandidateRejection::kNone;
+  std::optional<JawSpec> jaw;  ///< Gripper::kJaw: the jaws (contacts: where they closed)
 };
 
 /// The generator of candidate `index`: sampleGenerator(seed, index) (grasp/evaluation.h), the
@@ -95,12 +121,14 @@ class CandidateDrawer {
   SurfaceSampler sampler_;
   const SurfaceLocator* locator_ = nullptr;  // antipodal only
   double self_hit_distance_;                 // rays ignore hits closer than this to their origin
+  double jaw_margin_ = 0.0;                  // kJaw
 };
 
 /// A grasp of the ranking.
 struct PlannedGrasp {
   std::size_t candidate = 0;  ///< index of the candidate (its generator is (seed, index))
   std::vector<Contact> contacts;
+  std::optional<JawSpec> jaw;  ///< a jaw grasp's jaws
   GraspQuality quality;  ///< `support` method, q1 and qows
   double time_us = 0.0;  ///< the evaluation's own compute time
 };
@@ -115,6 +143,7 @@ struct PlanResult {
   std::size_t failed = 0;  ///< other statuses (degenerate input, numerical failure)
   std::size_t rejected_too_close = 0;
   std::size_t rejected_ray_missed = 0;
+  std::size_t rejected_jaws = 0;  ///< jaw candidates whose jaws did not close
   bool stopped = false;  ///< a stop request ended the run before all S candidates
   double seconds = 0.0;  ///< wall time of the parallel loop (object set-up excluded)
   int threads = 0;       ///< threads used
@@ -134,6 +163,10 @@ int planThreadCount(const PlanOptions& options);
 /// (what `graspq eval` does by default, so that it reproduces every value of the ranking).
 EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model = OwsModel::kVertex);
 
+/// The friction model a candidate of `options` is evaluated with: options.friction, with the
+/// contact model options.jaw_contact_model for jaw grasps.
+FrictionModel candidateFriction(const PlanOptions& options);
+
 /// Samples options.samples candidates, evaluates them in parallel (a tbb::task_arena of
 /// options.threads threads, tbb::parallel_for over chunks of candidates) and keeps the best
 /// options.top force-closure grasps by options.metric in bounded heaps (one per thread, merged
@@ -148,7 +181,9 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
                       PlanProgress* progress = nullptr);
 
 /// The `graspq eval` record of a planned grasp, plus its rank, candidate index and the grasp itself
-/// in the grasp file format (id "candidate-<index>"), so that the line can be fed back to eval.
+/// in the grasp file format (id "candidate-<index>"), so that the line can be fed back to eval: a
+/// jaw grasp as its "jaw" (with its "contact_model" and, soft, "torsional_friction", so that eval
+/// closes the same jaws with the same model) and the "jaw_contacts" found.
 nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, const PlanOptions& options);
 
 }  // namespace graspq
