@@ -19,26 +19,50 @@ enum class JawOutcome { kTouches, kMisses, kStartsInside };
 
 struct JawResult {
   JawOutcome outcome = JawOutcome::kMisses;
-  RayHit hit;
-  double first_distance = 0.0;  // the first crossing's distance (kStartsInside)
+  RayHit hit;                   // kTouches: the contact, its distance from this jaw's start
+  double first_distance = 0.0;  // kStartsInside: the first crossing's distance from this jaw's start
 };
 
-JawResult closeOneJaw(const SurfaceLocator& locator, const Eigen::Vector3d& start, const Eigen::Vector3d& direction,
-                      double width) {
-  const double tolerance = 1e-9 * width;
-  const std::vector<RayHit> hits = locator.rayHits(start, direction, -tolerance);
+/// Jaw k from the crossings `hits` of the one ray from jaw 0's start along the axis (ascending
+/// distance t, equal t by triangle index). Jaw 0 looks at them in order, jaw 1 (distance w - t,
+/// closing along -axis) backwards from its start at t = w: the same crossings a ray of its own
+/// would find, without a second ray cast.
+JawResult readJaw(const std::vector<RayHit>& hits, const Eigen::Vector3d& axis, double width, double tolerance, int k) {
   JawResult result;
-  if (hits.empty()) return result;
-  // Inside or outside is read from the first crossing ahead, however far: a jaw inside a large
-  // object may cross nothing within the width.
-  const double first = hits.front().distance;
-  result.first_distance = first;
-  for (const RayHit& hit : hits) {
-    if (hit.distance > first + tolerance) break;
-    if (hit.point.normal.dot(direction) < 0.0) {  // the ray enters the object here
-      if (hit.distance > width + tolerance) return result;  // beyond the other jaw: a miss
+  const double facing = k == 0 ? -1.0 : 1.0;  // sign of normal . axis where the jaw enters the object
+  if (k == 0) {
+    if (hits.empty()) return result;
+    // Inside or outside is read from the first crossing ahead, however far: a jaw inside a large
+    // object may cross nothing within the width.
+    const double first = hits.front().distance;
+    result.first_distance = first;
+    for (const RayHit& hit : hits) {
+      if (hit.distance > first + tolerance) break;
+      if (facing * hit.point.normal.dot(axis) > 0.0) {  // the ray enters the object here
+        if (hit.distance > width + tolerance) return result;  // beyond the other jaw: a miss
+        result.outcome = JawOutcome::kTouches;
+        result.hit = hit;
+        return result;
+      }
+    }
+    result.outcome = JawOutcome::kStartsInside;
+    return result;
+  }
+  // Jaw 1: the crossings before its start (t < w + tol), nearest to it first. With none, the
+  // segment between the jaws crosses no surface: jaw 1 is where jaw 0 is (readJaw(0) decides
+  // whether that is inside), so it misses.
+  std::size_t end = 0;
+  while (end < hits.size() && hits[end].distance <= width + tolerance) ++end;
+  if (end == 0) return result;
+  const double first = hits[end - 1].distance;  // the nearest to jaw 1
+  result.first_distance = width - first;
+  std::size_t begin = end;
+  while (begin > 0 && hits[begin - 1].distance >= first - tolerance) --begin;
+  for (std::size_t i = begin; i < end; ++i) {  // equal distances: lowest triangle index first
+    if (facing * hits[i].point.normal.dot(axis) > 0.0) {
       result.outcome = JawOutcome::kTouches;
-      result.hit = hit;
+      result.hit = hits[i];
+      result.hit.distance = width - hits[i].distance;
       return result;
     }
   }
@@ -55,9 +79,10 @@ std::array<Eigen::Vector3d, 2> jawStarts(const JawSpec& jaw) {
 
 JawClosure closeJaws(const SurfaceLocator& locator, const JawSpec& jaw) {
   const std::array<Eigen::Vector3d, 2> starts = jawStarts(jaw);
-  const std::array<Eigen::Vector3d, 2> directions = {jaw.axis, -jaw.axis};
-  std::array<JawResult, 2> jaws;
-  for (int k = 0; k < 2; ++k) jaws[k] = closeOneJaw(locator, starts[k], directions[k], jaw.width);
+  const double tolerance = 1e-9 * jaw.width;
+  const std::vector<RayHit> hits = locator.rayHits(starts[0], jaw.axis, -tolerance);
+  const std::array<JawResult, 2> jaws = {readJaw(hits, jaw.axis, jaw.width, tolerance, 0),
+                                         readJaw(hits, jaw.axis, jaw.width, tolerance, 1)};
   JawClosure closure;
   for (int k = 0; k < 2; ++k) {
     if (jaws[k].outcome != JawOutcome::kStartsInside) continue;

@@ -46,7 +46,8 @@ std::array<Eigen::Vector3d, 2> jawStarts(const JawSpec& jaw);
 /// away (the ray leaves the object there, at any distance), the jaw starts inside the object and
 /// cannot close (kJawsCannotClose, checked for both jaws before kJawsMiss). On a closed,
 /// consistently oriented mesh this is the odd-crossings rule: a point is inside exactly when the
-/// first crossing ahead of it leaves the object. Thread-safe.
+/// first crossing ahead of it leaves the object. One ray cast (from jaw 0's start along the axis)
+/// serves both jaws: jaw 1 reads the same crossings backwards from its start. Thread-safe.
 JawClosure closeJaws(const SurfaceLocator& locator, const JawSpec& jaw);
 
 }  // namespace graspq
