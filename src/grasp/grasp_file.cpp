@@ -179,6 +179,7 @@ JawSpec readJaw(const nlohmann::json& value, const std::string& at, const std::s
 
 void validateJaw(JawSpec& jaw, const std::string& where, std::vector<std::string>* warnings) {
   if (!jaw.center.allFinite()) throw InputError(where + ": \"center\" is not finite");
+  if (jaw.center.cwiseAbs().maxCoeff() > kMaxCoordinate) throw InputError(where + ": \"center\" has a coordinate beyond +-1e9");
   if (!(std::isfinite(jaw.width) && jaw.width > 0.0 && jaw.width <= kMaxCoordinate)) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.6g", jaw.width);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.h"

@@ -37,8 +37,8 @@ struct JawSpec {
   Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();  ///< unit, orthogonal to axis
 };
 
-/// Makes `jaw` valid or says why it cannot be (docs/inputs.md): every number finite, axis and
-/// approach non-zero, width in (0, 1e9]. axis and approach are divided by their length unless
+/// Makes `jaw` valid or says why it cannot be (docs/inputs.md): every number finite, the center's
+/// coordinates within +-1e9, axis and approach non-zero, width in (0, 1e9]. axis and approach are divided by their length unless
 /// already unit to 1e-12 (so that a line graspq wrote reads back bit for bit). An approach more
 /// than 1e-9 (in cosine) off orthogonal to the axis has its component along the axis removed
 /// (Gram-Schmidt), with a warning in `warnings` naming `where`; an approach within 1 degree of
