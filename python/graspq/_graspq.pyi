@@ -346,7 +346,8 @@ class GraspedObject:
                  min_distance: float = 0.0) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
     def plan(self, contacts: int, *, samples: int = 1000, top: int = 10, metric: RankingMetricArg = "qows", seed: int = 1,
              threads: Optional[int] = None, min_separation: float = 0.0, sampler: SamplerArg = "uniform",
-             friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex") -> PlanResult: ...
+             friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex",
+             gripper: Literal["contacts", "jaw"] = "contacts", max_width: Optional[float] = None) -> PlanResult: ...
     def disturbance_surface(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
                             directions: int = 2562, friction: float = 0.5, cone_edges: int = 8,
                             cone: AdmissibleConeArg = "polyhedral", angular_tolerance: float = 1e-9,
@@ -380,6 +381,7 @@ class PlanResult:
     failed: int
     rejected_too_close: int
     rejected_ray_missed: int
+    rejected_jaws: int
     stopped: bool
     seconds: float
     threads: int

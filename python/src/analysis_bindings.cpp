@@ -39,7 +39,8 @@ struct PyPlanResult {
 
 PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
   PyPlanResult out;
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  const FrictionModel friction = candidateFriction(options);  // soft for jaw grasps
+  const EvaluationOptions evaluation = planEvaluationOptions(friction);
   for (std::size_t r = 0; r < result.ranking.size(); ++r) {
     const PlannedGrasp& planned = result.ranking[r];
     PlannedRecord record;
@@ -47,13 +48,20 @@ PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
     record.candidate = planned.candidate;
     record.record = planRecord(planned, record.rank, options);
     record.grasp.id = record.record["id"].get<std::string>();
-    record.grasp.contacts = planned.contacts;
+    if (planned.jaw) {  // a jaw grasp: its jaw and model, as the record's line
+      record.grasp.jaw = planned.jaw;
+      record.grasp.contact_model = friction.contact;
+      record.grasp.torsional_friction = friction.torsional_friction;
+    } else {
+      record.grasp.contacts = planned.contacts;
+    }
     record.grasp.friction = options.friction.friction;
     record.grasp.cone_edges = options.friction.cone_edges;
     GraspEvaluation& e = record.quality.evaluation;
     e.id = record.grasp.id;
     e.quality = planned.quality;
-    e.model = options.friction;
+    e.model = friction;
+    e.jaw = planned.jaw;
     e.ows_model = options.ows_model;
     e.time_us = planned.time_us;
     e.contacts = planned.contacts;
@@ -282,6 +290,7 @@ void bindAnalysis(py::module_& m) {
       .def_property_readonly("failed", [](const PyPlanResult& r) { return r.result.failed; }, "evaluated candidates with status numerical_failure or degenerate_input")
       .def_property_readonly("rejected_too_close", [](const PyPlanResult& r) { return r.result.rejected_too_close; }, "candidates rejected: two contacts closer than min_separation")
       .def_property_readonly("rejected_ray_missed", [](const PyPlanResult& r) { return r.result.rejected_ray_missed; }, "antipodal candidates rejected: the ray left the object nowhere")
+      .def_property_readonly("rejected_jaws", [](const PyPlanResult& r) { return r.result.rejected_jaws; }, "jaw candidates rejected: their jaws missed the object or could not close on it")
       .def_property_readonly("stopped", [](const PyPlanResult& r) { return r.result.stopped; },
                              "True when Ctrl-C ended the run early (the ranking is of what was evaluated)")
       .def_property_readonly("seconds", [](const PyPlanResult& r) { return r.result.seconds; },
@@ -389,16 +398,23 @@ void bindAnalysis(py::module_& m) {
       "plan",
       [](const PyGraspedObject& o, int contacts, std::size_t samples, std::size_t top, const std::string& metric,
          std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
-         double friction, int cone_edges, const std::string& ows_model) {
+         double friction, int cone_edges, const std::string& ows_model, const std::string& gripper,
+         std::optional<double> max_width) {
         PlanOptions options;
+        options.gripper = parseGripper(gripper);
         options.contacts = contacts;
+        if (options.gripper == Gripper::kJaw) {
+          if (!max_width) throw InputError("gripper 'jaw' needs max_width");
+          options.max_width = *max_width;
+          options.sampler = ContactSampler::kAntipodal;  // as `graspq plan --gripper jaw`
+        }
         options.samples = samples;
         options.top = top;
         options.metric = parseRankingMetric(metric);
         options.seed = seed;
         options.threads = threads.value_or(0);
         options.min_separation = min_separation;
-        options.sampler = parseContactSampler(sampler);
+        if (options.gripper == Gripper::kContacts) options.sampler = parseContactSampler(sampler);
         options.friction.friction = friction;
         options.friction.cone_edges = cone_edges;
         options.ows_model = parseOwsModel(ows_model);
@@ -408,14 +424,17 @@ void bindAnalysis(py::module_& m) {
       py::arg("contacts"), py::kw_only(), py::arg("samples") = 1000, py::arg("top") = 10, py::arg("metric") = "qows",
       py::arg("seed") = 1, py::arg("threads") = py::none(), py::arg("min_separation") = 0.0,
       py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
-      py::arg("ows_model") = "vertex",
+      py::arg("ows_model") = "vertex", py::arg("gripper") = "contacts", py::arg("max_width") = py::none(),
       "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
-      "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex') -> PlanResult\n\n"
+      "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex', gripper='contacts', max_width=None) "
+      "-> PlanResult\n\n"
       "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
       "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
       "threads None: every core), and keeps the best `top` force-closure grasps by 'qows' or 'q1'. Candidate i "
       "depends on (seed, i) only, so results do not depend on threads. Ctrl-C stops early and returns the "
-      "ranking so far (stopped=True). ows_model: the OWS of Q_OWS, 'vertex' or 'face' (as evaluate()).");
+      "ranking so far (stopped=True). ows_model: the OWS of Q_OWS, 'vertex' or 'face' (as evaluate()). "
+      "gripper='jaw' (contacts=2, max_width required): parallel-jaw grasps around antipodal pairs, soft contacts, "
+      "as `graspq plan --gripper jaw` (docs/planning.md); each PlannedGrasp.grasp is then a jaw grasp.");
   cls.def(
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,

@@ -93,3 +93,16 @@ def test_jaw_values_equal_the_command_line(cylinder, cli_eval, tmp_path):
     quality = cylinder.evaluate(grasp)
     assert record["q1"] == quality.q1 and record["qows"] == quality.qows
     assert record["jaw_contacts"] == quality.to_dict()["jaw_contacts"]
+
+
+def test_plan_jaw_grasps_evaluate_back_to_the_same_values(cylinder):
+    result = cylinder.plan(2, samples=30, top=4, gripper="jaw", max_width=0.1, threads=2)
+    assert len(result.ranking) == 4 and result.rejected_jaws >= 0
+    for planned in result.ranking:
+        grasp = planned.grasp
+        assert grasp.jaw is not None and grasp.jaw["width"] <= 0.1 and len(grasp) == 0
+        again = cylinder.evaluate(graspq.Grasp.from_json(grasp.to_json()))
+        assert again.q1 == planned.quality.q1 and again.qows == planned.quality.qows
+        assert again.contact_model == "soft"
+    with pytest.raises(graspq.InputError, match="needs max_width"):
+        cylinder.plan(2, samples=3, gripper="jaw")
