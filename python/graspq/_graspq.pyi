@@ -28,7 +28,7 @@ SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
 RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
 AdmissibleConeArg = Union[Literal["polyhedral", "circular"], AdmissibleCone]
 StatusName = Literal["ok", "not_force_closure", "degenerate_input", "numerical_failure", "limit_exceeded",
-                     "time_limit"]
+                     "time_limit", "jaws_miss", "jaws_cannot_close"]
 #: positions / normals of a batch: B x n x 3, or B arrays of n_i x 3 (ragged)
 BatchContacts = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
@@ -231,6 +231,12 @@ class Grasp:
     def positions(self) -> np.ndarray: ...
     @property
     def normals(self) -> np.ndarray: ...
+    @property
+    def jaw(self) -> Optional[Dict[str, Any]]: ...
+    @staticmethod
+    def from_jaw(center: npt.ArrayLike, axis: npt.ArrayLike, width: float, approach: npt.ArrayLike, id: str = "",
+                 friction: Optional[float] = None, cone_edges: Optional[int] = None,
+                 contact_model: Optional[ContactModelArg] = None) -> Grasp: ...
     def __len__(self) -> int: ...
     def to_dict(self) -> Dict[str, Any]: ...
     def to_json(self) -> str: ...
@@ -238,6 +244,21 @@ class Grasp:
     def from_dict(grasp: Dict[str, Any]) -> Grasp: ...
     @staticmethod
     def from_json(line: str) -> Grasp: ...
+
+
+class JawClosure:
+    @property
+    def status(self) -> StatusName: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def message(self) -> Optional[str]: ...
+    @property
+    def positions(self) -> np.ndarray: ...
+    @property
+    def normals(self) -> np.ndarray: ...
+    @property
+    def travel(self) -> Tuple[float, float]: ...
 
 
 class GraspLine:
@@ -280,7 +301,7 @@ class GraspedObject:
                  torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                  memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                  normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, id: str = "") -> Quality: ...
@@ -292,7 +313,7 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> BatchQuality: ...
@@ -303,7 +324,7 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> List[Quality]: ...
@@ -313,10 +334,11 @@ class GraspedObject:
                          torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                          task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                          memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                          normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, threads: Optional[int] = None) -> List[Quality]: ...
+    def close_jaws(self, grasp: Grasp) -> JawClosure: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...
     # (positions, normals, distances, triangles)
@@ -325,7 +347,8 @@ class GraspedObject:
                  min_distance: float = 0.0) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
     def plan(self, contacts: int, *, samples: int = 1000, top: int = 10, metric: RankingMetricArg = "qows", seed: int = 1,
              threads: Optional[int] = None, min_separation: float = 0.0, sampler: SamplerArg = "uniform",
-             friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex") -> PlanResult: ...
+             friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex",
+             gripper: Literal["contacts", "jaw"] = "contacts", max_width: Optional[float] = None) -> PlanResult: ...
     def disturbance_surface(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
                             directions: int = 2562, friction: float = 0.5, cone_edges: int = 8,
                             cone: AdmissibleConeArg = "polyhedral", angular_tolerance: float = 1e-9,
@@ -359,6 +382,7 @@ class PlanResult:
     failed: int
     rejected_too_close: int
     rejected_ray_missed: int
+    rejected_jaws: int
     stopped: bool
     seconds: float
     threads: int
