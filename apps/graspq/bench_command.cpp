@@ -21,6 +21,7 @@
 #include <map>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -43,11 +44,15 @@ struct BenchMethod {
   Method method;
   Metric metric;
   OwsModel ows_model = OwsModel::kVertex;  // of the OWS metrics (--ows-model)
+  ContactModel contact = ContactModel::kHard;  // of the grasp's contacts (--contact-model)
+  bool name_contact = false;  // several contact models are timed: the name says which
 };
 
-/// The method's name in the output: its label, with "/face" for the face OWS model.
+/// The method's name in the output: its label, with "/face" for the face OWS model and, when
+/// several contact models are timed, "/hard", "/soft" or "/frictionless".
 std::string nameOf(const BenchMethod& m) {
-  return std::string(m.label) + (m.ows_model == OwsModel::kVertex ? "" : "/" + std::string(toString(m.ows_model)));
+  return std::string(m.label) + (m.ows_model == OwsModel::kVertex ? "" : "/" + std::string(toString(m.ows_model))) +
+         (m.name_contact ? "/" + std::string(toString(m.contact)) : "");
 }
 
 /// The labels --methods accepts. Q_OWS by brute, paper and support; the ellipsoid of Borst et al.
@@ -111,11 +116,40 @@ std::vector<BenchMethod> withOwsModels(const std::vector<BenchMethod>& methods, 
   return out;
 }
 
+/// The contact models of --contact-model (comma-separated, each once, in the order given).
+std::vector<ContactModel> parseContactModels(const std::string& text) {
+  std::vector<ContactModel> chosen;
+  std::stringstream stream(text);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    const ContactModel model = parseContactModel(name);
+    if (std::find(chosen.begin(), chosen.end(), model) == chosen.end()) chosen.push_back(model);
+  }
+  if (chosen.empty()) throw InputError("--contact-model is empty");
+  return chosen;
+}
+
+/// Every method of `methods` once per contact model (interleaved with the others grasp by grasp,
+/// like every method).
+std::vector<BenchMethod> withContactModels(const std::vector<BenchMethod>& methods,
+                                           const std::vector<ContactModel>& models) {
+  std::vector<BenchMethod> out;
+  for (ContactModel model : models) {
+    for (BenchMethod m : methods) {
+      m.contact = model;
+      m.name_contact = models.size() > 1;
+      out.push_back(m);
+    }
+  }
+  return out;
+}
+
 EvaluationOptions optionsOf(const BenchMethod& m, const FrictionModel& model) {
   EvaluationOptions options;
   options.method = m.method;
   options.metrics = MetricSelection::only(m.metric);
   options.friction = model;
+  options.friction.contact = m.contact;
   options.ows_model = m.ows_model;
   if (m.metric == Metric::kResistance) options.resistance_wrench = Wrench(0, 0, -1, 0, 0, 0);
   return options;
@@ -300,14 +334,24 @@ nlohmann::ordered_json compareSetup(const GraspedObject& object, const FrictionM
 
 /// Phase 2: force-closure grasps, candidate c drawn from sampleGenerator(seed, c) (pqh decides).
 std::vector<std::vector<Contact>> sampleForceClosureGrasps(const GraspedObject& object, const FrictionModel& model,
+                                                           const std::vector<ContactModel>& contact_models,
                                                            const BenchArguments& a, int& candidates) {
   const SurfaceSampler sampler(object.mesh(), object.properties());
   std::vector<std::vector<Contact>> grasps;
   const int max_candidates = a.max_candidates > 0 ? a.max_candidates : 1000 * a.grasps;
-  const EvaluationOptions closure = optionsOf({"pqh", Method::kPqh, Metric::kQ1}, model);
+  // Force closure under every contact model timed, so that each times the same grasps.
+  std::vector<EvaluationOptions> closure;
+  for (ContactModel contact : contact_models) {
+    BenchMethod pqh{"pqh", Method::kPqh, Metric::kQ1};
+    pqh.contact = contact;
+    closure.push_back(optionsOf(pqh, model));
+  }
   for (candidates = 0; candidates < max_candidates && static_cast<int>(grasps.size()) < a.grasps; ++candidates) {
     std::vector<Contact> contacts = sampleUniformGrasp(sampler, a.contacts, a.seed, static_cast<std::size_t>(candidates));
-    if (object.evaluate(contacts, closure).force_closure) grasps.push_back(std::move(contacts));
+    if (std::all_of(closure.begin(), closure.end(),
+                    [&](const EvaluationOptions& o) { return object.evaluate(contacts, o).force_closure; })) {
+      grasps.push_back(std::move(contacts));
+    }
   }
   if (grasps.empty()) {
     throw InputError("no force-closure grasp among " + std::to_string(candidates) + " sampled candidates of " +
@@ -373,7 +417,7 @@ std::vector<double> agreement(const std::vector<Cell>& cells, const std::vector<
     for (std::string_view candidate : {"brute", "qhull-q1", "ellipsoid-qhull", "paper", "support", "pqh"}) {
       for (std::size_t c = 0; c < width && reference < 0; ++c) {
         if (methods[c].label == candidate && methods[c].metric == methods[j].metric &&
-            methods[c].ows_model == methods[j].ows_model) reference = static_cast<std::ptrdiff_t>(c);
+            methods[c].ows_model == methods[j].ows_model && methods[c].contact == methods[j].contact) reference = static_cast<std::ptrdiff_t>(c);
       }
       if (reference >= 0) break;
     }
@@ -436,11 +480,16 @@ int runBench(const BenchArguments& a) {
   if (a.grasps < 1) throw InputError("--grasps must be >= 1, got " + std::to_string(a.grasps));
   if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
   if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
+  const std::vector<ContactModel> contact_models = parseContactModels(a.contact_model);
   FrictionModel model{a.friction, a.cone_edges};
-  model.contact = parseContactModel(a.contact_model);
   model.torsional_friction = a.torsional_friction;
-  validateFrictionModel(model);
-  const std::vector<BenchMethod> methods = withOwsModels(parseMethods(a.methods), a.ows_models);
+  for (ContactModel contact : contact_models) {
+    model.contact = contact;
+    validateFrictionModel(model);
+  }
+  model.contact = contact_models.front();
+  const std::vector<BenchMethod> methods =
+      withContactModels(withOwsModels(parseMethods(a.methods), a.ows_models), contact_models);
   const auto owned = loadObject(a.mesh);
   const GraspedObject& object = *owned;
   nlohmann::ordered_json report;
@@ -452,7 +501,9 @@ int runBench(const BenchArguments& a) {
   report["friction"] = a.friction;
   report["cone_edges"] = a.cone_edges;
   report["contact_model"] = a.contact_model;
-  if (model.contact == ContactModel::kSoft) report["torsional_friction"] = a.torsional_friction;
+  if (std::find(contact_models.begin(), contact_models.end(), ContactModel::kSoft) != contact_models.end()) {
+    report["torsional_friction"] = a.torsional_friction;
+  }
   report["seed"] = a.seed;
   report["threads"] = a.threads;
   report["ows_models"] = a.ows_models;
@@ -462,7 +513,7 @@ int runBench(const BenchArguments& a) {
   });
   if (a.setup && any_ows) report["setup"] = compareSetup(object, model, a);
   int candidates = 0;
-  const std::vector<std::vector<Contact>> grasps = sampleForceClosureGrasps(object, model, a, candidates);
+  const std::vector<std::vector<Contact>> grasps = sampleForceClosureGrasps(object, model, contact_models, a, candidates);
   report["grasps"] = grasps.size();
   report["candidates"] = candidates;
   double wall_s = 0.0;
@@ -474,19 +525,29 @@ int runBench(const BenchArguments& a) {
   const bool disagree = std::any_of(worst.begin(), worst.end(), [](double w) { return w > 1e-9; });
 
   // Phase 5: medians and 90th percentiles, and the median of grasp-by-grasp time ratios.
-  auto column = [&](std::string_view label, OwsModel model = OwsModel::kVertex) -> std::ptrdiff_t {
+  auto column = [&](std::string_view label, OwsModel model = OwsModel::kVertex,
+                    std::optional<ContactModel> contact = std::nullopt) -> std::ptrdiff_t {
     for (std::size_t j = 0; j < width; ++j) {
-      if (methods[j].label == label && methods[j].ows_model == model) return static_cast<std::ptrdiff_t>(j);
+      if (methods[j].label == label && methods[j].ows_model == model &&
+          methods[j].contact == contact.value_or(contact_models.front())) {
+        return static_cast<std::ptrdiff_t>(j);
+      }
     }
     return -1;
   };
-  const std::ptrdiff_t qhull_q1 = column("qhull-q1");
+  const bool several_contacts = contact_models.size() > 1;
+  const std::string first_contact(toString(contact_models.front()));
   std::vector<std::vector<std::string>> rows = {
       {"method", "metric", "median_us", "p90_us", "facets", "x_brute", "x_paper", "x_qhull_q1", "max_rel_diff"}};
+  // With several contact models: the median grasp-by-grasp time ratio to the same method under the first.
+  if (several_contacts) rows.front().insert(rows.front().end() - 1, "t_over_" + first_contact);
   nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
   for (std::size_t j = 0; j < width; ++j) {
-    const std::ptrdiff_t brute = column("brute", methods[j].ows_model), paper = column("paper", methods[j].ows_model);
-    std::vector<double> times, facets, over_brute, over_paper, over_qhull;
+    const std::ptrdiff_t brute = column("brute", methods[j].ows_model, methods[j].contact),
+                         paper = column("paper", methods[j].ows_model, methods[j].contact),
+                         qhull_q1 = column("qhull-q1", OwsModel::kVertex, methods[j].contact),
+                         first = column(methods[j].label, methods[j].ows_model);
+    std::vector<double> times, facets, over_brute, over_paper, over_qhull, over_first;
     for (std::size_t g = 0; g < count; ++g) {
       const Cell& c = cells[g * width + j];
       times.push_back(c.time_us);
@@ -494,6 +555,7 @@ int runBench(const BenchArguments& a) {
       if (brute >= 0) over_brute.push_back(cells[g * width + static_cast<std::size_t>(brute)].time_us / c.time_us);
       if (paper >= 0) over_paper.push_back(cells[g * width + static_cast<std::size_t>(paper)].time_us / c.time_us);
       if (qhull_q1 >= 0) over_qhull.push_back(cells[g * width + static_cast<std::size_t>(qhull_q1)].time_us / c.time_us);
+      if (first >= 0) over_first.push_back(c.time_us / cells[g * width + static_cast<std::size_t>(first)].time_us);
     }
     const std::string metric(toString(methods[j].metric));
     nlohmann::ordered_json m;
@@ -505,12 +567,19 @@ int runBench(const BenchArguments& a) {
     if (!over_brute.empty()) m["median_speedup_vs_brute"] = quantile(over_brute, 0.5);
     if (!over_paper.empty()) m["median_speedup_vs_paper"] = quantile(over_paper, 0.5);
     if (!over_qhull.empty()) m["median_speedup_vs_qhull_q1"] = quantile(over_qhull, 0.5);
+    if (several_contacts) {
+      m["contact_model"] = std::string(toString(methods[j].contact));
+      if (!over_first.empty()) m["median_time_ratio_to_" + first_contact] = quantile(over_first, 0.5);
+    }
     m["max_rel_diff"] = worst[j];
     per_method[nameOf(methods[j])] = m;
     rows.push_back({nameOf(methods[j]), metric, fixed(quantile(times, 0.5), 1), fixed(quantile(times, 0.9), 1),
                     fixed(quantile(facets, 0.5), 0), fixed(over_brute.empty() ? NAN : quantile(over_brute, 0.5), 2),
                     fixed(over_paper.empty() ? NAN : quantile(over_paper, 0.5), 2),
                     fixed(over_qhull.empty() ? NAN : quantile(over_qhull, 0.5), 2), formatValue(worst[j])});
+    if (several_contacts) {
+      rows.back().insert(rows.back().end() - 1, fixed(over_first.empty() ? NAN : quantile(over_first, 0.5), 2));
+    }
   }
   report["exact_methods_agree"] = !disagree;
 
@@ -534,7 +603,7 @@ int runBench(const BenchArguments& a) {
   // Per partial-hull method: support queries per grasp, index nodes per query (medians), and the
   // worst grasp-by-grasp time ratio against brute over the force-closure grasps.
   for (std::size_t j = 0; j < width; ++j) {
-    const std::ptrdiff_t brute = column("brute", methods[j].ows_model);
+    const std::ptrdiff_t brute = column("brute", methods[j].ows_model, methods[j].contact);
     std::vector<double> exact, bounds, nodes, slowest;
     for (std::size_t g = 0; g < count; ++g) {
       const Cell& c = cells[g * width + j];

@@ -52,6 +52,30 @@ void addOwsModelOption(CLI::App* command, std::string& ows_model) {
       ->default_val("vertex");
 }
 
+void ContactModelArguments::applyTo(FrictionModel& model) const {
+  model.contact = parseContactModel(contact_model);
+  model.torsional_friction = torsional_friction;
+}
+
+void addContactModelOptions(CLI::App* command, std::string& contact_model, double& torsional_friction, bool per_grasp,
+                            bool several) {
+  const std::string overrides = per_grasp ? "; a grasp's or contact's \"contact_model\" overrides" : "";
+  CLI::Option* model = command->add_option(
+      "--contact-model", contact_model,
+      std::string(several ? "comma-separated contact models, each timed on the same grasps: " : "") +
+          "hard (point contact with friction), soft (adds a torsional moment about the normal, |tau| <= "
+          "--torsional-friction times the normal force) or frictionless (normal force only; --friction 0 allowed)" +
+          overrides);
+  if (!several) model->check(CLI::IsMember({"hard", "soft", "frictionless"}));
+  model->default_val("hard");
+  command
+      ->add_option("--torsional-friction", torsional_friction,
+                   std::string("soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the "
+                               "normal force") +
+                       (per_grasp ? " (a grasp's \"torsional_friction\" overrides)" : ""))
+      ->default_val(FrictionModel::kDefaultTorsionalFriction);
+}
+
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {
   LoadedObject loaded;
   try {

@@ -48,6 +48,24 @@ void addContactCheckOptions(CLI::App* command, ContactCheckArguments& arguments)
 /// Adds --ows-model vertex|face (docs/ows-model.md), one definition for every subcommand.
 void addOwsModelOption(CLI::App* command, std::string& ows_model);
 
+/// The contact model of a subcommand's grasps (FrictionModel::contact and torsional_friction).
+struct ContactModelArguments {
+  std::string contact_model = "hard";
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  /// `model` with this contact model and gamma (validated with the rest by validateFrictionModel).
+  void applyTo(FrictionModel& model) const;
+};
+
+/// Adds --contact-model hard|soft|frictionless and --torsional-friction (docs/design.md section 1,
+/// "Contact models"), one definition for every subcommand. `per_grasp`: the help says that a
+/// grasp line's (or contact's) own "contact_model" and "torsional_friction" override them.
+/// `several`: --contact-model takes a comma-separated list (bench: each method once per model).
+void addContactModelOptions(CLI::App* command, std::string& contact_model, double& torsional_friction,
+                            bool per_grasp = true, bool several = false);
+inline void addContactModelOptions(CLI::App* command, ContactModelArguments& arguments, bool per_grasp = true) {
+  addContactModelOptions(command, arguments.contact_model, arguments.torsional_friction, per_grasp);
+}
+
 /// Loads the mesh and prints its warnings (the loader's and the library's objectWarnings()).
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments);
 

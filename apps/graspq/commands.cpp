@@ -125,12 +125,9 @@ int runEval(const EvalArguments& arguments) {
   if (!arguments.wrench.empty()) {
     options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(arguments.wrench.data()));
   } else if (!arguments.gravity.empty()) {
-    if (!(arguments.mass && std::isfinite(*arguments.mass) && *arguments.mass > 0.0)) {
-      throw InputError("--mass must be finite and > 0");
-    }
-    Wrench w = Wrench::Zero();  // the weight acts at the centre of mass: no torque about it
-    w.head<3>() = *arguments.mass * Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]);
-    options.resistance_wrench = w;
+    if (!arguments.mass) throw InputError("--gravity needs --mass");
+    options.resistance_wrench =
+        weightWrench(Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]), *arguments.mass);
   }
   if (options.metrics.resistance && !options.resistance_wrench) {
     throw InputError("metric resistance needs a wrench to resist (--wrench, or --gravity with --mass)");

@@ -62,6 +62,7 @@ CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
       ->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
       ->default_val(8);
   addOwsModelOption(command, a.ows_model);
+  addContactModelOptions(command, a.contact_model, a.torsional_friction);
   addContactCheckOptions(command, a.contact_check);
   command->add_option("--top-pairs", a.top_pairs, "how many of the most discordant pairs to report")->default_val(5);
   command->add_option("--format", a.format, "json (machine-readable) or table (for people)")
@@ -81,6 +82,8 @@ int runCompare(const CompareArguments& arguments) {
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  options.friction.contact = parseContactModel(arguments.contact_model);
+  options.friction.torsional_friction = arguments.torsional_friction;
   options.ows_model = parseOwsModel(arguments.ows_model);
   validateFrictionModel(options.friction);
   ContactCheckOptions check = arguments.contact_check.options();
@@ -248,6 +251,8 @@ int runCompare(const CompareArguments& arguments) {
     }
     out["method"] = std::string(toString(options.method));
     out["ows_model"] = std::string(toString(options.ows_model));
+    out["contact_model"] = std::string(toString(options.friction.contact));
+    if (options.friction.contact == ContactModel::kSoft) out["torsional_friction"] = options.friction.torsional_friction;
     out["grasps"] = total;
     out["force_closure"] = closure.size();
     out["not_force_closure"] = not_closure;

@@ -24,6 +24,8 @@ struct CompareArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string ows_model = "vertex";
+  std::string contact_model = "hard";  // a grasp's or contact's own "contact_model" overrides
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   ContactCheckArguments contact_check;  // grasps of a file only (sampled ones are on the surface)
   std::size_t top_pairs = 5;
   std::string format = "json";

@@ -56,16 +56,7 @@ int main(int argc, char** argv) {
                            "unit-edges (unit forces, the paper) or unit-normal (GraspIt!/Dex-Net)")
       ->check(CLI::IsMember({"unit-edges", "unit-normal"}))
       ->default_val("unit-edges");
-  eval_command->add_option("--contact-model", eval.contact_model,
-                           "hard (point contact with friction), soft (adds a torsional moment about the normal, "
-                           "|tau| <= --torsional-friction times the normal force) or frictionless (normal force only; "
-                           "--friction 0 allowed); a grasp's or contact's \"contact_model\" overrides")
-      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
-      ->default_val("hard");
-  eval_command->add_option("--torsional-friction", eval.torsional_friction,
-                           "soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the normal "
-                           "force (a grasp's \"torsional_friction\" overrides)")
-      ->default_val(graspq::FrictionModel::kDefaultTorsionalFriction);
+  addContactModelOptions(eval_command, eval.contact_model, eval.torsional_friction);
   CLI::Option* wrench = eval_command->add_option("--wrench", eval.wrench,
                            "metric resistance: the wrench to resist, fx,fy,fz,tx,ty,tz (torque about the centre of mass)")
       ->delimiter(',')
@@ -105,11 +96,8 @@ int main(int argc, char** argv) {
   bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
   bench_command->add_option("--friction,--mu", bench.friction, "friction coefficient mu > 0")->default_val(0.5);
   bench_command->add_option("--cone-edges,-d", bench.cone_edges, "friction cone edges d >= 3")->default_val(8);
-  bench_command->add_option("--contact-model", bench.contact_model, "hard, soft or frictionless (as eval)")
-      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
-      ->default_val("hard");
-  bench_command->add_option("--torsional-friction", bench.torsional_friction, "soft contacts: gamma >= 0 (as eval)")
-      ->default_val(0.01);
+  addContactModelOptions(bench_command, bench.contact_model, bench.torsional_friction, /*per_grasp=*/false,
+                         /*several=*/true);
   bench_command->add_option("--methods", bench.methods,
                             "comma-separated: brute, paper, support (Q_OWS); ellipsoid-qhull, ellipsoid-partial "
                             "(Borst et al.); qhull-q1, pqh, support-q1 (Q1); msv, resistance (to a unit weight), "

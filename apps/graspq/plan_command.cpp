@@ -150,6 +150,8 @@ PlanOptions planOptions(const PlanArguments& arguments) {
   options.sampler = parseContactSampler(arguments.sampler);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  options.friction.contact = parseContactModel(arguments.contact_model);
+  options.friction.torsional_friction = arguments.torsional_friction;
   options.ows_model = parseOwsModel(arguments.ows_model);
   validatePlanOptions(options);
   return options;
@@ -164,7 +166,9 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
   command->add_option("--contacts,-n", arguments.contacts, "contacts per grasp (antipodal: 2 or 3)")->required();
   command->add_option("--samples,-s", arguments.samples, "candidate grasps to draw")->default_val(1000);
   command->add_option("--top,-k", arguments.top, "best grasps to keep and write")->default_val(10);
-  command->add_option("--metric", arguments.metric, "rank by qows or q1 (both are computed and written)")
+  command->add_option("--metric", arguments.metric,
+                      "rank by qows, q1, msv, isotropy or volume (q1 and qows are always computed and written, and "
+                      "the ranking metric with them)")
       ->default_val("qows");
   command->add_option("--seed", arguments.seed, "random seed: candidate i is drawn from (seed, i) alone")
       ->default_val(1);
@@ -181,6 +185,7 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
   command->add_option("--friction,--mu", arguments.friction, "friction coefficient mu > 0")->default_val(0.5);
   command->add_option("--cone-edges,-d", arguments.cone_edges, "friction cone edges d >= 3")->default_val(8);
   addOwsModelOption(command, arguments.ows_model);
+  addContactModelOptions(command, arguments.contact_model, arguments.torsional_friction, /*per_grasp=*/false);
   command
       ->add_option("--progress-interval", arguments.progress_interval_s,
                    "seconds between progress lines when stderr is not a terminal")
@@ -193,13 +198,18 @@ int runPlan(const PlanArguments& arguments) {
   const InterruptStopsPlanning interrupt_stops;
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
-  if (options.contacts <= 2) {
-    warn(std::to_string(options.contacts) + " point contact" + (options.contacts == 1 ? "" : "s") +
-         " never give force closure (the grasp wrench space has rank < 6): the ranking will be empty");
+  // Too few wrenches for rank 6: hard contacts give d each but span at most 5 dimensions with 2
+  // contacts; frictionless ones give one wrench each and need 7 (6 points are never around the origin).
+  const ContactModel contact = options.friction.contact;
+  if ((contact == ContactModel::kHard && options.contacts <= 2) ||
+      (contact == ContactModel::kSoft && options.contacts <= 1) ||
+      (contact == ContactModel::kFrictionless && options.contacts <= 6)) {
+    warn(std::to_string(options.contacts) + " " + std::string(toString(contact)) + " contact" +
+         (options.contacts == 1 ? "" : "s") + " never give force closure: the ranking will be empty");
   }
   // Object set-up before the clock starts (planGrasps would build the same on its first line).
   const auto setup_start = std::chrono::steady_clock::now();
-  object.prepare(planEvaluationOptions(options.friction, options.ows_model));
+  object.prepare(planEvaluationOptions(options.friction, options.ows_model, options.metric));
   if (options.sampler == ContactSampler::kAntipodal) object.surfaceLocator();
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   std::cerr << "graspq: plan: " << options.samples << " candidates of " << options.contacts << " contacts ("

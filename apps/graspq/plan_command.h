@@ -26,6 +26,8 @@ struct PlanArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string ows_model = "vertex";
+  std::string contact_model = "hard";  // --contact-model (cli_common's addContactModelOptions)
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
 };
 

@@ -155,6 +155,7 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
                    "radians by which the cones are widened so that a vertex's own edges are admitted")
       ->default_val(1e-9);
   addOwsModelOption(command, a.ows_model);
+  addContactModelOptions(command, a.contact_model, a.torsional_friction);
   addContactCheckOptions(command, a.contact_check);
   command->add_option("--ply", a.ply, "output: the surface I(u) u as ASCII PLY, coloured by I (viridis)")->required();
   return command;
@@ -169,6 +170,8 @@ int runSurface(const SurfaceArguments& arguments) {
   validateDisturbanceOptions(options.disturbance);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
+  options.friction.contact = parseContactModel(arguments.contact_model);
+  options.friction.torsional_friction = arguments.torsional_friction;
   const OwsModel ows_model = parseOwsModel(arguments.ows_model);
   const ContactCheckOptions check = arguments.contact_check.options();
   validateContactCheckOptions(check);
@@ -189,9 +192,13 @@ int runSurface(const SurfaceArguments& arguments) {
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(object, std::move(grasp), options);
   const double distance_tolerance = check.distance_tolerance.value_or(defaultDistanceTolerance(object));
   for (const std::string& w : snapWarnings(analysis.grasp_id, analysis.snapped, distance_tolerance)) warn(w);
-  const nlohmann::ordered_json out = surfaceReportInModel(
+  nlohmann::ordered_json out = surfaceReportInModel(
       surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt),
       object, analysis.contacts, analysis.model, ows_model);
+  if (analysis.model.contact != ContactModel::kHard) {
+    out["contact_model"] = std::string(toString(analysis.model.contact));
+    if (analysis.model.contact == ContactModel::kSoft) out["torsional_friction"] = analysis.model.torsional_friction;
+  }
   if (!analysis.forceClosure()) {
     std::cout << out.dump(2) << "\n";
     std::cerr << "graspq: grasp " << analysis.grasp_id << ": " << toString(analysis.status) << " ("

@@ -24,6 +24,7 @@ CLI::App* addViewCommand(CLI::App& app, ViewArguments& a) {
       ->default_val(0.5);
   command->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d (a grasp's \"cone_edges\" overrides)")
       ->default_val(8);
+  addContactModelOptions(command, a.contact_model, a.torsional_friction);
   command->add_option("--out,-o", a.out, "the HTML page to write")->required();
   return command;
 }
@@ -34,6 +35,8 @@ int runView(const ViewArguments& arguments) {
   FrictionModel model;
   model.friction = arguments.friction;
   model.cone_edges = arguments.cone_edges;
+  model.contact = parseContactModel(arguments.contact_model);
+  model.torsional_friction = arguments.torsional_friction;
   validateFrictionModel(model);
   const auto owned = loadObject(arguments.mesh);
   view::ViewInput input;
@@ -41,6 +44,10 @@ int runView(const ViewArguments& arguments) {
   input.mesh_name = std::filesystem::path(arguments.mesh.mesh).filename().string();
   input.title = arguments.title.empty() ? input.mesh_name : arguments.title;
   input.grasps = view::readViewGrasps(arguments.grasps, *owned, arguments.friction, arguments.cone_edges, input.warnings);
+  for (view::ViewGrasp& g : input.grasps) {  // the page shows each grasp's contact model
+    if (!g.grasp.contact_model) g.grasp.contact_model = model.contact;
+    if (!g.grasp.torsional_friction && model.contact == ContactModel::kSoft) g.grasp.torsional_friction = model.torsional_friction;
+  }
   const std::size_t skipped_grasps = input.warnings.size();
   std::size_t skipped_results = 0;
   if (!arguments.results.empty()) {

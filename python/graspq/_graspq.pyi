@@ -24,7 +24,7 @@ OwsVerticesArg = Union[Literal["all", "hull"], OwsVertices]
 OwsModelArg = Union[Literal["vertex", "face"], OwsModel]
 ContactModelArg = Union[Literal["hard", "soft", "frictionless"], ContactModel]
 SamplerArg = Union[Literal["uniform", "antipodal"], Sampler]
-RankingMetricArg = Union[Literal["qows", "q1"], RankingMetric]
+RankingMetricArg = Union[Literal["qows", "q1", "msv", "isotropy", "volume"], RankingMetric]
 AdmissibleConeArg = Union[Literal["polyhedral", "circular"], AdmissibleCone]
 StatusName = Literal["ok", "not_force_closure", "degenerate_input", "numerical_failure", "limit_exceeded",
                      "time_limit"]
@@ -223,9 +223,16 @@ class Grasp:
     friction: Optional[float]
     cone_edges: Optional[int]
     contacts_without_normal: List[int]
+    torsional_friction: Optional[float]
     def __init__(self, positions: ArrayN3, normals: Optional[ArrayN3] = None, id: str = "",
                  friction: Optional[float] = None,
-                 cone_edges: Optional[int] = None) -> None: ...
+                 cone_edges: Optional[int] = None, *, contact_model: Optional[ContactModelArg] = None,
+                 torsional_friction: Optional[float] = None,
+                 contact_models: Optional[Sequence[Optional[ContactModelArg]]] = None) -> None: ...
+    @property
+    def contact_model(self) -> Optional[str]: ...
+    @property
+    def contact_models(self) -> List[Optional[str]]: ...
     @property
     def positions(self) -> np.ndarray: ...
     @property
@@ -324,13 +331,16 @@ class GraspedObject:
                  min_distance: float = 0.0) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
     def plan(self, contacts: int, *, samples: int = 1000, top: int = 10, metric: RankingMetricArg = "qows", seed: int = 1,
              threads: Optional[int] = None, min_separation: float = 0.0, sampler: SamplerArg = "uniform",
-             friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex") -> PlanResult: ...
+             friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex",
+             contact_model: ContactModelArg = "hard", torsional_friction: float = 0.01) -> PlanResult: ...
     def disturbance_surface(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
                             directions: int = 2562, friction: float = 0.5, cone_edges: int = 8,
                             cone: AdmissibleConeArg = "polyhedral", angular_tolerance: float = 1e-9,
-                            ows_model: OwsModelArg = "vertex") -> DisturbanceSurface: ...
+                            ows_model: OwsModelArg = "vertex", contact_model: ContactModelArg = "hard",
+                            torsional_friction: float = 0.01) -> DisturbanceSurface: ...
     def limiting_disturbance(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
-                             friction: float = 0.5, cone_edges: int = 8) -> Optional[LimitingDisturbance]: ...
+                             friction: float = 0.5, cone_edges: int = 8, contact_model: ContactModelArg = "hard",
+                             torsional_friction: float = 0.01) -> Optional[LimitingDisturbance]: ...
 
 
 # ---- metrics on raw wrench point sets ----------------------------------------------------------

@@ -95,6 +95,9 @@ class RankingMetric(_Name):
     """Which value GraspedObject.plan ranks by (keyword ``metric``)."""
     QOWS = "qows"
     Q1 = "q1"
+    MSV = "msv"            #: smallest singular value of the grasp matrix (Dex-Net's min_singular)
+    ISOTROPY = "isotropy"  #: its ratio to the largest (Dex-Net's grasp_isotropy)
+    VOLUME = "volume"      #: 6-D volume of the torque-scaled GWS (GraspIt!'s volume quality)
 
 
 class Status(enum.IntEnum):

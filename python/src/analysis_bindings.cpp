@@ -39,7 +39,7 @@ struct PyPlanResult {
 
 PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
   PyPlanResult out;
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction);
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model, options.metric);
   for (std::size_t r = 0; r < result.ranking.size(); ++r) {
     const PlannedGrasp& planned = result.ranking[r];
     PlannedRecord record;
@@ -50,6 +50,8 @@ PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
     record.grasp.contacts = planned.contacts;
     record.grasp.friction = options.friction.friction;
     record.grasp.cone_edges = options.friction.cone_edges;
+    if (options.friction.contact != ContactModel::kHard) record.grasp.contact_model = options.friction.contact;
+    if (options.friction.contact == ContactModel::kSoft) record.grasp.torsional_friction = options.friction.torsional_friction;
     GraspEvaluation& e = record.quality.evaluation;
     e.id = record.grasp.id;
     e.quality = planned.quality;
@@ -121,13 +123,15 @@ struct PySurface {
 /// What `graspq surface` does for one grasp (analyzeDisturbanceSurface), without the files.
 PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
                          int cone_edges, const std::string& cone, double angular_tolerance,
-                         const std::string& ows_model) {
+                         const std::string& ows_model, const std::string& contact_model, double torsional_friction) {
   SurfaceAnalysisOptions options;
   options.directions = direction_count;
   options.disturbance.cone = parseAdmissibleCone(cone);
   options.disturbance.angular_tolerance = angular_tolerance;
   options.friction.friction = friction;
   options.friction.cone_edges = cone_edges;
+  options.friction.contact = parseContactModel(contact_model);
+  options.friction.torsional_friction = torsional_friction;
   const OwsModel model = parseOwsModel(ows_model);
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(o.object(), std::move(grasp), options);
   PySurface s;
@@ -389,7 +393,8 @@ void bindAnalysis(py::module_& m) {
       "plan",
       [](const PyGraspedObject& o, int contacts, std::size_t samples, std::size_t top, const std::string& metric,
          std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
-         double friction, int cone_edges, const std::string& ows_model) {
+         double friction, int cone_edges, const std::string& ows_model, const std::string& contact_model,
+         double torsional_friction) {
         PlanOptions options;
         options.contacts = contacts;
         options.samples = samples;
@@ -401,6 +406,8 @@ void bindAnalysis(py::module_& m) {
         options.sampler = parseContactSampler(sampler);
         options.friction.friction = friction;
         options.friction.cone_edges = cone_edges;
+        options.friction.contact = parseContactModel(contact_model);
+        options.friction.torsional_friction = torsional_friction;
         options.ows_model = parseOwsModel(ows_model);
         validatePlanOptions(options);
         return makePlanResult(planInterruptibly(o.object(), options), options);
@@ -408,46 +415,55 @@ void bindAnalysis(py::module_& m) {
       py::arg("contacts"), py::kw_only(), py::arg("samples") = 1000, py::arg("top") = 10, py::arg("metric") = "qows",
       py::arg("seed") = 1, py::arg("threads") = py::none(), py::arg("min_separation") = 0.0,
       py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
-      py::arg("ows_model") = "vertex",
+      py::arg("ows_model") = "vertex", py::arg("contact_model") = "hard",
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
       "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
-      "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex') -> PlanResult\n\n"
+      "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex', contact_model='hard', "
+      "torsional_friction=0.01) -> PlanResult\n\n"
       "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
       "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
-      "threads None: every core), and keeps the best `top` force-closure grasps by 'qows' or 'q1'. Candidate i "
+      "threads None: every core), and keeps the best `top` force-closure grasps by 'qows', 'q1', 'msv', 'isotropy' or 'volume'. Candidate i "
       "depends on (seed, i) only, so results do not depend on threads. Ctrl-C stops early and returns the "
-      "ranking so far (stopped=True). ows_model: the OWS of Q_OWS, 'vertex' or 'face' (as evaluate()).");
+      "ranking so far (stopped=True). ows_model: the OWS of Q_OWS, 'vertex' or 'face' (as evaluate()); "
+      "contact_model, torsional_friction: as evaluate() (soft: a two-contact pinch can be force closure).");
   cls.def(
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,
          double friction, int cone_edges, const std::string& cone, double angular_tolerance,
-         const std::string& ows_model) {
+         const std::string& ows_model, const std::string& contact_model, double torsional_friction) {
         GraspSpec spec = graspArgument(grasp, normals, "");
         if (spec.id.empty()) spec.id = "grasp";
         validateGrasp(spec, "grasp " + spec.id);
         py::gil_scoped_release release;
-        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance, ows_model);
+        return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance, ows_model,
+                              contact_model, torsional_friction);
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("directions") = 2562,
       py::arg("friction") = 0.5, py::arg("cone_edges") = 8, py::arg("cone") = "polyhedral",
-      py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex",
+      py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex", py::arg("contact_model") = "hard",
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
       "disturbance_surface(grasp, normals=None, *, directions=2562, friction=0.5, cone_edges=8, cone='polyhedral', "
-      "angular_tolerance=1e-9, ows_model='vertex') -> DisturbanceSurface\n\n"
+      "angular_tolerance=1e-9, ows_model='vertex', contact_model='hard', torsional_friction=0.01) -> "
+      "DisturbanceSurface\n\n"
       "`graspq surface`: for every force direction u of an icosphere, I(u) = the largest intensity t such that "
       "the force t u, applied at any mesh vertex whose friction cone ('polyhedral': its d edges; 'circular': the "
       "Coulomb cone) contains u, is resisted by the grasp; the surface I(u) u, its volume, its extremes, and the "
       "check that at the OWS edge directions min I equals Q_OWS (ows_edge_check). `grasp` is a Grasp or contact "
       "positions (with `normals`). A grasp that is not force closure gives status 'not_force_closure' and no "
-      "surface. ows_model='face': q_ows is the face model's (as evaluate(ows_model='face')); the surface and its "
+      "surface. contact_model, torsional_friction: the grasp's contacts, as evaluate() (a Grasp's or contact's own "
+      "overrides). ows_model='face': q_ows is the face model's (as evaluate(ows_model='face')); the surface and its "
       "check are of the vertex cones.");
   cls.def(
       "limiting_disturbance",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, double friction,
-         int cone_edges) -> py::object {
+         int cone_edges, const std::string& contact_model, double torsional_friction) -> py::object {
         GraspSpec spec = graspArgument(grasp, normals, "");
         validateGrasp(spec, "grasp " + spec.id);
         EvaluationOptions defaults;
         defaults.friction.friction = friction;
         defaults.friction.cone_edges = cone_edges;
+        defaults.friction.contact = parseContactModel(contact_model);
+        defaults.friction.torsional_friction = torsional_friction;
         const FrictionModel model = resolveGraspOptions(spec, defaults).friction;
         validateFrictionModel(model);
         nlohmann::ordered_json out;
@@ -460,8 +476,10 @@ void bindAnalysis(py::module_& m) {
         return out.is_null() ? py::object(py::none()) : toPython(out);
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("friction") = 0.5,
-      py::arg("cone_edges") = 8,
-      "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8) -> dict | None\n\n"
+      py::arg("cone_edges") = 8, py::arg("contact_model") = "hard",
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
+      "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8, contact_model='hard', "
+      "torsional_friction=0.01) -> dict | None\n\n"
       "The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015), as `graspq compare` reports it: every unit "
       "disturbance force (any vertex, any cone edge) is resisted up to intensity Q_OWS, and this one, at "
       "'position' along 'direction', reaches the GWS boundary exactly there: {'intensity', 'vertex', 'position', "

@@ -173,8 +173,10 @@ void bindBatch(py::module_& m) {
         out["ellipsoid_status"] = names(ellipsoidStatusNames());
         out["sampler"] = py::make_tuple(std::string(toString(ContactSampler::kUniform)),
                                         std::string(toString(ContactSampler::kAntipodal)));
-        out["ranking_metric"] = py::make_tuple(std::string(toString(RankingMetric::kQows)),
-                                               std::string(toString(RankingMetric::kQ1)));
+        out["ranking_metric"] = py::make_tuple(
+            std::string(toString(RankingMetric::kQows)), std::string(toString(RankingMetric::kQ1)),
+            std::string(toString(RankingMetric::kMsv)), std::string(toString(RankingMetric::kIsotropy)),
+            std::string(toString(RankingMetric::kVolume)));
         return out;
       },
       "The C++ name tables ({kind: names in table order}); graspq.names' enums are checked against them.");

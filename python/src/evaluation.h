@@ -26,7 +26,10 @@ struct QualityResult {
 /// A grasp from positions and normals (N x 3 each; normals None: every contact is snapped to the
 /// surface when evaluated), checked with the library's messages.
 GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, const std::string& id,
-                    std::optional<double> friction, std::optional<int> cone_edges);
+                    std::optional<double> friction, std::optional<int> cone_edges,
+                    const std::optional<std::string>& contact_model = std::nullopt,
+                    std::optional<double> torsional_friction = std::nullopt,
+                    const py::handle& contact_models = py::none());
 /// The grasp of a call taking `grasp_or_positions, normals=None`: a Grasp (then normals must be
 /// None), or positions and normals N x 3 (normals None: every contact is snapped when evaluated).
 GraspSpec graspArgument(const py::handle& grasp_or_positions, const py::handle& normals, const std::string& id);

@@ -163,7 +163,9 @@ void validateGrasp(const GraspSpec& grasp, const std::string& at) {
 }
 
 GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, const std::string& id,
-                    std::optional<double> friction, std::optional<int> cone_edges) {
+                    std::optional<double> friction, std::optional<int> cone_edges,
+                    const std::optional<std::string>& contact_model, std::optional<double> torsional_friction,
+                    const py::handle& contact_models) {
   GraspSpec grasp;
   grasp.id = id;
   if (normals.is_none()) {
@@ -177,7 +179,8 @@ GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, cons
   }
   const std::string at = "grasp " + id;
   validateGrasp(grasp, at);
-  if (friction && !(std::isfinite(*friction) && *friction > 0.0)) {
+  const bool frictionless = contact_model && *contact_model == "frictionless";
+  if (friction && !(std::isfinite(*friction) && (*friction > 0.0 || (frictionless && *friction == 0.0)))) {
     throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
   }
   if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
@@ -185,6 +188,24 @@ GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, cons
   }
   grasp.friction = friction;
   grasp.cone_edges = cone_edges;
+  if (contact_model) grasp.contact_model = parseContactModel(*contact_model);
+  if (torsional_friction) {
+    if (!(std::isfinite(*torsional_friction) && *torsional_friction >= 0.0)) {
+      throw InputError(at + ": \"torsional_friction\" must be finite and >= 0, got " + std::to_string(*torsional_friction));
+    }
+    grasp.torsional_friction = torsional_friction;
+  }
+  if (!contact_models.is_none()) {  // one per contact: a name, or None for the grasp's model
+    const py::sequence models = contact_models.cast<py::sequence>();
+    if (models.size() != grasp.contacts.size()) {
+      throw InputError(at + ": contact_models has " + std::to_string(models.size()) + " entries for " +
+                       std::to_string(grasp.contacts.size()) + " contacts");
+    }
+    for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
+      if (!models[i].is_none()) grasp.contacts[i].model = parseContactModel(models[i].cast<std::string>());
+    }
+  }
+  // A grasp line's rule: friction 0 only for frictionless contacts (validated again when evaluated).
   return grasp;
 }
 
@@ -204,10 +225,8 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
   } else if (!gravity.is_none()) {
     const std::vector<double> g = gravity.cast<std::vector<double>>();
     if (g.size() != 3) throw InputError("gravity must have 3 numbers [gx, gy, gz]");
-    if (!(mass && std::isfinite(*mass) && *mass > 0.0)) throw InputError("gravity= needs mass= finite and > 0");
-    Wrench w = Wrench::Zero();
-    w.head<3>() = *mass * Eigen::Vector3d(g[0], g[1], g[2]);
-    options.resistance_wrench = w;
+    if (!mass) throw InputError("gravity= needs mass= (finite and > 0)");
+    options.resistance_wrench = weightWrench(Eigen::Vector3d(g[0], g[1], g[2]), *mass);
   } else if (mass) {
     throw InputError("mass= needs gravity=");
   }
@@ -375,21 +394,46 @@ void bindEvaluation(py::module_& m) {
                         "A grasp: contact positions and outward unit normals (N x 3 each), an id, and optionally "
                         "its own friction coefficient and cone edges (which override the evaluation's).")
       .def(py::init(&makeGrasp), py::arg("positions"), py::arg("normals") = py::none(), py::arg("id") = "",
-           py::arg("friction") = py::none(), py::arg("cone_edges") = py::none(),
-           "Grasp(positions, normals, id='', friction=None, cone_edges=None). normals=None: every contact is "
+           py::arg("friction") = py::none(), py::arg("cone_edges") = py::none(), py::kw_only(),
+           py::arg("contact_model") = py::none(), py::arg("torsional_friction") = py::none(),
+           py::arg("contact_models") = py::none(),
+           "Grasp(positions, normals, id='', friction=None, cone_edges=None, *, contact_model=None, "
+           "torsional_friction=None, contact_models=None). normals=None: every contact is "
            "moved to the closest surface point and takes that triangle's normal when evaluated (as a grasp "
-           "file's contact without \"normal\"). Raises InputError for a non-finite coordinate or a zero "
-           "normal (the library's messages).")
+           "file's contact without \"normal\"). contact_model ('hard', 'soft', 'frictionless') and "
+           "torsional_friction override the evaluation's, as a grasp line's \"contact_model\" and "
+           "\"torsional_friction\"; contact_models: one per contact, a name or None (the grasp's), as a "
+           "contact's own \"contact_model\". Raises InputError for a non-finite coordinate, a zero "
+           "normal or an unknown model (the library's messages).")
       .def_readwrite("id", &GraspSpec::id, "the grasp id (the records' \"id\")")
       .def_property_readonly("positions", [](const GraspSpec& g) { return contactColumn(g, false); }, "N x 3 (a copy)")
       .def_property_readonly("normals", [](const GraspSpec& g) { return contactColumn(g, true); }, "N x 3 (a copy)")
       .def_readonly("friction", &GraspSpec::friction, "its own friction coefficient mu, or None (the evaluation's applies)")
       .def_readonly("cone_edges", &GraspSpec::cone_edges, "its own friction cone edges d, or None (the evaluation's apply)")
+      .def_property_readonly(
+          "contact_model",
+          [](const GraspSpec& g) {
+            return g.contact_model ? std::optional<std::string>(toString(*g.contact_model)) : std::nullopt;
+          },
+          "its own contact model ('hard', 'soft', 'frictionless'), or None (the evaluation's applies)")
+      .def_readonly("torsional_friction", &GraspSpec::torsional_friction,
+                    "its own torsional friction gamma of soft contacts, or None (the evaluation's applies)")
+      .def_property_readonly(
+          "contact_models",
+          [](const GraspSpec& g) {
+            std::vector<std::optional<std::string>> out;
+            for (const Contact& c : g.contacts) {
+              out.push_back(c.model ? std::optional<std::string>(toString(*c.model)) : std::nullopt);
+            }
+            return out;
+          },
+          "each contact's own contact model, or None where the grasp's applies")
       .def_readonly("contacts_without_normal", &GraspSpec::contacts_without_normal,
                     "indices of the contacts given without a normal (snapped to the surface when evaluated)")
       .def("__len__", [](const GraspSpec& g) { return g.contacts.size(); })
       .def("to_dict", [](const GraspSpec& g) { return toPython(graspToJson(g)); },
-           "The grasp-file form: {'id', 'contacts': [{'position', 'normal'}, ...], ['friction'], ['cone_edges']}.")
+           "The grasp-file form: {'id', 'contacts': [{'position', 'normal', ['contact_model']}, ...], ['friction'], "
+           "['cone_edges'], ['contact_model'], ['torsional_friction']}.")
       .def("to_json", [](const GraspSpec& g) { return graspToJson(g).dump(); }, "One line of a grasp file.")
       .def_static(
           "from_dict", [](const py::dict& d) { return parseGrasp(toJson(d), "grasp", ""); }, py::arg("grasp"),

@@ -59,3 +59,84 @@ def test_peer_metrics_match_the_command_line(ellipsoid, cli, tmp_path):
 
 def graspq_mesh(obj):
     return obj.source
+
+
+# Two fingers through the axis of data/meshes/closed-cylinder.off (radius 0.03, axis z).
+CYLINDER_PINCH = (np.array([[0.03, 0.0, 0.0], [-0.03, 0.0, 0.0]]), np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]))
+
+
+@pytest.fixture(scope="module")
+def closed_cylinder(data_dir):
+    return graspq.GraspedObject(str(data_dir / "meshes" / "closed-cylinder.off"))
+
+
+def test_soft_antipodal_pinch_of_the_closed_cylinder_is_force_closure(closed_cylinder, cli, tmp_path):
+    positions, normals = CYLINDER_PINCH
+    assert not closed_cylinder.evaluate(positions, normals).force_closure
+    for method in ("support", "brute", "pqh"):
+        soft = closed_cylinder.evaluate(positions, normals, method=method, contact_model="soft",
+                                        torsional_friction=0.005)
+        assert soft.force_closure and soft.status == "ok" and soft.q1 > 0, method
+    # The same values as the command line's.
+    soft = closed_cylinder.evaluate(positions, normals, contact_model="soft", torsional_friction=0.005)
+    grasp = graspq.Grasp(positions, normals, id="pinch")
+    path = tmp_path / "pinch.jsonl"
+    path.write_text(grasp.to_json() + "\n")
+    run = cli("eval", "--mesh", closed_cylinder.source, "--grasps", str(path), "--contact-model", "soft",
+              "--torsional-friction", "0.005")
+    line = json.loads(run.stdout)
+    assert line["force_closure"] and line["q1"] == soft.q1 and line["qows"] == soft.qows
+
+
+def test_a_grasp_carries_its_contact_model_like_a_grasp_line(closed_cylinder):
+    positions, normals = CYLINDER_PINCH
+    grasp = graspq.Grasp(positions, normals, id="pinch", contact_model="soft", torsional_friction=0.005)
+    assert grasp.contact_model == "soft" and grasp.torsional_friction == 0.005
+    assert grasp.contact_models == [None, None]
+    by_grasp = closed_cylinder.evaluate(grasp)  # default keywords: hard; the grasp's own model applies
+    by_keyword = closed_cylinder.evaluate(positions, normals, contact_model="soft", torsional_friction=0.005)
+    assert by_grasp.force_closure and by_grasp.q1 == by_keyword.q1 and by_grasp.qows == by_keyword.qows
+    # The grasp-file form and back.
+    d = grasp.to_dict()
+    assert d["contact_model"] == "soft" and d["torsional_friction"] == 0.005
+    again = graspq.Grasp.from_dict(d)
+    assert again.contact_model == "soft" and again.torsional_friction == 0.005
+    assert closed_cylinder.evaluate(again).q1 == by_grasp.q1
+    # Per contact, as a contact's own "contact_model"; the enum names are accepted.
+    mixed = graspq.Grasp(positions, normals, contact_models=[graspq.ContactModel.SOFT, "soft"], torsional_friction=0.005)
+    assert mixed.contact_models == ["soft", "soft"] and mixed.contact_model is None
+    assert [c.get("contact_model") for c in mixed.to_dict()["contacts"]] == ["soft", "soft"]
+    assert closed_cylinder.evaluate(mixed).q1 == by_grasp.q1
+    assert graspq.Grasp.from_json(mixed.to_json()).contact_models == ["soft", "soft"]
+    # A frictionless grasp may have friction 0.
+    assert graspq.Grasp(positions, normals, friction=0.0, contact_model="frictionless").friction == 0.0
+    with pytest.raises(graspq.InputError, match="unknown contact model 'sticky'"):
+        graspq.Grasp(positions, normals, contact_model="sticky")
+    with pytest.raises(graspq.InputError, match="contact_models has 1 entries for 2 contacts"):
+        graspq.Grasp(positions, normals, contact_models=["soft"])
+    with pytest.raises(graspq.InputError, match="torsional_friction\" must be finite and >= 0"):
+        graspq.Grasp(positions, normals, torsional_friction=-1.0)
+    with pytest.raises(graspq.InputError, match="\"friction\" must be finite and > 0"):
+        graspq.Grasp(positions, normals, friction=0.0, contact_model="soft")
+
+
+def test_plan_and_surfaces_take_the_contact_model(closed_cylinder):
+    keywords = dict(samples=40, top=3, seed=1, threads=1, sampler="antipodal", metric="q1")
+    assert len(closed_cylinder.plan(2, **keywords).ranking) == 0
+    soft = closed_cylinder.plan(2, contact_model="soft", torsional_friction=0.005, **keywords)
+    assert len(soft.ranking) == 3
+    for planned in soft.ranking:
+        record = planned.to_dict()
+        assert record["contact_model"] == "soft" and planned.grasp.contact_model == "soft"
+        assert planned.grasp.torsional_friction == 0.005
+        assert closed_cylinder.evaluate(planned.grasp).q1 == record["q1"]
+    positions, normals = CYLINDER_PINCH
+    assert not closed_cylinder.disturbance_surface(positions, normals, directions=162).force_closure
+    surface = closed_cylinder.disturbance_surface(positions, normals, directions=162, contact_model="soft",
+                                                  torsional_friction=0.005)
+    assert surface.force_closure
+    q = closed_cylinder.evaluate(positions, normals, contact_model="soft", torsional_friction=0.005)
+    assert surface.qows == pytest.approx(q.qows, rel=1e-9)
+    assert closed_cylinder.limiting_disturbance(positions, normals) is None
+    limit = closed_cylinder.limiting_disturbance(positions, normals, contact_model="soft", torsional_friction=0.005)
+    assert limit is not None and limit["intensity"] == pytest.approx(q.qows, rel=1e-9)

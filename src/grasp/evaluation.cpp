@@ -74,10 +74,17 @@ std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object)
   return out;
 }
 
-double defaultDistanceTolerance(const GraspedObject& object) {
-  const Eigen::MatrixX3d& v = object.mesh().vertices;
-  if (v.rows() == 0) return 0.0;
-  return 0.01 * (v.colwise().maxCoeff() - v.colwise().minCoeff()).norm();
+double defaultDistanceTolerance(const GraspedObject& object) { return 0.01 * object.boundingBoxDiagonal(); }
+
+Wrench weightWrench(const Eigen::Vector3d& gravity, double mass) {
+  if (!(std::isfinite(mass) && mass > 0.0)) throw InputError("the mass must be finite and > 0, got " + formatNumber(mass));
+  if (!gravity.allFinite() || gravity.isZero(0.0)) {
+    throw InputError("gravity must be finite and not zero, got (" + formatNumber(gravity.x()) + ", " +
+                     formatNumber(gravity.y()) + ", " + formatNumber(gravity.z()) + ")");
+  }
+  Wrench w = Wrench::Zero();  // at the centre of mass: no torque about it
+  w.head<3>() = mass * gravity;
+  return w;
 }
 
 void validateContactCheckOptions(const ContactCheckOptions& options) {

@@ -113,6 +113,8 @@ GraspedObject::GraspedObject(TriangleMesh mesh) {
   mesh_ = std::move(oriented.mesh);
   orientation_ = std::move(oriented.report);
   properties_ = computeMeshProperties(mesh_);
+  const Points3& v = mesh_.vertices;
+  if (v.rows() > 0) bounding_box_diagonal_ = (v.colwise().maxCoeff() - v.colwise().minCoeff()).norm();
 }
 
 const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& model, double torque_scale,
@@ -139,7 +141,8 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
 const DisturbanceCones& GraspedObject::disturbanceCones(const FrictionModel& model,
                                                         const DisturbanceOptions& options) const {
   const ConesKey key{model.friction, model.cone_edges, static_cast<int>(model.convention),
-                     static_cast<int>(options.cone), options.angular_tolerance};
+                     static_cast<int>(model.contact), model.torsional_friction, static_cast<int>(options.cone),
+                     options.angular_tolerance};
   std::lock_guard lock(cones_mutex_);
   auto& slot = cones_[key];
   if (!slot) slot = std::make_unique<const DisturbanceCones>(mesh_, properties_, model, options);

@@ -22,7 +22,14 @@ namespace {
 
 /// The value a grasp is ranked by.
 double rankValue(const GraspQuality& quality, RankingMetric metric) {
-  return metric == RankingMetric::kQ1 ? quality.q1 : quality.qows;
+  switch (metric) {
+    case RankingMetric::kQ1: return quality.q1;
+    case RankingMetric::kMsv: return quality.msv;
+    case RankingMetric::kIsotropy: return quality.isotropy;
+    case RankingMetric::kVolume: return quality.volume;
+    case RankingMetric::kQows: break;
+  }
+  return quality.qows;
 }
 
 /// The ranking's strict total order: larger value first, then smaller candidate index.
@@ -101,9 +108,12 @@ constexpr std::array<NamedValue<ContactSampler>, 2> kSamplerNames{{
     {ContactSampler::kUniform, "uniform"},
     {ContactSampler::kAntipodal, "antipodal"},
 }};
-constexpr std::array<NamedValue<RankingMetric>, 2> kRankingMetricNames{{
+constexpr std::array<NamedValue<RankingMetric>, 5> kRankingMetricNames{{
     {RankingMetric::kQows, "qows"},
     {RankingMetric::kQ1, "q1"},
+    {RankingMetric::kMsv, "msv"},
+    {RankingMetric::kIsotropy, "isotropy"},
+    {RankingMetric::kVolume, "volume"},
 }};
 }  // namespace
 
@@ -193,11 +203,14 @@ int planThreadCount(const PlanOptions& options) {
   return options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
 }
 
-EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model) {
+EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model, RankingMetric metric) {
   EvaluationOptions options;
   options.ows_model = ows_model;
   options.method = Method::kSupport;
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
+  options.metrics.msv = metric == RankingMetric::kMsv;
+  options.metrics.isotropy = metric == RankingMetric::kIsotropy;
+  options.metrics.volume = metric == RankingMetric::kVolume;
   options.friction = friction;
   return options;
 }
@@ -205,7 +218,7 @@ EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel 
 PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, const std::atomic<bool>* stop,
                       PlanProgress* progress) {
   validatePlanOptions(options);
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model, options.metric);
   validateEvaluationOptions(evaluation);
   // Object set-up, built once here and then only read by every thread: the OWS and its support
   // index, and (antipodal) the surface locator inside the drawer.
@@ -282,10 +295,15 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   spec.contacts = grasp.contacts;
   spec.friction = options.friction.friction;
   spec.cone_edges = options.friction.cone_edges;
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
+  if (options.friction.contact != ContactModel::kHard) spec.contact_model = options.friction.contact;
+  if (options.friction.contact == ContactModel::kSoft) spec.torsional_friction = options.friction.torsional_friction;
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model, options.metric);
   nlohmann::ordered_json record =
       qualityRecord(spec.id, grasp.quality, evaluation.metrics, options.friction, grasp.time_us);
   if (options.ows_model != OwsModel::kVertex) record["ows_model"] = std::string(toString(options.ows_model));
+  // As eval's record: the grasp's contact model when it is not hard, so that the line reads back as it was evaluated.
+  if (spec.contact_model) record["contact_model"] = std::string(toString(*spec.contact_model));
+  if (spec.torsional_friction) record["torsional_friction"] = *spec.torsional_friction;
   record["rank"] = rank;
   record["candidate"] = grasp.candidate;
   record["contacts"] = nlohmann::ordered_json(graspToJson(spec)["contacts"]);

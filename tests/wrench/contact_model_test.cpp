@@ -321,11 +321,11 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
       }
       ++grasps;
       ++by_model[kind];
-      const GraspQuality reference = object.evaluate(contacts, options(Method::kBrute, model));
+      GraspQuality reference = object.evaluate(contacts, options(Method::kBrute, model));
       if (reference.status == QualityStatus::kNumericalFailure) {
-        // qhull gave up on this GWS (a "dupridge" topology error on near-duplicate soft points,
-        // seen once in 5,000 grasps of tests/metrics/peer_metrics_test.cpp): no reference.
         ++qhull_failures;
+        std::printf("qhull failed: %s grasp %zu kind %d n=%d d=%d mu=%g gamma=%g: %s\n", names[m].c_str(), g, kind, n,
+                    model.cone_edges, model.friction, model.torsional_friction, reference.message.c_str());
         continue;
       }
       SCOPED_TRACE(names[m] + " grasp " + std::to_string(g) + " kind " + std::to_string(kind) + " n=" +

@@ -340,9 +340,11 @@ nlohmann::json viewData(const ViewInput& input) {
       for (const SnappedContact& s : g.snapped) {
         if (s.contact == c) item["snapped_distance"] = s.distance;
       }
+      item["contact_model"] = std::string(toString(contact.model.value_or(g.grasp.contact_model.value_or(ContactModel::kHard))));
       contacts.push_back(std::move(item));
     }
     nlohmann::json item = {{"id", g.grasp.id}, {"friction", g.friction}, {"cone_edges", g.cone_edges},
+                           {"contact_model", std::string(toString(g.grasp.contact_model.value_or(ContactModel::kHard)))},
                            {"contacts", std::move(contacts)}, {"result", g.result}};
     if (g.line > 0) item["line"] = g.line;
     grasps.push_back(std::move(item));

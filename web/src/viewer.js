@@ -306,6 +306,8 @@ function main() {
       arrow.visible = showNormals.checked;
       selectedGroup.add(arrow);
       // The friction cone: apex at the contact, axis along the outward normal, half-angle atan(mu).
+      // A frictionless contact has none: it pushes along the normal only.
+      if (c.contact_model === 'frictionless') return;
       const cone = new THREE.Mesh(coneGeometry(g.friction, coneHeight, g.cone_edges),
         new THREE.MeshStandardMaterial({ color: colour, transparent: true, opacity: 0.28, side: THREE.DoubleSide, depthWrite: false }));
       cone.quaternion.setFromUnitVectors(up, n);
@@ -477,7 +479,7 @@ function main() {
     showGrasp(g);
     detail.textContent = '';
     if (g) {
-      detail.appendChild(element('div', { text: `${g.id}: ${g.contacts.length} contacts, mu ${formatNumber(g.friction)}, d ${g.cone_edges}${g.line ? `, line ${g.line}` : ''}` }));
+      detail.appendChild(element('div', { text: `${g.id}: ${g.contacts.length} contacts, mu ${formatNumber(g.friction)}, d ${g.cone_edges}${g.contact_model && g.contact_model !== 'hard' ? `, ${g.contact_model} contacts` : ''}${g.line ? `, line ${g.line}` : ''}` }));
       g.contacts.forEach((c, k) => detail.appendChild(element('div', {
         text: `  contact ${k + 1}: position (${c.position.map(formatNumber).join(', ')}), normal ${c.normal ? '(' + c.normal.map(formatNumber).join(', ') + ')' : 'none'}${c.snapped_distance !== undefined ? ` (snapped ${formatNumber(c.snapped_distance)})` : ''}`,
         style: `color: #${CONTACT_COLOURS[k % CONTACT_COLOURS.length].toString(16).padStart(6, '0')}`,

@@ -76,8 +76,15 @@ struct ContactCheckOptions {
   std::optional<double> distance_tolerance;
 };
 
-/// 1% of the diagonal of the bounding box of the object's vertices.
+/// 1% of the diagonal of the bounding box of the object's vertices
+/// (GraspedObject::boundingBoxDiagonal(), computed once per object).
 double defaultDistanceTolerance(const GraspedObject& object);
+
+/// The object's weight as a wrench [f; torque about the centre of mass] = [mass * gravity; 0]: it
+/// acts at the centre of mass, so it has no torque about it. The wrench of metric resistance for
+/// `graspq eval --gravity --mass` and Python's gravity= with mass=.
+/// @throws InputError unless the mass is finite and > 0 and gravity is finite and not zero.
+Wrench weightWrench(const Eigen::Vector3d& gravity, double mass);
 
 /// @throws InputError for a normal tolerance outside [0, 90] or a distance tolerance that is
 /// negative or not finite (the messages name the parameters).

@@ -106,6 +106,9 @@ class GraspedObject {
   const MeshProperties& properties() const { return properties_; }
   /// What orienting the mesh found and did, with its warnings.
   const OrientationReport& orientation() const { return orientation_; }
+  /// The length of the diagonal of the bounding box of the vertices (0 without vertices),
+  /// computed once: the scale of the contact check's default distance tolerance.
+  double boundingBoxDiagonal() const { return bounding_box_diagonal_; }
 
   /// The torque scale of `options`: its own, or rho.
   double torqueScale(const EvaluationOptions& options) const {
@@ -129,7 +132,7 @@ class GraspedObject {
   }
 
   /// The per-vertex friction cones of the disturbance-surface computations, built once per
-  /// (mu, d, cone, angular tolerance) and cached.
+  /// (friction model, cone, angular tolerance) and cached.
   const DisturbanceCones& disturbanceCones(const FrictionModel& model, const DisturbanceOptions& options) const;
 
   /// Closest points and ray casts on the surface (an AABB tree), built on first use, once.
@@ -147,10 +150,13 @@ class GraspedObject {
   TriangleMesh mesh_;
   OrientationReport orientation_;
   MeshProperties properties_;
+  double bounding_box_diagonal_ = 0.0;
   using OwsKey = std::tuple<double, int, int, double, int>;
   mutable std::mutex ows_mutex_;
   mutable std::map<OwsKey, std::unique_ptr<ObjectWrenchSpace>> ows_;
-  using ConesKey = std::tuple<double, int, int, int, double>;
+  // (mu, d, convention, contact model, gamma, cone, angular tolerance): the cones keep the
+  // model, and DisturbanceResistance builds the grasp's wrench space from it.
+  using ConesKey = std::tuple<double, int, int, int, double, int, double>;
   mutable std::mutex cones_mutex_;
   mutable std::map<ConesKey, std::unique_ptr<const DisturbanceCones>> cones_;
   mutable std::once_flag locator_once_;

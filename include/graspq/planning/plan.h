@@ -31,12 +31,18 @@ enum class ContactSampler {
   kAntipodal,
 };
 
-/// Which value ranks the grasps.
-enum class RankingMetric { kQows, kQ1 };
+/// Which value ranks the grasps (every one of them is computed and written besides q1 and qows).
+enum class RankingMetric {
+  kQows,
+  kQ1,
+  kMsv,       ///< the smallest singular value of the grasp matrix (Dex-Net's min_singular)
+  kIsotropy,  ///< its ratio to the largest (Dex-Net's grasp_isotropy)
+  kVolume,    ///< the 6-D volume of the torque-scaled GWS (GraspIt!'s volume quality)
+};
 
 /// "uniform" / "antipodal"; @throws InputError naming the known samplers.
 ContactSampler parseContactSampler(std::string_view name);
-/// "qows" / "q1"; @throws InputError naming the known metrics.
+/// "qows", "q1", "msv", "isotropy", "volume"; @throws InputError naming the known metrics.
 RankingMetric parseRankingMetric(std::string_view name);
 std::string_view toString(ContactSampler sampler);
 std::string_view toString(RankingMetric metric);
@@ -130,9 +136,11 @@ struct PlanProgress {
 /// The threads planGrasps uses: options.threads, or the hardware concurrency when it is 0.
 int planThreadCount(const PlanOptions& options);
 
-/// The evaluation options of planning: `support`, metrics q1 and qows, the given friction model
-/// (what `graspq eval` does by default, so that it reproduces every value of the ranking).
-EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model = OwsModel::kVertex);
+/// The evaluation options of planning: `support`, metrics q1 and qows (and the ranking metric),
+/// the given friction model (what `graspq eval --metric q1,qows[,metric]` does, so that it
+/// reproduces every value of the ranking).
+EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model = OwsModel::kVertex,
+                                        RankingMetric metric = RankingMetric::kQows);
 
 /// Samples options.samples candidates, evaluates them in parallel (a tbb::task_arena of
 /// options.threads threads, tbb::parallel_for over chunks of candidates) and keeps the best
