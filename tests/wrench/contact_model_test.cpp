@@ -280,6 +280,20 @@ TEST(ContactModel, FrictionlessKnownCases) {
 
 // ---- the exactness sweep -------------------------------------------------------------------
 
+/// The brute reference from joggled input. qhull builds the 6-D hull with merged facets ("Qt" and
+/// its defaults "Qx C-0"); the 2 d points of a soft contact come in pairs w +- gamma f_n [0; u],
+/// coplanar with the cone's other points in many ways, and merging them can fail (a wide merge or
+/// a duplicated ridge, about 1 grasp in 5,000). Option QJ moves every input coordinate at random
+/// by at most about 1e-11 of the largest (qhull's default joggle, repeated larger if needed) so
+/// that no facet needs merging: the hull is of points within that distance of the true ones, so Q1
+/// and Q_OWS move by about 1e-11 relative, far inside the sweep's 1e-9 tolerance.
+GraspQuality bruteOnJoggledInput(const GraspedObject& object, const std::vector<Contact>& contacts,
+                                 const FrictionModel& model) {
+  EvaluationOptions o = options(Method::kBrute, model);
+  o.brute.hull.qhull_options = "QJ";
+  return object.evaluate(contacts, o);
+}
+
 TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
   const std::size_t total = testing::sweepSize("GRASPQ_CONTACT_MODEL_GRASPS", 500);
   const std::vector<std::string> names = {"joint.off", "oblong.off", "anchor.off", "spool.off", "rotor.off", "elephant.off"};
@@ -323,10 +337,15 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
       ++by_model[kind];
       GraspQuality reference = object.evaluate(contacts, options(Method::kBrute, model));
       if (reference.status == QualityStatus::kNumericalFailure) {
+        // qhull's merged 6-D hull (Qt with its defaults Qx C-0) gave up (see bruteOnJoggledInput):
+        // the reference is the hull of the joggled points instead, never a skipped grasp.
         ++qhull_failures;
-        std::printf("qhull failed: %s grasp %zu kind %d n=%d d=%d mu=%g gamma=%g: %s\n", names[m].c_str(), g, kind, n,
-                    model.cone_edges, model.friction, model.torsional_friction, reference.message.c_str());
-        continue;
+        std::printf("qhull failed on %s grasp %zu (kind %d, n=%d, d=%d, mu=%g, gamma=%g): %s; joggled input (QJ) "
+                    "used\n",
+                    names[m].c_str(), g, kind, n, model.cone_edges, model.friction, model.torsional_friction,
+                    reference.message.c_str());
+        reference = bruteOnJoggledInput(object, contacts, model);
+        ASSERT_NE(reference.status, QualityStatus::kNumericalFailure) << "QJ failed too: " << reference.message;
       }
       SCOPED_TRACE(names[m] + " grasp " + std::to_string(g) + " kind " + std::to_string(kind) + " n=" +
                    std::to_string(n) + " d=" + std::to_string(model.cone_edges) + " mu=" + std::to_string(model.friction));
@@ -373,10 +392,10 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
     }
   }
   std::printf("contact-model sweep: %zu grasps (soft %zu, frictionless %zu, mixed %zu, soft pairs %zu), force closure "
-              "%zu (%zu/%zu/%zu/%zu), LP-checked %zu (GLPK failed on %zu), qhull failed on %zu; worst relative q1 %.3g, qows %.3g\n",
+              "%zu (%zu/%zu/%zu/%zu), LP-checked %zu (GLPK failed on %zu), qhull's merged hull failed on %zu (reference from joggled input); worst relative q1 %.3g, qows %.3g\n",
               grasps, by_model[0], by_model[1], by_model[2], by_model[3], force_closure, fc_by_model[0], fc_by_model[1],
               fc_by_model[2], fc_by_model[3], lp_checked, lp_failed, qhull_failures, worst_q1, worst_qows);
-  EXPECT_LE(qhull_failures * 100, grasps) << "the reference must answer almost every grasp";
+  EXPECT_LE(qhull_failures * 100, grasps) << "qhull's merged hull must answer almost every grasp";
   EXPECT_GT(lp_checked, 10 * lp_failed) << "the LP cross-check must cover most grasps";
   EXPECT_GT(fc_by_model[0], grasps / 40) << "the sweep must reach soft force-closure grasps";
   EXPECT_GT(fc_by_model[1], 0u) << "and frictionless ones";
