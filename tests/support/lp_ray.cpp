@@ -201,6 +201,7 @@ Solution solveMaximization(glp_prob* lp, const LpRayOptions& options, const char
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
   parm.presolve = GLP_OFF;
+  if (options.time_limit_ms > 0) parm.tm_lim = options.time_limit_ms;
   auto simplex = [&] {
     int code = glp_simplex(lp, &parm);
     if (code == GLP_EBADB || code == GLP_ESING || code == GLP_ECOND) {

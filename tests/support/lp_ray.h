@@ -62,6 +62,9 @@ struct LpRayOptions {
   /// kVerifiedBasis: largest primal bound violation and wrong-signed reduced cost accepted, as a
   /// fraction of the data's scale (the values involved are O(1) for unit cone edges).
   double verification_tolerance = 1e-12;
+  /// glp_simplex's time limit per solve in milliseconds (0: none); past it the solve throws like
+  /// any other failure (GLPK can cycle for minutes on the paired points of soft contacts).
+  int time_limit_ms = 0;
 };
 
 /// One ray's answer.

@@ -378,7 +378,8 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
         bool solved = true;
         for (int k = 0; k < 12 && solved; ++k) {
           try {
-            margin = std::min(margin, testing::rayExitScaleLP(gws, (k % 2 ? -1.0 : 1.0) * Wrench::Unit(k / 2)));
+            margin = std::min(margin, testing::rayExitScaleLP(gws, (k % 2 ? -1.0 : 1.0) * Wrench::Unit(k / 2),
+                                                              {.time_limit_ms = 2000}));
           } catch (const std::runtime_error&) {
             solved = false;
           }
