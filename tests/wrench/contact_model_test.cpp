@@ -403,6 +403,30 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
   EXPECT_GT(fc_by_model[3], 0u) << "and two-finger soft ones";
 }
 
+TEST(ContactModel, WeightWrenchAndBoundingBoxDiagonalAreComputedOnce) {
+  // The weight m g acts at the centre of mass: no torque about it (eval --gravity --mass, Python gravity=).
+  const Wrench w = weightWrench(Eigen::Vector3d(0, 0, -9.81), 0.2);
+  EXPECT_EQ(w, (Wrench() << 0, 0, 0.2 * -9.81, 0, 0, 0).finished());
+  for (double mass : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    EXPECT_THROW(
+        {
+          try {
+            weightWrench(Eigen::Vector3d(0, 0, -9.81), mass);
+          } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("the mass must be finite and > 0"), std::string::npos) << e.what();
+            throw;
+          }
+        },
+        InputError);
+  }
+  EXPECT_THROW(weightWrench(Eigen::Vector3d::Zero(), 1.0), InputError);
+  EXPECT_THROW(weightWrench(Eigen::Vector3d(0, std::nan(""), 1), 1.0), InputError);
+  // The diagonal of the bounding box, once per object: the contact check's default tolerance.
+  const GraspedObject object(cylinder(1.0, 2.0, 64));
+  EXPECT_DOUBLE_EQ(object.boundingBoxDiagonal(), std::sqrt(4.0 + 4.0 + 16.0));
+  EXPECT_DOUBLE_EQ(defaultDistanceTolerance(object), 0.01 * std::sqrt(24.0));
+}
+
 TEST(ContactModel, ObjectWrenchSpaceDoesNotDependOnTheContactModel) {
   const GraspedObject object(cylinder(1.0, 2.0, 16));
   FrictionModel hard{0.5, 8};
