@@ -50,6 +50,28 @@ void addOwsModelOption(CLI::App* command, std::string& ows_model);
 
 /// Adds --gws l1|linf (the norm of the contact forces; docs/design.md, "The L-infinity GWS").
 void addGwsOption(CLI::App* command, std::string& gws);
+/// The contact model of a subcommand's grasps (FrictionModel::contact and torsional_friction).
+struct ContactModelArguments {
+  /// Empty when --contact-model is not given: hard contacts, and soft ones for jaw grasps.
+  std::string contact_model;
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  /// `model` with this contact model (hard when none is named) and gamma (validated with the rest by
+  /// validateFrictionModel).
+  void applyTo(FrictionModel& model) const;
+  /// `options.friction` as applyTo() does, and a named model for jaw grasps too
+  /// (EvaluationOptions::jaw_contact_model).
+  void applyTo(EvaluationOptions& options) const;
+};
+
+/// Adds --contact-model hard|soft|frictionless and --torsional-friction (docs/design.md section 1,
+/// "Contact models"), one definition for every subcommand. `per_grasp`: the help says that a
+/// grasp line's (or contact's) own "contact_model" and "torsional_friction" override them.
+/// `several`: --contact-model takes a comma-separated list (bench: each method once per model).
+void addContactModelOptions(CLI::App* command, std::string& contact_model, double& torsional_friction,
+                            bool per_grasp = true, bool several = false);
+inline void addContactModelOptions(CLI::App* command, ContactModelArguments& arguments, bool per_grasp = true) {
+  addContactModelOptions(command, arguments.contact_model, arguments.torsional_friction, per_grasp);
+}
 
 /// Loads the mesh and prints its warnings (the loader's and the library's objectWarnings()).
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments);

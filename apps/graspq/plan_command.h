@@ -29,6 +29,8 @@ struct PlanArguments {
   std::string ows_model = "vertex";
   std::string gripper = "contacts";
   double max_width = 0.0;  // --gripper jaw
+  std::string contact_model;  // --contact-model (cli_common's addContactModelOptions; empty: hard, soft for jaws)
+  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
 };
 
