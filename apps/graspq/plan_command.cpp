@@ -224,9 +224,10 @@ int runPlan(const PlanArguments& arguments) {
   // Too few wrenches for rank 6: hard contacts give d each but span at most 5 dimensions with 2
   // contacts; frictionless ones give one wrench each and need 7 (6 points are never around the origin).
   const ContactModel contact = candidateFriction(options).contact;
-  if (options.gripper == Gripper::kContacts && (contact == ContactModel::kHard && options.contacts <= 2) ||
-      (contact == ContactModel::kSoft && options.contacts <= 1) ||
-      (contact == ContactModel::kFrictionless && options.contacts <= 6))) {
+  if (options.gripper == Gripper::kContacts &&
+      ((contact == ContactModel::kHard && options.contacts <= 2) ||
+       (contact == ContactModel::kSoft && options.contacts <= 1) ||
+       (contact == ContactModel::kFrictionless && options.contacts <= 6))) {
     warn(std::to_string(options.contacts) + " " + std::string(toString(contact)) + " contact" +
          (options.contacts == 1 ? "" : "s") + " never give force closure: the ranking will be empty");
   }
