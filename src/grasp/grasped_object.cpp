@@ -84,6 +84,9 @@ void validateEvaluationOptions(const EvaluationOptions& options) {
   }
   const MetricSelection& asked = options.metrics;
   if (asked.empty()) throw InputError("no metric selected");
+  if (options.ows_friction && !(std::isfinite(*options.ows_friction) && *options.ows_friction >= 0.0)) {
+    throw InputError("the friction of the object wrench space must be finite and >= 0");
+  }
   MetricSelection can = methodMetrics(options.method);
   for (const NamedValue<Metric>& metric : metricNames()) {
     if (methodOptionalMetrics(options.method).has(metric.value)) can.set(metric.value);
@@ -157,11 +160,23 @@ std::size_t GraspedObject::owsBytesBound(const FrictionModel& model, OwsModel ow
   return places * static_cast<std::size_t>(std::max(model.cone_edges, 0)) * 6 * sizeof(double);
 }
 
+namespace {
+
+/// The friction model of the OWS: the contacts', with EvaluationOptions::ows_friction when set.
+FrictionModel owsFrictionModel(const EvaluationOptions& options) {
+  FrictionModel model = options.friction;
+  if (options.ows_friction) model.friction = *options.ows_friction;
+  return model;
+}
+
+}  // namespace
+
 void GraspedObject::prepare(const EvaluationOptions& options) const {
   const MetricSelection& m = options.metrics;
   if (!m.qows && !m.qellipsoid) return;
-  if (owsBytesBound(options.friction, options.ows_model) > options.memory_budget_bytes) return;  // evaluate() says so
-  const ObjectWrenchSpace& ows = objectWrenchSpace(options.friction, torqueScale(options), options.ows_model);
+  const FrictionModel ows_model = owsFrictionModel(options);
+  if (owsBytesBound(ows_model, options.ows_model) > options.memory_budget_bytes) return;  // evaluate() says so
+  const ObjectWrenchSpace& ows = objectWrenchSpace(ows_model, torqueScale(options), options.ows_model);
   if (ows.empty()) return;
   if (options.method == Method::kSupport && m.qows) ows.supportIndex();
   if (m.qellipsoid) ows.enclosingEllipsoid();
@@ -202,7 +217,8 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   const Method method = options.method;
   const bool needs_ows = metrics.qows || metrics.qellipsoid;
   if (needs_ows) {
-    if (const std::size_t bytes = owsBytesBound(model, options.ows_model); bytes > options.memory_budget_bytes) {
+    if (const std::size_t bytes = owsBytesBound(owsFrictionModel(options), options.ows_model);
+        bytes > options.memory_budget_bytes) {
       GraspQuality limited;
       limited.method = method;
       limited.status = QualityStatus::kLimitExceeded;
@@ -215,7 +231,8 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
       return limited;
     }
   }
-  const ObjectWrenchSpace* ows = needs_ows ? &objectWrenchSpace(model, torque_scale, options.ows_model) : nullptr;
+  const ObjectWrenchSpace* ows =
+      needs_ows ? &objectWrenchSpace(owsFrictionModel(options), torque_scale, options.ows_model) : nullptr;
   if (ows != nullptr && ows->empty()) {
     return degenerate(method, "the object wrench space is empty (no vertex has a usable normal)");
   }

@@ -62,6 +62,10 @@ struct EvaluationOptions {
   /// Carpin (the default: the reference values are computed with it), or the face model, which
   /// does not depend on how flat faces are tessellated.
   OwsModel ows_model = OwsModel::kVertex;
+  /// The friction coefficient of the OWS's disturbance cones when it differs from the contacts'
+  /// (robust quality perturbs the contacts' friction, not the disturbances': docs/robust.md);
+  /// unset: friction.friction.
+  std::optional<double> ows_friction;
   OwsVertices ows_vertices = OwsVertices::kAll;
   /// For the OWS points (owsBytesBound()) and for CH(OWS) with kHull.
   std::size_t memory_budget_bytes = std::size_t{8} << 30;
