@@ -1,8 +1,11 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+
+#include "graspq/grasp/task_wrench_file.h"
 
 namespace graspq::cli {
 
@@ -50,6 +53,121 @@ void addOwsModelOption(CLI::App* command, std::string& ows_model) {
                    "normal at its corners: independent of how flat faces are tessellated; docs/ows-model.md)")
       ->check(CLI::IsMember({"vertex", "face"}))
       ->default_val("vertex");
+}
+
+void addEvalOptions(CLI::App* command, EvalArguments& eval) {
+  command->add_option("--grasps,-g", eval.grasps,
+                           "grasp file: JSON Lines (one grasp a line) or a JSON array of grasps; - reads standard input")
+      ->required();
+  command->add_option("--metric", eval.metrics,
+                           "comma-separated metrics: q1, qows, qellipsoid, qtws, msv, isotropy, resistance, volume "
+                           "(default: q1 and qows, or qellipsoid for the ellipsoid methods; qtws is added when --tws "
+                           "is given; resistance needs --wrench or --gravity with --mass)");
+  command->add_option("--method", eval.method,
+                           "support (exact, fastest), pqh (Q1), paper (Q_OWS, Algorithm 1), brute (full qhull), "
+                           "ellipsoid-qhull, ellipsoid-partial (approximate, Borst et al.)")
+      ->default_val("support");
+  command->add_option("--ows-vertices", eval.ows_vertices,
+                           "paper: associate all OWS points (exact) or hull = V(CH(OWS)) by qhull, as in the paper")
+      ->check(CLI::IsMember({"all", "hull"}))
+      ->default_val("all");
+  addOwsModelOption(command, eval.ows_model);
+  addContactCheckOptions(command, eval.contact_check);
+  command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for the OWS points (a grasp past it: limit_exceeded) and for CH(OWS) with --ows-vertices hull")
+      ->default_val(8192);
+  command->add_option("--tws", eval.tws,
+                           "task wrench space: a file of wrenches, one 'fx fy fz tx ty tz' a line (metric qtws)");
+  command->add_option("--friction,--mu", eval.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
+      ->default_val(0.5);
+  command->add_option("--cone-edges,-d", eval.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
+      ->default_val(8);
+  command->add_option("--torque-scale", eval.torque_scale, "divide torques by this length for Q1 (default: rho)");
+  command->add_option("--cone-convention", eval.cone_convention,
+                           "unit-edges (unit forces, the paper) or unit-normal (GraspIt!/Dex-Net)")
+      ->check(CLI::IsMember({"unit-edges", "unit-normal"}))
+      ->default_val("unit-edges");
+  command->add_option("--contact-model", eval.contact_model,
+                           "hard (point contact with friction), soft (adds a torsional moment about the normal, "
+                           "|tau| <= --torsional-friction times the normal force) or frictionless (normal force only; "
+                           "--friction 0 allowed); a grasp's or contact's \"contact_model\" overrides")
+      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
+      ->default_val("hard");
+  command->add_option("--torsional-friction", eval.torsional_friction,
+                           "soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the normal "
+                           "force (a grasp's \"torsional_friction\" overrides)")
+      ->default_val(graspq::FrictionModel::kDefaultTorsionalFriction);
+  CLI::Option* wrench = command->add_option("--wrench", eval.wrench,
+                           "metric resistance: the wrench to resist, fx,fy,fz,tx,ty,tz (torque about the centre of mass)")
+      ->delimiter(',')
+      ->expected(6);
+  CLI::Option* gravity = command->add_option("--gravity", eval.gravity,
+                           "metric resistance: the object's weight m g at its centre of mass, with --mass: gx,gy,gz")
+      ->delimiter(',')
+      ->expected(3)
+      ->excludes(wrench);
+  command->add_option("--mass", eval.mass, "the object's mass m > 0 (with --gravity)")->needs(gravity);
+  gravity->needs("--mass");
+  command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
+      ->check(CLI::IsMember({"jsonl", "table"}))
+      ->default_val("jsonl");
+  command->add_option("--threads,-j", eval.threads,
+                           "grasps evaluated in parallel (the records and their order do not depend on it)")
+      ->default_val(1);
+  command->add_option("--max-points", eval.max_points,
+                           "per grasp: most GWS points (contacts x cone edges); beyond: status limit_exceeded")
+      ->default_val(eval.max_points);
+  command->add_option("--max-facets", eval.max_facets,
+                           "per grasp: most hull facets a method may create; beyond: status limit_exceeded")
+      ->default_val(eval.max_facets);
+  command->add_option("--time-limit-ms", eval.time_limit_ms,
+                           "per grasp: stop a method after this many ms, status time_limit (0: no limit)")
+      ->default_val(0);
+  command->add_option("--progress-interval", eval.progress_interval_s,
+                           "seconds between progress lines on stderr (0: none)")
+      ->default_val(eval.progress_interval_s);
+}
+
+EvaluationOptions evaluationOptions(const EvalArguments& arguments) {
+  EvaluationOptions options;
+  options.method = parseMethod(arguments.method);
+  if (!arguments.tws.empty()) {
+    options.task_wrenches = std::make_shared<const WrenchPoints>(readTaskWrenchFile(arguments.tws));
+  }
+  if (arguments.metrics.empty()) {
+    options.metrics = methodMetrics(options.method);
+    options.metrics.qtws = options.metrics.qtws && options.task_wrenches;
+  } else {
+    options.metrics = parseMetricList(arguments.metrics);
+    if (options.metrics.qtws && !options.task_wrenches) {
+      throw InputError("metric qtws needs a task wrench space (--tws FILE)");
+    }
+  }
+  options.ows_vertices = parseOwsVertices(arguments.ows_vertices);
+  options.ows_model = parseOwsModel(arguments.ows_model);
+  options.memory_budget_bytes = arguments.memory_budget_mib << 20;
+  options.friction.friction = arguments.friction;
+  options.friction.cone_edges = arguments.cone_edges;
+  options.friction.convention = parseConeConvention(arguments.cone_convention);
+  options.friction.contact = parseContactModel(arguments.contact_model);
+  options.friction.torsional_friction = arguments.torsional_friction;
+  options.torque_scale = arguments.torque_scale;
+  options.max_points = arguments.max_points;
+  options.max_facets = arguments.max_facets;
+  options.time_limit_ms = arguments.time_limit_ms;
+  if (!arguments.wrench.empty()) {
+    options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(arguments.wrench.data()));
+  } else if (!arguments.gravity.empty()) {
+    if (!(arguments.mass && std::isfinite(*arguments.mass) && *arguments.mass > 0.0)) {
+      throw InputError("--mass must be finite and > 0");
+    }
+    Wrench w = Wrench::Zero();  // the weight acts at the centre of mass: no torque about it
+    w.head<3>() = *arguments.mass * Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]);
+    options.resistance_wrench = w;
+  }
+  if (options.metrics.resistance && !options.resistance_wrench) {
+    throw InputError("metric resistance needs a wrench to resist (--wrench, or --gravity with --mass)");
+  }
+  return options;
 }
 
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {

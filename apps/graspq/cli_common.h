@@ -48,6 +48,15 @@ void addContactCheckOptions(CLI::App* command, ContactCheckArguments& arguments)
 /// Adds --ows-model vertex|face (docs/ows-model.md), one definition for every subcommand.
 void addOwsModelOption(CLI::App* command, std::string& ows_model);
 
+/// Adds every option of `graspq eval` (--grasps, --metric, --method, ..., --progress-interval): one
+/// definition for eval and robust.
+void addEvalOptions(CLI::App* command, EvalArguments& eval);
+
+/// The evaluation options of eval's arguments (not yet validated: validateEvaluationOptions()).
+/// @throws InputError for a task wrench file that cannot be read, an unknown name, qtws without
+/// --tws, resistance without a wrench, a bad --mass.
+EvaluationOptions evaluationOptions(const EvalArguments& arguments);
+
 /// Loads the mesh and prints its warnings (the loader's and the library's objectWarnings()).
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments);
 

@@ -96,45 +96,7 @@ int runInfo(const InfoArguments& arguments) {
 }
 
 int runEval(const EvalArguments& arguments) {
-  EvaluationOptions options;
-  options.method = parseMethod(arguments.method);
-  if (!arguments.tws.empty()) {
-    options.task_wrenches = std::make_shared<const WrenchPoints>(readTaskWrenchFile(arguments.tws));
-  }
-  if (arguments.metrics.empty()) {
-    options.metrics = methodMetrics(options.method);
-    options.metrics.qtws = options.metrics.qtws && options.task_wrenches;
-  } else {
-    options.metrics = parseMetricList(arguments.metrics);
-    if (options.metrics.qtws && !options.task_wrenches) {
-      throw InputError("metric qtws needs a task wrench space (--tws FILE)");
-    }
-  }
-  options.ows_vertices = parseOwsVertices(arguments.ows_vertices);
-  options.ows_model = parseOwsModel(arguments.ows_model);
-  options.memory_budget_bytes = arguments.memory_budget_mib << 20;
-  options.friction.friction = arguments.friction;
-  options.friction.cone_edges = arguments.cone_edges;
-  options.friction.convention = parseConeConvention(arguments.cone_convention);
-  options.friction.contact = parseContactModel(arguments.contact_model);
-  options.friction.torsional_friction = arguments.torsional_friction;
-  options.torque_scale = arguments.torque_scale;
-  options.max_points = arguments.max_points;
-  options.max_facets = arguments.max_facets;
-  options.time_limit_ms = arguments.time_limit_ms;
-  if (!arguments.wrench.empty()) {
-    options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(arguments.wrench.data()));
-  } else if (!arguments.gravity.empty()) {
-    if (!(arguments.mass && std::isfinite(*arguments.mass) && *arguments.mass > 0.0)) {
-      throw InputError("--mass must be finite and > 0");
-    }
-    Wrench w = Wrench::Zero();  // the weight acts at the centre of mass: no torque about it
-    w.head<3>() = *arguments.mass * Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]);
-    options.resistance_wrench = w;
-  }
-  if (options.metrics.resistance && !options.resistance_wrench) {
-    throw InputError("metric resistance needs a wrench to resist (--wrench, or --gravity with --mass)");
-  }
+  const EvaluationOptions options = evaluationOptions(arguments);
   if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
   validateEvaluationOptions(options);
   const ContactCheckOptions check = arguments.contact_check.options();

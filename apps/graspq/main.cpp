@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "compare_command.h"
 #include "plan_command.h"
+#include "robust_command.h"
 #include "surface_command.h"
 #include "view_command.h"
 #include "graspq/types.h"
@@ -26,75 +27,7 @@ int main(int argc, char** argv) {
   EvalArguments eval;
   CLI::App* eval_command =
       addMeshCommand(app, "eval", "evaluate the grasps of a JSON Lines file; JSON Lines out", eval.mesh);
-  eval_command->add_option("--grasps,-g", eval.grasps,
-                           "grasp file: JSON Lines (one grasp a line) or a JSON array of grasps; - reads standard input")
-      ->required();
-  eval_command->add_option("--metric", eval.metrics,
-                           "comma-separated metrics: q1, qows, qellipsoid, qtws, msv, isotropy, resistance, volume "
-                           "(default: q1 and qows, or qellipsoid for the ellipsoid methods; qtws is added when --tws "
-                           "is given; resistance needs --wrench or --gravity with --mass)");
-  eval_command->add_option("--method", eval.method,
-                           "support (exact, fastest), pqh (Q1), paper (Q_OWS, Algorithm 1), brute (full qhull), "
-                           "ellipsoid-qhull, ellipsoid-partial (approximate, Borst et al.)")
-      ->default_val("support");
-  eval_command->add_option("--ows-vertices", eval.ows_vertices,
-                           "paper: associate all OWS points (exact) or hull = V(CH(OWS)) by qhull, as in the paper")
-      ->check(CLI::IsMember({"all", "hull"}))
-      ->default_val("all");
-  addOwsModelOption(eval_command, eval.ows_model);
-  addContactCheckOptions(eval_command, eval.contact_check);
-  eval_command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for the OWS points (a grasp past it: limit_exceeded) and for CH(OWS) with --ows-vertices hull")
-      ->default_val(8192);
-  eval_command->add_option("--tws", eval.tws,
-                           "task wrench space: a file of wrenches, one 'fx fy fz tx ty tz' a line (metric qtws)");
-  eval_command->add_option("--friction,--mu", eval.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
-      ->default_val(0.5);
-  eval_command->add_option("--cone-edges,-d", eval.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
-      ->default_val(8);
-  eval_command->add_option("--torque-scale", eval.torque_scale, "divide torques by this length for Q1 (default: rho)");
-  eval_command->add_option("--cone-convention", eval.cone_convention,
-                           "unit-edges (unit forces, the paper) or unit-normal (GraspIt!/Dex-Net)")
-      ->check(CLI::IsMember({"unit-edges", "unit-normal"}))
-      ->default_val("unit-edges");
-  eval_command->add_option("--contact-model", eval.contact_model,
-                           "hard (point contact with friction), soft (adds a torsional moment about the normal, "
-                           "|tau| <= --torsional-friction times the normal force) or frictionless (normal force only; "
-                           "--friction 0 allowed); a grasp's or contact's \"contact_model\" overrides")
-      ->check(CLI::IsMember({"hard", "soft", "frictionless"}))
-      ->default_val("hard");
-  eval_command->add_option("--torsional-friction", eval.torsional_friction,
-                           "soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the normal "
-                           "force (a grasp's \"torsional_friction\" overrides)")
-      ->default_val(graspq::FrictionModel::kDefaultTorsionalFriction);
-  CLI::Option* wrench = eval_command->add_option("--wrench", eval.wrench,
-                           "metric resistance: the wrench to resist, fx,fy,fz,tx,ty,tz (torque about the centre of mass)")
-      ->delimiter(',')
-      ->expected(6);
-  CLI::Option* gravity = eval_command->add_option("--gravity", eval.gravity,
-                           "metric resistance: the object's weight m g at its centre of mass, with --mass: gx,gy,gz")
-      ->delimiter(',')
-      ->expected(3)
-      ->excludes(wrench);
-  eval_command->add_option("--mass", eval.mass, "the object's mass m > 0 (with --gravity)")->needs(gravity);
-  gravity->needs("--mass");
-  eval_command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
-      ->check(CLI::IsMember({"jsonl", "table"}))
-      ->default_val("jsonl");
-  eval_command->add_option("--threads,-j", eval.threads,
-                           "grasps evaluated in parallel (the records and their order do not depend on it)")
-      ->default_val(1);
-  eval_command->add_option("--max-points", eval.max_points,
-                           "per grasp: most GWS points (contacts x cone edges); beyond: status limit_exceeded")
-      ->default_val(eval.max_points);
-  eval_command->add_option("--max-facets", eval.max_facets,
-                           "per grasp: most hull facets a method may create; beyond: status limit_exceeded")
-      ->default_val(eval.max_facets);
-  eval_command->add_option("--time-limit-ms", eval.time_limit_ms,
-                           "per grasp: stop a method after this many ms, status time_limit (0: no limit)")
-      ->default_val(0);
-  eval_command->add_option("--progress-interval", eval.progress_interval_s,
-                           "seconds between progress lines on stderr (0: none)")
-      ->default_val(eval.progress_interval_s);
+  addEvalOptions(eval_command, eval);
 
   BenchArguments bench;
   CLI::App* bench_command = addMeshCommand(app, "bench",
@@ -137,6 +70,8 @@ int main(int argc, char** argv) {
   CLI::App* surface_command = addSurfaceCommand(app, surface);
   CompareArguments compare;
   CLI::App* compare_command = addCompareCommand(app, compare);
+  RobustArguments robust;
+  CLI::App* robust_command = addRobustCommand(app, robust);
   ViewArguments view;
   CLI::App* view_command = addViewCommand(app, view);
 
@@ -149,6 +84,7 @@ int main(int argc, char** argv) {
     if (surface_command->parsed()) return runSurface(surface);
     if (compare_command->parsed()) return runCompare(compare);
     if (view_command->parsed()) return runView(view);
+    if (robust_command->parsed()) return runRobust(robust);
   } catch (const graspq::InputError& error) {
     std::cerr << "graspq: error: " << error.what() << "\n";
     return 1;

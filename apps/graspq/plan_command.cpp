@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <chrono>
@@ -16,6 +17,7 @@
 #include "cli_common.h"
 #include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/quality_record.h"
+#include "graspq/grasp/robust.h"
 #include "graspq/planning/plan.h"
 
 namespace graspq::cli {
@@ -155,6 +157,56 @@ PlanOptions planOptions(const PlanArguments& arguments) {
   return options;
 }
 
+/// What the robust re-ranking of plan did.
+struct RobustRanking {
+  std::vector<nlohmann::ordered_json> records;  // the best K by robust mean, best first
+  std::size_t evaluated = 0;                    // candidates evaluated robustly
+};
+
+/// The nominal best R candidates (`nominal`) evaluated robustly (their candidate index is their
+/// seed index), ranked by the robust mean of the ranking metric (descending, then candidate
+/// index), the best K kept. No valid bound lets a candidate outside the nominal top R be skipped
+/// (docs/robust.md): R is a screening rule.
+RobustRanking rankRobustly(const GraspedObject& object, const PlanResult& nominal, const PlanOptions& options,
+                           const RobustOptions& robust, std::size_t top) {
+  RobustRanking out;
+  std::vector<GraspSpec> grasps;
+  std::vector<std::size_t> indices;
+  for (const PlannedGrasp& g : nominal.ranking) {
+    GraspSpec spec;
+    spec.id = "candidate-" + std::to_string(g.candidate);
+    spec.contacts = g.contacts;
+    grasps.push_back(spec);
+    indices.push_back(g.candidate);
+  }
+  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
+  ContactCheckOptions unchecked;  // the candidates lie on the surface by construction
+  unchecked.enabled = false;
+  const std::vector<RobustEvaluation> results = evaluateRobust(
+      object, grasps, evaluation, robust, planThreadCount(options), unchecked, indices);
+  out.evaluated = results.size();
+  const Metric metric = options.metric == RankingMetric::kQ1 ? Metric::kQ1 : Metric::kQows;
+  std::vector<std::pair<double, std::size_t>> order;  // (robust mean, position in the nominal ranking)
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const std::vector<double>& v = results[i].values.empty() ? std::vector<double>{}
+                                                             : results[i].values[static_cast<std::size_t>(metric)];
+    order.emplace_back(v.empty() ? 0.0 : robustStatistics(v).mean, i);
+  }
+  std::sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first > b.first;
+    return nominal.ranking[a.second].candidate < nominal.ranking[b.second].candidate;
+  });
+  for (std::size_t r = 0; r < order.size() && r < top; ++r) {
+    const std::size_t i = order[r].second;
+    nlohmann::ordered_json record = planRecord(nominal.ranking[i], r + 1, options);
+    record["nominal_rank"] = i + 1;
+    record["robust"] = robustRecord(results[i], evaluation.metrics)["robust"];
+    record["robust"]["ranked_by"] = std::string(toString(options.metric)) + " mean";
+    out.records.push_back(std::move(record));
+  }
+  return out;
+}
+
 }  // namespace
 
 CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
@@ -185,11 +237,32 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
       ->add_option("--progress-interval", arguments.progress_interval_s,
                    "seconds between progress lines when stderr is not a terminal")
       ->default_val(5.0);
+  command->add_option("--robust-samples", arguments.robust_samples,
+                      "rank by the robust mean of --metric over S perturbed copies (0: nominal ranking; "
+                      "docs/robust.md)")
+      ->default_val(0);
+  command->add_option("--robust-candidates", arguments.robust_candidates,
+                      "with --robust-samples: the nominal best R candidates evaluated robustly (default 4 x --top)")
+      ->default_val(0);
+  addPerturbationOptions(command, arguments.robust_sigmas);
   return command;
 }
 
 int runPlan(const PlanArguments& arguments) {
-  const PlanOptions options = planOptions(arguments);  // before the mesh: fail fast
+  PlanOptions options = planOptions(arguments);  // before the mesh: fail fast
+  const bool robust_ranking = arguments.robust_samples != 0;
+  RobustOptions robust;
+  const std::size_t top = options.top;
+  if (robust_ranking) {
+    robust = robustOptions(arguments.robust_samples, arguments.robust_sigmas, arguments.seed, "--robust-samples");
+    if (arguments.robust_candidates < 0) {
+      throw InputError("--robust-candidates must be at least 1 (0: 4 x --top), got " +
+                       std::to_string(arguments.robust_candidates));
+    }
+    // The nominal screen keeps the best R, not K.
+    options.top = arguments.robust_candidates > 0 ? static_cast<std::size_t>(arguments.robust_candidates) : 4 * top;
+    options.top = std::max(options.top, top);
+  }
   const InterruptStopsPlanning interrupt_stops;
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
@@ -213,8 +286,19 @@ int runPlan(const PlanArguments& arguments) {
     ProgressReporter reporter(progress, options.samples, arguments.progress_interval_s);
     result = planGrasps(object, options, &g_interrupted, &progress);
   }
-  for (std::size_t r = 0; r < result.ranking.size(); ++r) {
-    std::cout << planRecord(result.ranking[r], r + 1, options).dump() << "\n";
+  RobustRanking robust_result;
+  if (robust_ranking) {
+    const auto robust_start = std::chrono::steady_clock::now();
+    robust_result = rankRobustly(object, result, options, robust, top);
+    for (const nlohmann::ordered_json& record : robust_result.records) std::cout << record.dump() << "\n";
+    std::cerr << "graspq: plan: evaluated " << robust_result.evaluated << " candidates robustly (the nominal best "
+              << options.top << ", " << robust.samples << " samples each) in "
+              << formatDuration(std::chrono::duration<double>(std::chrono::steady_clock::now() - robust_start).count())
+              << "\n";
+  } else {
+    for (std::size_t r = 0; r < result.ranking.size(); ++r) {
+      std::cout << planRecord(result.ranking[r], r + 1, options).dump() << "\n";
+    }
   }
   std::cout.flush();
 
@@ -227,7 +311,8 @@ int runPlan(const PlanArguments& arguments) {
   std::cerr << ", " << result.evaluated << " evaluated: " << result.force_closure << " force closure, "
             << result.not_force_closure << " not force closure, " << result.failed << " failed; " << formatValue(rate)
             << " grasps/s on " << result.threads << " threads, " << formatDuration(result.seconds) << "; wrote "
-            << result.ranking.size() << " ranked by " << toString(options.metric) << "\n";
+            << (robust_ranking ? robust_result.records.size() : result.ranking.size()) << " ranked by "
+            << (robust_ranking ? "the robust mean of " : "") << toString(options.metric) << "\n";
   if (result.stopped || g_interrupted.load()) {
     std::cerr << "graspq: interrupted: stopped after " << result.candidates << " of " << options.samples
               << " candidates; the ranking of those was written\n";

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "robust_command.h"
 
 namespace CLI {
 class App;
@@ -27,6 +28,10 @@ struct PlanArguments {
   int cone_edges = 8;
   std::string ows_model = "vertex";
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
+  // --robust-samples S > 0: rank by the robust mean of --metric (docs/robust.md, "plan")
+  long long robust_samples = 0;
+  long long robust_candidates = 0;  // 0: 4 K
+  PerturbationArguments robust_sigmas;
 };
 
 /// Registers `plan` and its options on `app`.
