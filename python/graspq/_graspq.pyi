@@ -316,6 +316,18 @@ class GraspedObject:
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                          normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, threads: Optional[int] = None) -> List[Quality]: ...
+    # graspq robust (docs/robust.md): a dict of numpy arrays, one entry per grasp
+    def robust(self, grasps: Sequence[GraspLike], *, samples: int = 50, sigma_position: float = 0.0,
+               sigma_rotation: float = 0.0, sigma_friction: float = 0.0, sigma_normal: float = 0.0, seed: int = 1,
+               method: MethodArg = "support", metrics: Metrics = None, friction: float = 0.5, cone_edges: int = 8,
+               torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
+               task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
+               memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", max_points: int = 65535,
+               max_facets: int = 200000, time_limit_ms: float = 0.0, contact_model: ContactModelArg = "hard",
+               torsional_friction: float = 0.01, wrench: Optional[Sequence[float]] = None,
+               gravity: Optional[Sequence[float]] = None, mass: Optional[float] = None,
+               normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None,
+               threads: Optional[int] = None) -> Dict[str, Any]: ...
     def sample_surface(self, count: int, seed: int = 0) -> Tuple[np.ndarray, np.ndarray, np.ndarray]: ...
     def sample_grasps(self, count: int, contacts: int = 4, seed: int = 0) -> List[Grasp]: ...
     # (positions, normals, distances, triangles)

@@ -15,6 +15,7 @@
 
 #include "bindings.h"
 #include "evaluation.h"
+#include "graspq/grasp/robust.h"
 #include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/quality_record.h"
 #include "graspq/grasp/task_wrench_file.h"
@@ -576,6 +577,120 @@ void bindEvaluation(py::module_& m) {
                        "friction / cone_edges override the arguments. threads: worker threads (None or 0: every "
                        "core). Results do not depend on threads (except time_us). Every grasp is validated before "
                        "any is evaluated. normal_tolerance_deg, distance_tolerance: the contact check of evaluate().\n\n") +
+           kEvalArgsDoc)
+              .c_str())
+      .def(
+          "robust",
+          [](const PyGraspedObject& o, const py::sequence& grasps, std::size_t samples, double sigma_position,
+             double sigma_rotation, double sigma_friction, double sigma_normal, std::uint64_t seed,
+             const std::string& method, const py::handle& metrics, double friction, int cone_edges,
+             std::optional<double> torque_scale, const std::string& cone_convention, const py::handle& task_wrenches,
+             const std::string& ows_vertices, std::size_t memory_budget_mib, const std::string& ows_model,
+             std::size_t max_points, std::size_t max_facets, double time_limit_ms, const std::string& contact_model,
+             double torsional_friction, const py::handle& wrench, const py::handle& gravity,
+             std::optional<double> mass, double normal_tolerance_deg, std::optional<double> distance_tolerance,
+             std::optional<int> threads) {
+            const EvaluationOptions options = withWorkLimits(
+                makeEvaluationOptions(method, metrics, friction, cone_edges, torque_scale, cone_convention,
+                                      task_wrenches, ows_vertices, memory_budget_mib, ows_model, contact_model,
+                                      torsional_friction, wrench, gravity, mass),
+                max_points, max_facets, time_limit_ms);
+            const RobustOptions robust{.samples = samples, .sigma_position = sigma_position,
+                                       .sigma_rotation_deg = sigma_rotation, .sigma_friction = sigma_friction,
+                                       .sigma_normal_deg = sigma_normal, .seed = seed};
+            validateRobustOptions(robust);
+            if (threads && *threads < 0) throw InputError("threads must be >= 0, got " + std::to_string(*threads));
+            const ContactCheckOptions check{.enabled = true, .normal_tolerance_deg = normal_tolerance_deg,
+                                            .distance_tolerance = distance_tolerance};
+            validateContactCheckOptions(check);
+            std::vector<GraspSpec> specs;
+            for (std::size_t i = 0; i < grasps.size(); ++i) {
+              GraspSpec spec = toGraspSpec(grasps[i], i);
+              validateGrasp(spec, "grasps[" + std::to_string(i) + "] (grasp " + spec.id + ")");
+              specs.push_back(std::move(spec));
+            }
+            std::vector<RobustEvaluation> results;
+            {
+              py::gil_scoped_release release;
+              results = evaluateRobust(o.object(), specs, options, robust, threads.value_or(0), check);
+            }
+            for (const RobustEvaluation& r : results) {
+              if (!r.nominal.ok()) throw InputError(r.nominal.error);  // the first invalid grasp in input order
+            }
+            const auto B = static_cast<py::ssize_t>(results.size());
+            const auto S = static_cast<py::ssize_t>(samples);
+            py::dict out;
+            std::vector<std::string> ids;
+            py::array_t<bool> force_closure(B);
+            py::array_t<double> p_force_closure(B);
+            py::array_t<std::int64_t> evaluated(B), errors(B);
+            py::list records;
+            for (py::ssize_t g = 0; g < B; ++g) {
+              const RobustEvaluation& r = results[static_cast<std::size_t>(g)];
+              ids.push_back(r.nominal.id);
+              force_closure.mutable_at(g) = r.nominal.quality.force_closure;
+              p_force_closure.mutable_at(g) =
+                  r.evaluated > 0 ? r.pForceClosure() : std::numeric_limits<double>::quiet_NaN();
+              evaluated.mutable_at(g) = static_cast<std::int64_t>(r.evaluated);
+              errors.mutable_at(g) = static_cast<std::int64_t>(r.errors);
+              records.append(toPython(robustRecord(r, options.metrics)));
+            }
+            out["id"] = ids;
+            out["samples"] = samples;
+            out["force_closure"] = force_closure;
+            out["p_force_closure"] = p_force_closure;
+            out["evaluated"] = evaluated;
+            out["errors"] = errors;
+            py::dict values;
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            for (const NamedValue<Metric>& m : metricNames()) {
+              if (!options.metrics.has(m.value)) continue;
+              py::array_t<double> nominal(B), mean(B), stdev(B), p5(B), p50(B);
+              py::array_t<double> all({B, S});
+              for (py::ssize_t g = 0; g < B; ++g) {
+                const RobustEvaluation& r = results[static_cast<std::size_t>(g)];
+                const std::vector<double>& v = r.values[static_cast<std::size_t>(m.value)];
+                const RobustStatistics st = robustStatistics(v);
+                nominal.mutable_at(g) = r.nominal.quality.value(m.value);
+                mean.mutable_at(g) = v.empty() ? nan : st.mean;
+                stdev.mutable_at(g) = v.empty() ? nan : st.std;
+                p5.mutable_at(g) = v.empty() ? nan : st.p5;
+                p50.mutable_at(g) = v.empty() ? nan : st.p50;
+                for (py::ssize_t s = 0; s < S; ++s) all.mutable_at(g, s) = nan;
+                for (std::size_t k = 0; k < v.size() && k < static_cast<std::size_t>(S); ++k) {
+                  all.mutable_at(g, static_cast<py::ssize_t>(k)) = v[k];
+                }
+              }
+              const std::string name(m.name);
+              out[py::str(name)] = nominal;
+              out[py::str(name + "_mean")] = mean;
+              out[py::str(name + "_std")] = stdev;
+              out[py::str(name + "_p5")] = p5;
+              out[py::str(name + "_p50")] = p50;
+              values[py::str(name)] = all;
+            }
+            out["values"] = values;
+            out["records"] = records;
+            return out;
+          },
+          py::arg("grasps"), py::kw_only(), py::arg("samples") = 50, py::arg("sigma_position") = 0.0,
+          py::arg("sigma_rotation") = 0.0, py::arg("sigma_friction") = 0.0, py::arg("sigma_normal") = 0.0,
+          py::arg("seed") = 1, GRASPQ_EVAL_ARGS, py::arg("normal_tolerance_deg") = 30.0,
+          py::arg("distance_tolerance") = py::none(), py::arg("threads") = py::none(),
+          (std::string("robust(grasps, *, samples=50, sigma_position=0.0, sigma_rotation=0.0, sigma_friction=0.0, "
+                       "sigma_normal=0.0, seed=1, method='support', ..., threads=None) -> dict\n\n"
+                       "Robust quality (`graspq robust`, docs/robust.md): each grasp (as evaluate_batch takes them) "
+                       "and `samples` perturbed copies of it: the object rotated about its centre of mass by an angle "
+                       "~ N(0, sigma_rotation degrees) about a uniform axis and moved by ~ N(0, sigma_position^2 I), "
+                       "the contacts moved along the surface and their normals re-read there; each normal tilted by "
+                       "~ N(0, sigma_normal degrees); mu ~ N(mu, sigma_friction) clamped to [0.001, 1e6]. Sample s "
+                       "of grasps[g] is drawn from (seed, g, s) alone: the same for any threads.\n\n"
+                       "Returns a dict of numpy arrays, one entry per grasp (B): 'id' (list of str), 'samples' (S), "
+                       "'force_closure' (nominal, bool), 'p_force_closure' (float64), 'evaluated' and 'errors' "
+                       "(int64: error samples are left out of the statistics), per selected metric m: m (nominal), "
+                       "m_mean, m_std (population), m_p5, m_p50 (linear percentiles); 'values': {m: (B, S) float64, "
+                       "the samples' values in sample order, NaN after the evaluated ones}; 'records': the `graspq "
+                       "robust` records as dicts. An invalid grasp raises InputError.\n\n") +
            kEvalArgsDoc)
               .c_str())
       .def(
