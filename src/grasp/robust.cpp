@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -186,8 +187,6 @@ std::vector<RobustEvaluation> evaluateRobust(const GraspedObject& object, std::s
     options[g].ows_friction = options[g].friction.friction;
   }
   std::vector<SampleResult> results(grasps.size() * S);
-  ContactCheckOptions unchecked;
-  unchecked.enabled = false;
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, results.size(), 1),
@@ -201,13 +200,18 @@ std::vector<RobustEvaluation> evaluateRobust(const GraspedObject& object, std::s
                                 robust, indices.empty() ? g : indices[g], s, bases[g].contacts.size());
                             const GraspSpec sample =
                                 realizePerturbedGrasp(object, bases[g], nominal[g].model.friction, p);
-                            const GraspEvaluation e = evaluateGrasp(object, sample, options[g], unchecked);
-                            r.quality = e.quality;
-                            r.time_us = e.time_us;
-                            const QualityStatus status = e.quality.status;
+                            // What evaluateGrasp() does without a contact check (whose set-up
+                            // reads every vertex) or snapping (the contacts lie on the surface):
+                            // the grasp's own options, then the timed evaluation.
+                            const EvaluationOptions sample_options = resolveGraspOptions(sample, options[g]);
+                            const auto start = std::chrono::steady_clock::now();
+                            r.quality = object.evaluate(sample.contacts, sample_options);
+                            r.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+                                            .count();
+                            const QualityStatus status = r.quality.status;
                             if (status != QualityStatus::kOk && status != QualityStatus::kNotForceClosure) {
                               r.error = true;
-                              r.message = std::string(toString(status)) + ": " + e.quality.message;
+                              r.message = std::string(toString(status)) + ": " + r.quality.message;
                             }
                           } catch (const InputError& e) {
                             r.error = true;

@@ -110,8 +110,9 @@ struct RobustEvaluation {
 };
 
 /// Evaluates each grasp (evaluateGrasps(): contact check, snapping) and S perturbed copies of
-/// every valid one, each copy by evaluateGrasp() with `defaults` (its own friction set; the OWS
-/// keeps the nominal friction, docs/robust.md), in parallel over (grasp, sample) in a task arena
+/// every valid one, each copy as evaluateGrasp() does without the contact check (the copies lie on
+/// the surface by construction): GraspedObject::evaluate() with the grasp's options resolved from
+/// `defaults`, its own friction set (the OWS keeps the nominal friction, docs/robust.md), in parallel over (grasp, sample) in a task arena
 /// of `threads` threads (0: every core). `indices` (empty: positions 0, 1, ...) are the grasps'
 /// indices in the seeding scheme. Identical results for any thread count but for time_us.
 /// @throws InputError for invalid options (before anything is evaluated).
