@@ -251,6 +251,26 @@ TEST(Robust, BadOptionsAreClearErrors) {
   EXPECT_THROW(evaluateRobust(object, none, EvaluationOptions{}, bad, 1), InputError);
 }
 
+TEST(Robust, TheObjectWrenchSpaceKeepsItsOwnFriction) {
+  const GraspedObject object(testing::ellipsoid(2, 0.06, 0.04, 0.03));
+  const std::vector<GraspSpec> grasps = someGrasps(object, 1, 9);
+  EvaluationOptions contacts_07;
+  contacts_07.friction.friction = 0.7;
+  EvaluationOptions ows_05 = contacts_07;
+  ows_05.ows_friction = 0.5;
+  EvaluationOptions all_05;
+  const GraspQuality a = object.evaluate(grasps[0].contacts, contacts_07);
+  const GraspQuality b = object.evaluate(grasps[0].contacts, ows_05);
+  const GraspQuality c = object.evaluate(grasps[0].contacts, all_05);
+  ASSERT_TRUE(a.force_closure && b.force_closure);
+  EXPECT_EQ(a.q1, b.q1) << "Q1 does not use the OWS";
+  EXPECT_NE(a.qows, b.qows) << "the OWS of mu 0.5 is not that of mu 0.7";
+  EXPECT_NE(b.qows, c.qows) << "b's GWS is a's (mu 0.7), only its OWS is c's";
+  EvaluationOptions bad;
+  bad.ows_friction = -0.1;
+  EXPECT_THROW(validateEvaluationOptions(bad), InputError);
+}
+
 TEST(Robust, AnInvalidGraspIsAnErrorRecordAndStopsNothingElse) {
   const GraspedObject object(testing::ellipsoid(2, 0.06, 0.04, 0.03));
   std::vector<GraspSpec> grasps = someGrasps(object, 1, 9);
