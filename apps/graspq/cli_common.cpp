@@ -1,8 +1,11 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+
+#include "graspq/grasp/task_wrench_file.h"
 
 namespace graspq::cli {
 
@@ -88,6 +91,114 @@ void addContactModelOptions(CLI::App* command, std::string& contact_model, doubl
                                "normal force") +
                        (per_grasp ? " (a grasp's \"torsional_friction\" overrides)" : ""))
       ->default_val(FrictionModel::kDefaultTorsionalFriction);
+}
+
+void addEvalOptions(CLI::App* command, EvalArguments& eval) {
+  command->add_option("--grasps,-g", eval.grasps,
+                           "grasp file: JSON Lines (one grasp a line) or a JSON array of grasps; - reads standard input")
+      ->required();
+  command->add_option("--metric", eval.metrics,
+                           "comma-separated metrics: q1, qows, qellipsoid, qtws, msv, isotropy, resistance, volume "
+                           "(default: q1 and qows, or qellipsoid for the ellipsoid methods; qtws is added when --tws "
+                           "is given; resistance needs --wrench or --gravity with --mass)");
+  command->add_option("--method", eval.method,
+                           "support (exact, fastest), pqh (Q1), paper (Q_OWS, Algorithm 1), brute (full qhull), "
+                           "ellipsoid-qhull, ellipsoid-partial (approximate, Borst et al.)")
+      ->default_val("support");
+  command->add_option("--ows-vertices", eval.ows_vertices,
+                           "paper: associate all OWS points (exact) or hull = V(CH(OWS)) by qhull, as in the paper")
+      ->check(CLI::IsMember({"all", "hull"}))
+      ->default_val("all");
+  addOwsModelOption(command, eval.ows_model);
+  addGwsOption(command, eval.gws);
+  addContactCheckOptions(command, eval.contact_check);
+  command->add_option("--memory-budget", eval.memory_budget_mib, "MiB allowed for the OWS points (a grasp past it: limit_exceeded) and for CH(OWS) with --ows-vertices hull")
+      ->default_val(8192);
+  command->add_option("--tws", eval.tws,
+                           "task wrench space: a file of wrenches, one 'fx fy fz tx ty tz' a line (metric qtws)");
+  command->add_option("--friction,--mu", eval.friction, "friction coefficient mu > 0 (a grasp's \"friction\" overrides)")
+      ->default_val(0.5);
+  command->add_option("--cone-edges,-d", eval.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
+      ->default_val(8);
+  command->add_option("--torque-scale", eval.torque_scale, "divide torques by this length for Q1 (default: rho)");
+  command->add_option("--cone-convention", eval.cone_convention,
+                           "unit-edges (unit forces, the paper) or unit-normal (GraspIt!/Dex-Net)")
+      ->check(CLI::IsMember({"unit-edges", "unit-normal"}))
+      ->default_val("unit-edges");
+  addContactModelOptions(command, eval.contact_model, eval.torsional_friction);
+  CLI::Option* wrench = command->add_option("--wrench", eval.wrench,
+                           "metric resistance: the wrench to resist, fx,fy,fz,tx,ty,tz (torque about the centre of mass)")
+      ->delimiter(',')
+      ->expected(6);
+  CLI::Option* gravity = command->add_option("--gravity", eval.gravity,
+                           "metric resistance: the object's weight m g at its centre of mass, with --mass: gx,gy,gz")
+      ->delimiter(',')
+      ->expected(3)
+      ->excludes(wrench);
+  command->add_option("--mass", eval.mass, "the object's mass m > 0 (with --gravity)")->needs(gravity);
+  gravity->needs("--mass");
+  command->add_option("--format", eval.format, "jsonl (machine-readable) or table (for people)")
+      ->check(CLI::IsMember({"jsonl", "table"}))
+      ->default_val("jsonl");
+  command->add_option("--threads,-j", eval.threads,
+                           "grasps evaluated in parallel (the records and their order do not depend on it)")
+      ->default_val(1);
+  command->add_option("--max-points", eval.max_points,
+                           "per grasp: most GWS points (contacts x cone edges); beyond: status limit_exceeded")
+      ->default_val(eval.max_points);
+  command->add_option("--max-facets", eval.max_facets,
+                           "per grasp: most hull facets a method may create; beyond: status limit_exceeded")
+      ->default_val(eval.max_facets);
+  command->add_option("--time-limit-ms", eval.time_limit_ms,
+                           "per grasp: stop a method after this many ms, status time_limit (0: no limit)")
+      ->default_val(0);
+  command->add_option("--progress-interval", eval.progress_interval_s,
+                           "seconds between progress lines on stderr (0: none)")
+      ->default_val(eval.progress_interval_s);
+}
+
+EvaluationOptions evaluationOptions(const EvalArguments& arguments) {
+  EvaluationOptions options;
+  options.method = parseMethod(arguments.method);
+  if (!arguments.tws.empty()) {
+    options.task_wrenches = std::make_shared<const WrenchPoints>(readTaskWrenchFile(arguments.tws));
+  }
+  if (arguments.metrics.empty()) {
+    options.metrics = methodMetrics(options.method);
+    options.metrics.qtws = options.metrics.qtws && options.task_wrenches;
+  } else {
+    options.metrics = parseMetricList(arguments.metrics);
+    if (options.metrics.qtws && !options.task_wrenches) {
+      throw InputError("metric qtws needs a task wrench space (--tws FILE)");
+    }
+  }
+  options.ows_vertices = parseOwsVertices(arguments.ows_vertices);
+  options.ows_model = parseOwsModel(arguments.ows_model);
+  options.gws = parseGwsNorm(arguments.gws);
+  options.memory_budget_bytes = arguments.memory_budget_mib << 20;
+  options.friction.friction = arguments.friction;
+  options.friction.cone_edges = arguments.cone_edges;
+  options.friction.convention = parseConeConvention(arguments.cone_convention);
+  if (!arguments.contact_model.empty()) {  // a named model applies to jaw grasps too
+    options.friction.contact = parseContactModel(arguments.contact_model);
+    options.jaw_contact_model = options.friction.contact;
+  }
+  options.friction.torsional_friction = arguments.torsional_friction;
+  options.torque_scale = arguments.torque_scale;
+  options.max_points = arguments.max_points;
+  options.max_facets = arguments.max_facets;
+  options.time_limit_ms = arguments.time_limit_ms;
+  if (!arguments.wrench.empty()) {
+    options.resistance_wrench = Wrench(Eigen::Map<const Wrench>(arguments.wrench.data()));
+  } else if (!arguments.gravity.empty()) {
+    if (!arguments.mass) throw InputError("--gravity needs --mass");
+    options.resistance_wrench =
+        weightWrench(Eigen::Vector3d(arguments.gravity[0], arguments.gravity[1], arguments.gravity[2]), *arguments.mass);
+  }
+  if (options.metrics.resistance && !options.resistance_wrench) {
+    throw InputError("metric resistance needs a wrench to resist (--wrench, or --gravity with --mass)");
+  }
+  return options;
 }
 
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) {

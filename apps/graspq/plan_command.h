@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.h"
+#include "robust_command.h"
 
 namespace CLI {
 class App;
@@ -32,6 +33,10 @@ struct PlanArguments {
   std::string contact_model;  // --contact-model (cli_common's addContactModelOptions; empty: hard, soft for jaws)
   double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
+  // --robust-samples S > 0: rank by the robust mean of --metric (docs/robust.md, "plan")
+  long long robust_samples = 0;
+  long long robust_candidates = 0;  // 0: 4 K
+  PerturbationArguments robust_sigmas;
 };
 
 /// Registers `plan` and its options on `app`.

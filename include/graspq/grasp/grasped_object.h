@@ -63,6 +63,10 @@ struct EvaluationOptions {
   /// Carpin (the default: the reference values are computed with it), or the face model, which
   /// does not depend on how flat faces are tessellated.
   OwsModel ows_model = OwsModel::kVertex;
+  /// The friction coefficient of the OWS's disturbance cones when it differs from the contacts'
+  /// (robust quality perturbs the contacts' friction, not the disturbances': docs/robust.md);
+  /// unset: friction.friction.
+  std::optional<double> ows_friction;
   OwsVertices ows_vertices = OwsVertices::kAll;
   /// The norm of the contact forces that bounds the GWS (metrics/linf_quality.h): l1, the hull
   /// of the contacts' wrenches (the default), or linf, GraspIt!'s L-infinity GWS (methods support
