@@ -1,5 +1,7 @@
 #include "graspq/grasp/robust.h"
 
+#include "graspq/grasp/jaw.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -103,11 +105,25 @@ GraspSpec realizePerturbedGrasp(const GraspedObject& object, const GraspSpec& no
     const Eigen::Vector3d& c = object.properties().center_of_mass;
     const Eigen::Matrix3d rotation = Eigen::AngleAxisd(perturbation.angle, perturbation.axis).toRotationMatrix();
     const SurfaceLocator& locator = object.surfaceLocator();
-    for (Contact& contact : out.contacts) {
+    if (out.jaw) {
+      // A jaw grasp: the gripper stays where it is in the world, so in the object's frame its
+      // centre moves as a contact would and its axis and approach turn by R^T; the jaws then
+      // close again on the surface. Jaws that no longer close leave the contacts empty: the
+      // sample is a failed grasp (perturbedJawFailure()).
+      JawSpec& jaw = *out.jaw;
+      jaw.center = rotation.transpose() * (jaw.center - c - perturbation.translation) + c;
+      jaw.axis = (rotation.transpose() * jaw.axis).normalized();
+      jaw.approach = (rotation.transpose() * jaw.approach).normalized();
+      const JawClosure closure = closeJaws(locator, jaw);
+      out.contacts.clear();
+      if (closure.ok()) out.contacts.assign(closure.contacts.begin(), closure.contacts.end());
+    } else {
+      for (Contact& contact : out.contacts) {
       const Eigen::Vector3d in_object = rotation.transpose() * (contact.position - c - perturbation.translation) + c;
       const ClosestPoint closest = locator.closest(in_object);
       contact.position = closest.point.position;
       contact.normal = closest.point.normal;
+      }
     }
   }
   for (std::size_t i = 0; i < out.contacts.size() && i < perturbation.normal_tilt.size(); ++i) {
@@ -125,8 +141,6 @@ GraspSpec realizePerturbedGrasp(const GraspedObject& object, const GraspSpec& no
   if (perturbation.friction_offset != 0.0) {
     out.friction = std::clamp(nominal_friction + perturbation.friction_offset, kRobustMinFriction, kRobustMaxFriction);
   }
-  // (The lead adds here the grasps whose contacts come from a gripper: re-close it on the
-  // perturbed object, i.e. on the world-fixed gripper pose moved by the inverse pose.)
   return out;
 }
 
@@ -203,6 +217,11 @@ std::vector<RobustEvaluation> evaluateRobust(const GraspedObject& object, std::s
                             // What evaluateGrasp() does without a contact check (whose set-up
                             // reads every vertex) or snapping (the contacts lie on the surface):
                             // the grasp's own options, then the timed evaluation.
+                            if (sample.jaw && sample.contacts.empty()) {  // the jaws did not close
+                              r.quality = GraspQuality{};
+                              r.quality.status = QualityStatus::kNotForceClosure;
+                              continue;
+                            }
                             const EvaluationOptions sample_options = resolveGraspOptions(sample, options[g]);
                             const auto start = std::chrono::steady_clock::now();
                             r.quality = object.evaluate(sample.contacts, sample_options);

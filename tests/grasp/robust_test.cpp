@@ -192,6 +192,58 @@ TEST(Robust, AgreesExactlyWithASlowReferenceThatPerturbsAndEvaluatesGraspByGrasp
   EXPECT_TRUE(mixed) << "no grasp was sometimes force closure: P(force closure) is not tested";
 }
 
+TEST(Robust, JawGraspsCloseAgainOnThePerturbedObjectAndJawsThatMissCountAsFailures) {
+  // A jaw 0.2 wide across a box's x faces (soft contacts: force closure nominally). In the object's frame
+  // the perturbed jaw is the nominal one moved by the inverse pose; the reference closes it with
+  // evaluateGrasp() grasp by grasp. The translation is large enough that some jaws miss.
+  std::mt19937_64 random(7);
+  const GraspedObject object(testing::box(0.08, 0.05, 0.03, 3, &random));
+  GraspSpec jaw_grasp;
+  jaw_grasp.id = "jaw";
+  jaw_grasp.jaw = JawSpec{.center = object.properties().center_of_mass, .axis = Eigen::Vector3d::UnitX(),
+                          .width = 0.2, .approach = Eigen::Vector3d::UnitZ()};
+  RobustOptions robust;
+  robust.samples = 24;
+  robust.sigma_position = 0.02;  // the box is 0.16 x 0.10 x 0.06: a jaw line 0.03 off in z misses it
+  robust.sigma_rotation_deg = 20.0;
+  robust.sigma_friction = 0.1;
+  robust.seed = 5;
+  const EvaluationOptions options = allMetrics();
+  const std::vector<GraspSpec> grasps{jaw_grasp};
+  const std::vector<RobustEvaluation> results = evaluateRobust(object, grasps, options, robust, 2);
+  const RobustEvaluation& r = results.front();
+  ASSERT_TRUE(r.nominal.ok());
+  ASSERT_TRUE(r.nominal.quality.force_closure);
+  EXPECT_EQ(r.nominal.model.contact, ContactModel::kSoft);
+  const Eigen::Vector3d c = object.properties().center_of_mass;
+  ContactCheckOptions unchecked;
+  unchecked.enabled = false;
+  std::size_t closure = 0, missed = 0;
+  std::vector<double> q1;
+  for (std::size_t s = 0; s < robust.samples; ++s) {
+    const GraspPerturbation p = drawPerturbation(robust, 0, s, 2);
+    const Eigen::Matrix3d rt = Eigen::AngleAxisd(p.angle, p.axis).toRotationMatrix().transpose();
+    GraspSpec spec = jaw_grasp;
+    spec.jaw->center = rt * (jaw_grasp.jaw->center - c - p.translation) + c;
+    spec.jaw->axis = (rt * jaw_grasp.jaw->axis).normalized();
+    spec.jaw->approach = (rt * jaw_grasp.jaw->approach).normalized();
+    spec.friction = std::clamp(r.nominal.model.friction + p.friction_offset, kRobustMinFriction, kRobustMaxFriction);
+    EvaluationOptions with_ows = options;
+    with_ows.ows_friction = r.nominal.model.friction;
+    const GraspEvaluation e = evaluateGrasp(object, spec, with_ows, unchecked);
+    const bool closed = e.quality.status != QualityStatus::kJawsMiss && e.quality.status != QualityStatus::kJawsCannotClose;
+    missed += closed ? 0 : 1;
+    closure += closed && e.quality.force_closure ? 1 : 0;
+    q1.push_back(closed ? e.quality.q1 : 0.0);
+  }
+  EXPECT_GT(missed, 0u) << "no perturbed jaw missed: the failure case is not tested";
+  EXPECT_GT(closure, 0u);
+  EXPECT_EQ(r.evaluated, robust.samples);
+  EXPECT_EQ(r.errors, 0u);
+  EXPECT_EQ(r.force_closure, closure);
+  EXPECT_EQ(r.values[static_cast<std::size_t>(Metric::kQ1)], q1);
+}
+
 TEST(Robust, PerturbedContactsLieOnTheSurfaceWithUnitNormals) {
   const GraspedObject object(testing::ellipsoid(2, 0.06, 0.04, 0.03));
   const std::vector<GraspSpec> grasps = someGrasps(object, 1, 9);
