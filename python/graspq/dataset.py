@@ -32,6 +32,8 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence
 
 import numpy as np
 
+from .names import Status
+
 FORMAT = "graspq-dataset"
 FORMAT_VERSION = 1
 MANIFEST = "manifest.json"
@@ -40,8 +42,7 @@ PARTIAL_SUFFIX = ".partial"
 # graspq reads, assimp's included).
 MESH_EXTENSIONS = (".off", ".stl", ".obj", ".ply", ".dae", ".3ds", ".fbx", ".gltf", ".glb", ".x3d")
 # graspq's evaluation statuses (graspq.Status: its names and codes), stored as an HDF5 enum (uint8).
-STATUSES = {"ok": 0, "not_force_closure": 1, "degenerate_input": 2, "numerical_failure": 3, "limit_exceeded": 4,
-            "time_limit": 5}
+STATUSES = {s.name: int(s) for s in Status}
 # The metrics a dataset may store (resistance needs a wrench per object, which datasets do not set).
 ALL_METRICS = ("q1", "qows", "qellipsoid", "qtws", "msv", "isotropy", "volume")
 
@@ -154,19 +155,16 @@ def _sample(obj, count: int, contacts: int, seed: int):
 def _evaluate(obj, positions: np.ndarray, normals: np.ndarray, settings: Dict[str, Any], threads: int):
     """Evaluates B grasps (B x n x 3 arrays): {metric: B floats, 'status': B uint8, 'force_closure':
     B bool, 'facets_built': B int64, 'messages': {row: message} for failed evaluations}."""
-    import graspq
-    grasps = [graspq.Grasp(p, n, id=str(i)) for i, (p, n) in enumerate(zip(positions, normals))]
     options = {k: settings[k] for k in EVALUATION_KEYS}
     began, cpu_began = time.perf_counter(), time.process_time()
-    results = obj.evaluate_batch(grasps, metrics=settings["metrics"], threads=threads, **options)
+    batch = obj.evaluate_batch(positions, normals, metrics=settings["metrics"], threads=threads, **options)
     seconds, cpu_seconds = time.perf_counter() - began, time.process_time() - cpu_began
-    out: Dict[str, Any] = {m: np.array([getattr(q, m) for q in results], dtype=np.float64)
-                           for m in settings["metrics"]}
-    out["status"] = np.array([STATUSES.get(q.status, STATUSES["numerical_failure"]) for q in results], dtype=np.uint8)
-    out["force_closure"] = np.array([q.force_closure for q in results], dtype=bool)
-    out["facets_built"] = np.array([q.facets_built for q in results], dtype=np.int64)
-    out["messages"] = {i: q.message for i, q in enumerate(results)
-                       if q.status not in ("ok", "not_force_closure") and q.message}
+    out: Dict[str, Any] = {m: np.asarray(getattr(batch, m), dtype=np.float64) for m in settings["metrics"]}
+    out["status"] = np.asarray(batch.status, dtype=np.uint8)
+    out["force_closure"] = np.asarray(batch.force_closure, dtype=bool)
+    out["facets_built"] = np.asarray(batch.facets_built, dtype=np.int64)
+    failed = (out["status"] != Status.ok) & (out["status"] != Status.not_force_closure)
+    out["messages"] = {int(i): batch.message[i] for i in np.flatnonzero(failed) if batch.message[i]}
     out["evaluation_seconds"] = seconds  # inside graspq's evaluate_batch only
     out["evaluation_cpu_seconds"] = cpu_seconds
     return out
@@ -455,12 +453,25 @@ class _IgnoreInterrupt:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+# Dask settings of the LocalCluster (set while it runs; a cluster at --scheduler keeps its own). Its
+# background work is tuned down for long CPU-bound tasks: with Dask's defaults an idle LocalCluster of
+# 2 workers costs 40 ms of CPU a second in this process (the scheduler) and 26 ms a second in each
+# worker, most of it the workers' statistical profiler (it samples every thread each 10 ms, for the
+# dashboard's profile page); with these, 11 and 3.5 ms a second (docs/benchmarks.md), CPU that goes
+# back to the evaluation when the workers have the cores to themselves.
+LOCAL_CLUSTER_CONFIG: Dict[str, Any] = {
+    # A task whose worker dies is rescheduled; it counts as failed (KilledWorker) only after this many.
+    "distributed.scheduler.allowed-failures": 5,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",          # event-loop health check (default 20 ms)
+    "distributed.admin.system-monitor.interval": "2s",   # CPU and memory figures (default 500 ms)
+    "distributed.worker.memory.monitor-interval": "1s",  # the nanny's memory limit check (default 100 ms)
+}
+
+
 def _start_cluster(workers: Optional[int], threads: int):
-    import dask
     from distributed import LocalCluster
     count = workers or len(os.sched_getaffinity(0))
-    # A task whose worker dies is rescheduled; it counts as failed (KilledWorker) only after this many.
-    dask.config.set({"distributed.scheduler.allowed-failures": 5})
     return LocalCluster(n_workers=count, threads_per_worker=threads, processes=True, dashboard_address=":0",
                         silence_logs=logging.ERROR)
 
@@ -545,10 +556,13 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
     futures = None
     timing = collections.Counter()
     pids = set()
+    stack = contextlib.ExitStack()  # LOCAL_CLUSTER_CONFIG while the LocalCluster runs
     try:
         if scheduler:
             client = Client(scheduler, set_as_default=False)
         else:
+            import dask
+            stack.enter_context(dask.config.set(LOCAL_CLUSTER_CONFIG))
             cluster = _start_cluster(workers, threads)
             client = Client(cluster, set_as_default=False)
             client.register_worker_plugin(_IgnoreInterrupt())
@@ -658,6 +672,7 @@ def run(meshes: Sequence, out, settings: Optional[Dict[str, Any]] = None, *, wor
         if cluster is not None:
             with contextlib.suppress(Exception):
                 cluster.close()
+        stack.close()
     progress.message(f"{manifest['complete']} objects complete, {manifest['failed']} failed, "
                      f"{wall:.1f} s; {manifest_path}")
     return manifest

@@ -173,8 +173,11 @@ def test_bad_settings_are_refused_before_any_work(meshes, tmp_path):
     assert not list(tmp_path.iterdir())
 
 
-def test_statuses_and_metrics_are_graspqs():
-    assert dataset.STATUSES == {s.name: s.value for s in graspq.Status}
+def test_statuses_and_metrics_are_graspqs(reference):
+    # The status enum of the files is graspq.Status, whatever statuses graspq has.
+    import h5py
+    with h5py.File(next(reference[0].glob("*.h5")), "r") as f:
+        assert h5py.check_enum_dtype(f["quality/status"].dtype) == {s.name: s.value for s in graspq.Status}
     assert set(dataset.ALL_METRICS) == {m.value for m in graspq.Metric} - {"resistance"}
     soft = dataset.normalise_settings({"contact_model": "soft", "contacts": 2, "metrics": "q1,msv"})
     assert soft["contact_model"] == "soft" and soft["metrics"] == ["q1", "msv"]
@@ -218,3 +221,22 @@ def test_ctrl_c_on_the_command_line(clusters, meshes, tmp_path):
     manifest = json.loads((out / dataset.MANIFEST).read_text())
     assert manifest["complete"] >= 1 and manifest["pending"] >= 1 and manifest["failed"] == 0
     assert not list(out.glob("*.partial"))
+
+
+def test_own_local_cluster_runs_with_quiet_dask_settings(meshes, reference, tmp_path):
+    """With no scheduler, run() starts its LocalCluster under LOCAL_CLUSTER_CONFIG (the workers' profiler
+    off, ...), writes what the other runs write, and leaves this process's Dask settings as they were."""
+    import dask
+    before = dask.config.get("distributed.worker.profile.enabled")
+    seen = []
+
+    def look(info):
+        if not seen:
+            seen.append(info["client"].run(lambda: dask.config.get("distributed.worker.profile.enabled")))
+
+    manifest = dataset.run(meshes[:1], tmp_path, SETTINGS, workers=1, chunk=45, on_result=look)
+    assert manifest["complete"] == 1 and manifest["runs"][-1]["workers"] == 1
+    assert seen and list(seen[0].values()) == [False]
+    assert dask.config.get("distributed.worker.profile.enabled") == before
+    name = os.path.basename(meshes[0]).replace(".off", ".h5")
+    assert file_hashes(tmp_path)[name] == reference[1][name]
