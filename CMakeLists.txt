@@ -8,6 +8,7 @@ option(GRASPQ_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASPQ_BUILD_APPS "Build the graspq command-line tool" ON)
 option(GRASPQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRASPQ_INSTALL "Generate the install rules and the CMake package graspq::" ON)
+option(GRASPQ_PRECOMPILE_HEADERS "Precompile the common headers of the tests, the command line and the Python module (a faster build)" ON)
 # For builds of the Python module alone (setup.py, tests/packaging/pip_install_test.sh): link the
 # libgraspq of an installed CMake package (CMAKE_PREFIX_PATH) instead of compiling src/ again.
 option(GRASPQ_USE_INSTALLED_LIBRARY "Use an installed graspq package instead of building src/" OFF)

@@ -18,6 +18,15 @@ add_executable(graspq_tests ${GRASPQ_TEST_SOURCES} ${GRASPQ_TEST_SUPPORT})
 target_include_directories(graspq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspq_tests PRIVATE graspq::graspq Qhull::qhullcpp Qhull::qhull_r
   ${GLPK_TARGET} GTest::gtest GTest::gtest_main $<BUILD_INTERFACE:graspq_build_flags>)
+# The test code is light (the work is in libgraspq, compiled with the build type's flags): at -O1
+# it compiles in two thirds of the time of -O3 and the suite takes the same CPU time to run.
+target_compile_options(graspq_tests PRIVATE -O1)
+if(GRASPQ_PRECOMPILE_HEADERS)
+  # The headers (nearly) every test file includes, parsed once for the target instead of once a
+  # file: GoogleTest and nlohmann-json alone were most of each test file's compile time.
+  target_precompile_headers(graspq_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <Eigen/Dense>
+    <algorithm> <filesystem> <fstream> <random> <sstream> <string> <vector>)
+endif()
 target_compile_definitions(graspq_tests PRIVATE
   GRASPQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRASPQ_CLI_PATH="$<$<TARGET_EXISTS:graspq_cli>:$<TARGET_FILE:graspq_cli>>")
