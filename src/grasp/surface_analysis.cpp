@@ -1,5 +1,7 @@
 #include "graspq/grasp/surface_analysis.h"
 
+#include "graspq/grasp/jaw.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -56,6 +58,13 @@ SurfaceAnalysis analyzeDisturbanceSurface(const GraspedObject& object, GraspSpec
   a.model = evaluation.friction;
   a.snapped = snapGrasp(grasp, object);
   a.contacts = grasp.contacts;
+  if (grasp.jaw) {  // a jaw grasp: its contacts are where its jaws close, as eval finds them
+    const JawClosure closure = closeJaws(object.surfaceLocator(), *grasp.jaw);
+    if (!closure.ok()) {
+      throw InputError("grasp " + grasp.id + ": " + std::string(toString(closure.status)) + ": " + closure.message);
+    }
+    a.contacts.assign(closure.contacts.begin(), closure.contacts.end());
+  }
   a.quality = object.evaluate(a.contacts, evaluation);
 
   auto start = Clock::now();

@@ -99,6 +99,30 @@ TEST_F(JawCli, EvalReportsJawsThatDoNotCloseAndTheContactModelFlagOverridesTheSo
   EXPECT_EQ(h[0]["contact_model"], "hard");  // so that the record reads back the same
 }
 
+TEST_F(JawCli, SurfaceAnalysesAJawGraspAtTheContactsItsJawsCloseOn) {
+  const std::string file = writeLines(
+      "surface-jaws.jsonl",
+      R"({"id": "pinch", "jaw": {"center": [0, 0, 0], "axis": [0.9978589232386035, 0.06540312923014306, 0], "width": 0.08, "approach": [0, 0, 1]}})"
+      "\n"
+      R"({"id": "miss", "jaw": {"center": [0, 0.2, 0], "axis": [1, 0, 0], "width": 0.08, "approach": [0, 0, 1]}})"
+      "\n");
+  const CliRun eval = graspq("eval --mesh " + cylinder() + " --grasps " + file);
+  const std::vector<nlohmann::json> records = testing::jsonLines(eval.out);
+  ASSERT_EQ(records.size(), 2u) << eval.err;
+  const std::string ply = (testing::scratchDirectory("jaw-cli") / "pinch.ply").string();
+  const CliRun run =
+      graspq("surface --mesh " + cylinder() + " --grasp " + file + " --id pinch --directions 162 --ply " + ply);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json out = nlohmann::json::parse(run.out);
+  EXPECT_EQ(out["status"], "ok");
+  EXPECT_EQ(out["contact_model"], "soft");  // the jaw default
+  EXPECT_EQ(out["q_ows"], records[0]["qows"]);  // the grasp eval evaluates
+  const CliRun miss =
+      graspq("surface --mesh " + cylinder() + " --grasp " + file + " --id miss --directions 162 --ply " + ply);
+  EXPECT_EQ(miss.exit_code, 1);
+  EXPECT_NE(miss.err.find("grasp miss: jaws_miss"), std::string::npos) << miss.err;
+}
+
 TEST_F(JawCli, BadJawPlanArgumentsGiveOneLineErrors) {
   const std::string mesh = " --mesh " + cylinder();
   const std::vector<std::pair<std::string, std::string>> cases = {
