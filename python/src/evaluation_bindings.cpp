@@ -168,6 +168,33 @@ void validateGrasp(const GraspSpec& grasp, const std::string& at) {
   }
 }
 
+namespace {
+
+/// A Python grasp's own parameters (Grasp() and Grasp.from_jaw()), checked as a grasp line's are:
+/// friction finite and > 0 (0 for frictionless contacts), cone_edges in [3, 4096], gamma >= 0.
+void setGraspParameters(GraspSpec& grasp, const std::string& at, std::optional<double> friction,
+                        std::optional<int> cone_edges, const std::optional<std::string>& contact_model,
+                        std::optional<double> torsional_friction) {
+  const bool frictionless = contact_model && *contact_model == "frictionless";
+  if (friction && !(std::isfinite(*friction) && (*friction > 0.0 || (frictionless && *friction == 0.0)))) {
+    throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
+  }
+  if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
+    throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
+  }
+  grasp.friction = friction;
+  grasp.cone_edges = cone_edges;
+  if (contact_model) grasp.contact_model = parseContactModel(*contact_model);
+  if (torsional_friction) {
+    if (!(std::isfinite(*torsional_friction) && *torsional_friction >= 0.0)) {
+      throw InputError(at + ": \"torsional_friction\" must be finite and >= 0, got " + std::to_string(*torsional_friction));
+    }
+    grasp.torsional_friction = torsional_friction;
+  }
+}
+
+}  // namespace
+
 GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, const std::string& id,
                     std::optional<double> friction, std::optional<int> cone_edges,
                     const std::optional<std::string>& contact_model, std::optional<double> torsional_friction,
@@ -185,22 +212,7 @@ GraspSpec makeGrasp(const py::handle& positions, const py::handle& normals, cons
   }
   const std::string at = "grasp " + id;
   validateGrasp(grasp, at);
-  const bool frictionless = contact_model && *contact_model == "frictionless";
-  if (friction && !(std::isfinite(*friction) && (*friction > 0.0 || (frictionless && *friction == 0.0)))) {
-    throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
-  }
-  if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
-    throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
-  }
-  grasp.friction = friction;
-  grasp.cone_edges = cone_edges;
-  if (contact_model) grasp.contact_model = parseContactModel(*contact_model);
-  if (torsional_friction) {
-    if (!(std::isfinite(*torsional_friction) && *torsional_friction >= 0.0)) {
-      throw InputError(at + ": \"torsional_friction\" must be finite and >= 0, got " + std::to_string(*torsional_friction));
-    }
-    grasp.torsional_friction = torsional_friction;
-  }
+  setGraspParameters(grasp, at, friction, cone_edges, contact_model, torsional_friction);
   if (!contact_models.is_none()) {  // one per contact: a name, or None for the grasp's model
     const py::sequence models = contact_models.cast<py::sequence>();
     if (models.size() != grasp.contacts.size()) {
@@ -455,15 +467,7 @@ void bindEvaluation(py::module_& m) {
             const std::string at = "grasp " + id + ": jaw";
             validateJaw(jaw, at, &grasp.warnings);
             grasp.jaw = jaw;
-            if (friction && !(std::isfinite(*friction) && *friction > 0.0)) {
-              throw InputError(at + ": \"friction\" must be finite and > 0, got " + std::to_string(*friction));
-            }
-            if (cone_edges && (*cone_edges < 3 || *cone_edges > 4096)) {
-              throw InputError(at + ": \"cone_edges\" must be in [3, 4096], got " + std::to_string(*cone_edges));
-            }
-            grasp.friction = friction;
-            grasp.cone_edges = cone_edges;
-            if (contact_model) grasp.contact_model = parseContactModel(*contact_model);
+            setGraspParameters(grasp, at, friction, cone_edges, contact_model, std::nullopt);
             return grasp;
           },
           py::arg("center"), py::arg("axis"), py::arg("width"), py::arg("approach"), py::arg("id") = "",
