@@ -212,6 +212,24 @@ std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments) 
   return std::move(loaded.object);
 }
 
+EvalInputs readEvalInputs(const EvalArguments& arguments) {
+  EvalInputs inputs;
+  inputs.options = evaluationOptions(arguments);
+  if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
+  validateEvaluationOptions(inputs.options);
+  inputs.check = arguments.contact_check.options();
+  validateContactCheckOptions(inputs.check);
+  inputs.lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
+  inputs.object = loadObject(arguments.mesh);
+  return inputs;
+}
+
+void appendMetricColumns(std::vector<std::string>& header, const MetricSelection& metrics, const std::string& suffix) {
+  for (const NamedValue<Metric>& metric : metricNames()) {
+    if (metrics.has(metric.value)) header.push_back(std::string(metric.name) + suffix);
+  }
+}
+
 std::string formatValue(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.6g", value);

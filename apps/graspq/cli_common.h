@@ -85,6 +85,21 @@ EvaluationOptions evaluationOptions(const EvalArguments& arguments);
 /// Loads the mesh and prints its warnings (the loader's and the library's objectWarnings()).
 std::unique_ptr<const GraspedObject> loadObject(const MeshArguments& arguments);
 
+/// What eval and robust read before their first grasp, in the order that fails fast: the options
+/// (validated), the contact check, the grasp file, and only then the mesh.
+struct EvalInputs {
+  EvaluationOptions options;
+  ContactCheckOptions check;
+  std::vector<GraspLine> lines;
+  std::unique_ptr<const GraspedObject> object;
+};
+/// @throws InputError for bad options, --threads < 1, or a grasp file or mesh that cannot be read.
+EvalInputs readEvalInputs(const EvalArguments& arguments);
+
+/// Appends the name of every selected metric, in metricNames() order, followed by `suffix`.
+void appendMetricColumns(std::vector<std::string>& header, const MetricSelection& metrics,
+                         const std::string& suffix = "");
+
 /// %.6g
 std::string formatValue(double value);
 

@@ -96,20 +96,15 @@ int runInfo(const InfoArguments& arguments) {
 }
 
 int runEval(const EvalArguments& arguments) {
-  const EvaluationOptions options = evaluationOptions(arguments);
-  if (arguments.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(arguments.threads));
-  validateEvaluationOptions(options);
-  const ContactCheckOptions check = arguments.contact_check.options();
-  validateContactCheckOptions(check);
-  const std::vector<GraspLine> lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
-  const auto owned = loadObject(arguments.mesh);
-  const GraspedObject& object = *owned;
+  const EvalInputs inputs = readEvalInputs(arguments);
+  const EvaluationOptions& options = inputs.options;
+  const ContactCheckOptions& check = inputs.check;
+  const std::vector<GraspLine>& lines = inputs.lines;
+  const GraspedObject& object = *inputs.object;
 
   const bool table = arguments.format == "table";
   std::vector<std::string> header = {"id", "fc"};
-  for (const NamedValue<Metric>& metric : metricNames()) {
-    if (options.metrics.has(metric.value)) header.emplace_back(metric.name);
-  }
+  appendMetricColumns(header, options.metrics);
   header.insert(header.end(), {"mu", "d", "status", "facets", "time_us"});
   std::vector<std::vector<std::string>> rows = {header};
   std::vector<std::string> notes;  // a table's last column: snapped contacts, warnings

@@ -66,24 +66,17 @@ CLI::App* addRobustCommand(CLI::App& app, RobustArguments& arguments) {
 int runRobust(const RobustArguments& arguments) {
   const EvalArguments& eval = arguments.eval;
   const RobustOptions robust = robustOptions(arguments.samples, arguments.sigmas, arguments.seed);
-  const EvaluationOptions options = evaluationOptions(eval);
-  if (eval.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(eval.threads));
-  validateEvaluationOptions(options);
-  const ContactCheckOptions check = eval.contact_check.options();
-  validateContactCheckOptions(check);
-  const std::vector<GraspLine> lines = readGraspFile(eval.grasps);  // before the mesh: fail fast
-  const auto owned = loadObject(eval.mesh);
-  const GraspedObject& object = *owned;
+  const EvalInputs inputs = readEvalInputs(eval);
+  const EvaluationOptions& options = inputs.options;
+  const ContactCheckOptions& check = inputs.check;
+  const std::vector<GraspLine>& lines = inputs.lines;
+  const GraspedObject& object = *inputs.object;
 
   const bool table = eval.format == "table";
   std::vector<std::string> header = {"id", "fc"};
-  for (const NamedValue<Metric>& metric : metricNames()) {
-    if (options.metrics.has(metric.value)) header.emplace_back(metric.name);
-  }
+  appendMetricColumns(header, options.metrics);
   header.emplace_back("p_fc");
-  for (const NamedValue<Metric>& metric : metricNames()) {
-    if (options.metrics.has(metric.value)) header.push_back(std::string(metric.name) + "_mean");
-  }
+  appendMetricColumns(header, options.metrics, "_mean");
   header.insert(header.end(), {"errors", "status"});
   std::vector<std::vector<std::string>> rows = {header};
   GraspWarnings warnings;
