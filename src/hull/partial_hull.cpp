@@ -211,8 +211,8 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
 PartialHull::HeapEntry PartialHull::keyEntry(FacetId id, int level) {
   const auto slot = static_cast<std::size_t>(id);
   const HullFacet& facet = facets_[slot];
-  level = std::min(level, key_->levels() - 1);
-  double key = level == key_->levels() - 1 ? (*key_)(facet) : key_->bound(facet, level);
+  level = std::min(level, key_levels_ - 1);
+  double key = level == key_levels_ - 1 ? (*key_)(facet) : key_->bound(facet, level);
   if (std::isnan(key)) key = std::numeric_limits<double>::infinity();
   return {key, id, ++key_version_[slot], level};
 }
@@ -246,6 +246,7 @@ bool PartialHull::pastDeadline() {
 
 void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
+  key_levels_ = key.levels();
   heap_.clear();
   // a support bound belongs to the key that computed it
   for (HullFacet& f : facets_) f.support_bound = std::numeric_limits<double>::infinity();
@@ -279,6 +280,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   plane_recomputations_ = 0;
   epoch_ = 1;
   key_ = &offset_key_;
+  key_levels_ = 1;
   max_iterations_ = options_.max_iterations != 0 ? options_.max_iterations : n + 16;
   if (n > kMaxPoints) {
     points_.clear();
@@ -493,7 +495,12 @@ PartialHullStatus PartialHull::expand(FacetId start) {
   std::size_t table_size = 16;
   while (table_size < 10 * horizon_.size()) table_size *= 2;
   const int table_shift = 64 - std::countr_zero(table_size);
-  sub_ridges_.assign(table_size, SubRidge{~std::uint64_t{0}, kNoFacet, 0, 0});
+  // emptied by a new stamp (the table keeps the size of the largest horizon seen)
+  if (sub_ridges_.size() < table_size || ridge_stamp_ + 1 >= (std::uint32_t{1} << 29)) {
+    sub_ridges_.assign(std::max(table_size, sub_ridges_.size()), SubRidge{0, kNoFacet, 0});
+    ridge_stamp_ = 0;
+  }
+  const std::uint32_t stamp = ++ridge_stamp_;
   std::size_t unmatched = 0;
   bool overmatched = false;
   const bool check_convexity = options_.check_convexity;
@@ -513,7 +520,10 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     HullFacet& kf = facets_[static_cast<std::size_t>(h.kept)];
     int back = -1;
     for (int j = 0; j < kDim; ++j) {
-      if (kf.neighbors[static_cast<std::size_t>(j)] == h.visible) back = j;
+      if (kf.neighbors[static_cast<std::size_t>(j)] == h.visible) {
+        back = j;
+        break;
+      }
     }
     if (back < 0) return fail(PartialHullStatus::kNumericalFailure, "adjacency is not symmetric");
     kf.neighbors[static_cast<std::size_t>(back)] = id;
@@ -542,53 +552,65 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     // Adjacency among the new facets: the ridge of a new facet opposite a non-apex vertex is
     // the apex plus a 4-face (sub-ridge) of the horizon ridge, which must belong to exactly two
     // horizon ridges when the horizon is a closed ridge cycle. Keys: the ridge's 5 point
-    // indices sorted once, each sub-ridge omitting one of them.
+    // indices sorted once (a 9-comparator network on index * 8 + slot, branch free), each
+    // sub-ridge omitting one of them.
     std::array<std::uint64_t, 5> ridge{};
-    std::array<std::int32_t, 5> ridge_slot{};
-    int r = 0;
-    for (int m = 0; m < kDim; ++m) {
-      if (m == h.slot) continue;
-      // insertion into the sorted prefix
-      const auto value = static_cast<std::uint64_t>(nf.vertices[static_cast<std::size_t>(m)]);
-      int at = r++;
-      while (at > 0 && ridge[static_cast<std::size_t>(at - 1)] > value) {
-        ridge[static_cast<std::size_t>(at)] = ridge[static_cast<std::size_t>(at - 1)];
-        ridge_slot[static_cast<std::size_t>(at)] = ridge_slot[static_cast<std::size_t>(at - 1)];
-        --at;
+    {
+      int r = 0;
+      for (int m = 0; m < kDim; ++m) {
+        if (m == h.slot) continue;
+        ridge[static_cast<std::size_t>(r++)] =
+            (static_cast<std::uint64_t>(nf.vertices[static_cast<std::size_t>(m)]) << 3) | static_cast<std::uint64_t>(m);
       }
-      ridge[static_cast<std::size_t>(at)] = value;
-      ridge_slot[static_cast<std::size_t>(at)] = m;
+      const auto exchange = [&ridge](std::size_t a, std::size_t b) {
+        const std::uint64_t lo = std::min(ridge[a], ridge[b]), hi = std::max(ridge[a], ridge[b]);
+        ridge[a] = lo;
+        ridge[b] = hi;
+      };
+      exchange(0, 1);
+      exchange(3, 4);
+      exchange(2, 4);
+      exchange(2, 3);
+      exchange(1, 4);
+      exchange(0, 3);
+      exchange(0, 2);
+      exchange(1, 3);
+      exchange(1, 2);
     }
-    const std::uint64_t all = (ridge[0] << 48) | (ridge[1] << 32) | (ridge[2] << 16) | ridge[3];
-    for (int omit = 0; omit < 5; ++omit) {
-      // the packed 4 of the 5 sorted indices without ridge[omit]
-      std::uint64_t key;
-      switch (omit) {
-        case 0: key = (all << 16) | ridge[4]; break;
-        case 1: key = (ridge[0] << 48) | ((all << 16) & 0x0000FFFFFFFF0000ULL) | ridge[4]; break;
-        case 2: key = (all & 0xFFFF'FFFF'0000'0000ULL) | (ridge[3] << 16) | ridge[4]; break;
-        case 3: key = (all & 0xFFFF'FFFF'FFFF'0000ULL) | ridge[4]; break;
-        default: key = all; break;
-      }
-      const std::int32_t m = ridge_slot[static_cast<std::size_t>(omit)];
+    std::array<std::uint64_t, 5> value{};
+    for (std::size_t k = 0; k < 5; ++k) value[k] = ridge[k] >> 3;
+    // keys[omit]: the 4 sorted indices without value[omit], 16 bits each
+    const std::uint64_t low3 = (value[2] << 32) | (value[3] << 16) | value[4];  // without 0 and 1
+    const std::array<std::uint64_t, 5> keys{
+        (value[1] << 48) | low3,
+        (value[0] << 48) | low3,
+        (value[0] << 48) | (value[1] << 32) | (value[3] << 16) | value[4],
+        (value[0] << 48) | (value[1] << 32) | (value[2] << 16) | value[4],
+        (value[0] << 48) | (value[1] << 32) | (value[2] << 16) | value[3],
+    };
+    for (std::size_t omit = 0; omit < 5; ++omit) {
+      const std::uint64_t key = keys[omit];
+      const auto m = static_cast<std::int32_t>(ridge[omit] & 7U);
       std::size_t at = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> table_shift);
       for (;;) {
         SubRidge& e = sub_ridges_[at];
-        if (e.count == 0) {
-          e = {key, id, m, 1};
+        if ((e.tag >> 3) != stamp) {
+          e = {key, id, (stamp << 3) | static_cast<std::uint32_t>(m)};
           ++unmatched;
           break;
         }
         if (e.key == key) {
-          if (e.count == 1) {
-            HullFacet& other = facets_[static_cast<std::size_t>(e.facet)];
-            other.neighbors[static_cast<std::size_t>(e.slot)] = id;
-            nf.neighbors[static_cast<std::size_t>(m)] = e.facet;
-            e.count = 2;
+          if (e.facet != kNoFacet) {
+            const auto other_slot = static_cast<std::size_t>(e.tag & 7U);
+            const FacetId other_id = e.facet;
+            HullFacet& other = facets_[static_cast<std::size_t>(other_id)];
+            other.neighbors[other_slot] = id;
+            nf.neighbors[static_cast<std::size_t>(m)] = other_id;
+            e.facet = kNoFacet;
             --unmatched;
             if (check_convexity) {
-              const double d1 = distance(id, other.vertices[static_cast<std::size_t>(e.slot)]);
-              const double d2 = distance(e.facet, nf.vertices[static_cast<std::size_t>(m)]);
+              const double d1 = distance(id, other.vertices[other_slot]);
+              const double d2 = distance(other_id, nf.vertices[static_cast<std::size_t>(m)]);
               if (d1 > consistency_eps_) return concave(d1);
               if (d2 > consistency_eps_) return concave(d2);
             }
@@ -637,7 +659,7 @@ MinimizeResult PartialHull::resume(double stop_above) {
     result.facet = top;
     result.key = heap_.front().key;
     if (result.key > stop_above) return result;
-    if (heap_.front().level < key_->levels() - 1) {  // a bound: tighten it, re-queue
+    if (heap_.front().level < key_levels_ - 1) {  // a bound: tighten it, re-queue
       ++key_refinements_;
       pushKey(top, heap_.front().level + 1);
       continue;

@@ -167,7 +167,8 @@ class FacetKey {
   virtual ~FacetKey() = default;
   /// The exact key (the last level).
   virtual double operator()(const HullFacet& facet) const = 0;
-  /// Number of levels, >= 1; the last level is operator().
+  /// Number of levels, >= 1; the last level is operator(). Read once by setKey() (and
+  /// minimize()): it must not change while the key is in use.
   virtual int levels() const { return 1; }
   /// A lower bound of operator() at `level` < levels() - 1 (later levels usually tighter).
   virtual double bound(const HullFacet& facet, int /*level*/) const { return (*this)(facet); }
@@ -316,10 +317,11 @@ class PartialHull {
     FacetId kept;     // the facet across the ridge, not visible
   };
   struct SubRidge {
-    std::uint64_t key;  // the 4 point indices of R \ {vertex}, sorted and packed; ~0 = empty
-    FacetId facet;
-    std::int32_t slot;  // the new facet's vertex slot opposite the sub-ridge
-    std::int32_t count;
+    std::uint64_t key;  // the 4 point indices of R \ {vertex}, sorted and packed
+    FacetId facet;      // the first new facet on it; kNoFacet once a second one matched it
+    /// stamp * 8 + the first facet's vertex slot opposite the sub-ridge. The entry is empty
+    /// unless stamp == ridge_stamp_: expand() empties the table by a new stamp, not a fill.
+    std::uint32_t tag;
   };
 
   PartialHullStatus fail(PartialHullStatus status, std::string message);
@@ -377,6 +379,7 @@ class PartialHull {
   std::size_t plane_recomputations_ = 0;
 
   const FacetKey* key_ = nullptr;
+  int key_levels_ = 1;  // key_->levels(), read once per setKey()
   OffsetKey offset_key_;
   FarthestPointKey farthest_key_;
   std::vector<HeapEntry> heap_;
@@ -392,6 +395,7 @@ class PartialHull {
   std::vector<Horizon> horizon_;
   std::vector<FacetId> new_facets_;
   std::vector<SubRidge> sub_ridges_;  // open-addressing hash table, power-of-two size
+  std::uint32_t ridge_stamp_ = 0;     // < 2^29; kept across reset() (stale tags never match)
   std::vector<std::uint64_t> candidate_bits_;
   std::vector<Wrench> residual_scratch_;  // reset(): Gram-Schmidt residuals
 };
