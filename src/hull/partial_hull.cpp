@@ -161,7 +161,8 @@ bool PartialHull::rotatePlane(HullFacet& facet, const HullFacet& visible, const 
     offset /= 6.0;
     double residual = 0.0;
     for (double d : dots) residual = std::max(residual, std::abs(d - offset));
-    if (residual <= options_.plane_tolerance * scale_ && n.dot(interior_) < offset) {
+    // the interior point below by more than eps, as expand() requires of every new facet
+    if (residual <= options_.plane_tolerance * scale_ && offset - n.dot(interior_) > eps_) {
       facet.normal = n;
       facet.offset = offset;
       // Sublinearity of support functions (HullFacet::support_bound): kept only for weights
@@ -354,7 +355,9 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
     q.normalize();
     basis[static_cast<std::size_t>(k)] = q;
     simplex[static_cast<std::size_t>(k + 1)] = static_cast<std::int32_t>(pick);
-    for (std::size_t i = 0; i < n; ++i) residual[i] -= residual[i].dot(q) * q;
+    if (k + 1 < kDim) {  // the last pick needs no residuals
+      for (std::size_t i = 0; i < n; ++i) residual[i] -= residual[i].dot(q) * q;
+    }
   }
 
   interior_ = Wrench::Zero();
@@ -528,12 +531,14 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     if (back < 0) return fail(PartialHullStatus::kNumericalFailure, "adjacency is not symmetric");
     kf.neighbors[static_cast<std::size_t>(back)] = id;
     new_facets_.push_back(id);
+    const std::size_t recomputations = plane_recomputations_;
     if (!rotatePlane(nf, vf, kf, visit_distance_[static_cast<std::size_t>(h.visible)],
                      visit_distance_[static_cast<std::size_t>(h.kept)])) {
       return fail(PartialHullStatus::kNumericalFailure,
                   "a new facet is degenerate (its vertices do not fit a plane to the tolerance)");
     }
-    if (!(nf.offset - nf.normal.dot(interior_) > eps_)) {
+    // a rotated plane was accepted only with the interior point below it by more than eps
+    if (plane_recomputations_ != recomputations && !(nf.offset - nf.normal.dot(interior_) > eps_)) {
       return fail(PartialHullStatus::kNumericalFailure,
                   "the interior point is not strictly below a new facet");
     }
