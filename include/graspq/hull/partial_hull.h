@@ -33,8 +33,8 @@
 ///    from the 4-flat of R. Its plane is V's plane rotated about R onto p: with N the kept
 ///    facet across R, d_V = n_V.p - o_V > eps and d_N = n_N.p - o_N <= eps, the normal is
 ///    normalize(d_V n_N - d_N n_V) (both planes contain R, so this is the combination through
-///    p); if its vertices do not fit it to plane_tolerance, the plane is recomputed from the
-///    6 vertices by elimination. Each new facet is then checked: its vertices fit its plane to
+///    p); if its vertices do not fit it to plane_tolerance, or the interior point is not below
+///    it by more than eps, the plane is recomputed from the 6 vertices by elimination. Each new facet is then checked: its vertices fit its plane to
 ///    eps, the interior point lies below it by more than eps, the dihedral angle with each
 ///    neighbour is convex to consistency_tolerance, and every new ridge is shared by exactly two
 ///    new facets (the horizon is a closed ridge cycle). A failed check stops the engine with
@@ -93,8 +93,9 @@ struct PartialHullOptions {
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// A new facet's plane is first obtained by rotating the plane of the deleted facet about the
   /// horizon ridge onto the apex (n = d_V n_N - d_N n_V from the two planes through the ridge,
-  /// 30 flops); it is kept if its 6 vertices lie within plane_tolerance * s of it, otherwise
-  /// the plane is recomputed from the vertices (a 5 x 6 elimination with complete pivoting).
+  /// 30 flops); it is kept if its 6 vertices lie within plane_tolerance * s of it and the
+  /// interior point lies below it by more than eps, otherwise the plane is recomputed from the
+  /// vertices (a 5 x 6 elimination with complete pivoting).
   double plane_tolerance = 1e-14;
   /// Check every new facet's dihedral angle with each of its neighbours (6 dot products per
   /// facet). A concave angle beyond consistency_tolerance is reported as kNumericalFailure.
