@@ -71,48 +71,90 @@ double dotMax(const double* const* x, Eigen::Index count, const double* n, Eigen
 // vertex g once (12 flops), then 5 flops per cone edge instead of 11, from half the memory.
 // `arms` holds 3 rows of `m` (tree order), `edges` 3 d rows of `m` (row 3 j + c: coordinate c of
 // edge j of each vertex). Returns the maximum and the vertex and edge attaining it first.
+//
+// Lanes of 8 vertices (two vectors of 4 where the compiler has vector types): g and the running
+// maxima of a lane stay in registers across the d edges (a block of memory between the edges
+// costs twice the instructions). Only a lane's maximum is compared with the best one; the first
+// vertex and edge attaining the best value are found once, at the end, in the first lane that
+// reached it. Each value is the same expression, ex gx + ey gy + ez gz in that order, so every
+// clone and lane width returns the same bits.
+#if defined(__GNUC__)
+// Four doubles; GCC lets a vector type alias its element type, and aligned(8) allows any double*.
+using Lane4 = double __attribute__((vector_size(32), aligned(8)));
+#endif
+
 GRASPQ_SCAN_CLONES
 double fieldMax(const double* arms, const double* edges, Eigen::Index m, int d, const double* n, Eigen::Index& vertex,
                 int& edge) {
   const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
-  constexpr Eigen::Index kBlock = 32;
-  alignas(32) double gx[kBlock], gy[kBlock], gz[kBlock], top[kBlock];
+  constexpr Eigen::Index kLanes = 8;
+  const auto field = [&](Eigen::Index i, double& gx, double& gy, double& gz) {
+    gx = ax + (by * arms[2 * m + i] - bz * arms[m + i]);
+    gy = ay + (bz * arms[i] - bx * arms[2 * m + i]);
+    gz = az + (bx * arms[m + i] - by * arms[i]);
+  };
+  const auto vertexMax = [&](Eigen::Index i) {
+    double gx, gy, gz;
+    field(i, gx, gy, gz);
+    double top = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < d; ++j) {
+      const double* e = edges + 3 * j * m + i;
+      top = std::max(top, e[0] * gx + e[m] * gy + e[2 * m] * gz);
+    }
+    return top;
+  };
   double best = -std::numeric_limits<double>::infinity();
+  Eigen::Index best_start = -1;
+  Eigen::Index start = 0;
+#if defined(__GNUC__)
+  const double inf = std::numeric_limits<double>::infinity();
+  const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
+  const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
+  for (; start + kLanes <= m; start += kLanes) {
+    const auto* rx = reinterpret_cast<const Lane4*>(arms + start);
+    const auto* ry = reinterpret_cast<const Lane4*>(arms + m + start);
+    const auto* rz = reinterpret_cast<const Lane4*>(arms + 2 * m + start);
+    const Lane4 rx0 = rx[0], rx1 = rx[1], ry0 = ry[0], ry1 = ry[1], rz0 = rz[0], rz1 = rz[1];
+    const Lane4 gx0 = vax + (vby * rz0 - vbz * ry0), gx1 = vax + (vby * rz1 - vbz * ry1);
+    const Lane4 gy0 = vay + (vbz * rx0 - vbx * rz0), gy1 = vay + (vbz * rx1 - vbx * rz1);
+    const Lane4 gz0 = vaz + (vbx * ry0 - vby * rx0), gz1 = vaz + (vbx * ry1 - vby * rx1);
+    Lane4 top0 = {-inf, -inf, -inf, -inf}, top1 = top0;
+    const double* e = edges + start;
+    for (int j = 0; j < d; ++j, e += 3 * m) {
+      const auto* ex = reinterpret_cast<const Lane4*>(e);
+      const auto* ey = reinterpret_cast<const Lane4*>(e + m);
+      const auto* ez = reinterpret_cast<const Lane4*>(e + 2 * m);
+      const Lane4 v0 = ex[0] * gx0 + ey[0] * gy0 + ez[0] * gz0;
+      const Lane4 v1 = ex[1] * gx1 + ey[1] * gy1 + ez[1] * gz1;
+      top0 = v0 > top0 ? v0 : top0;  // std::max lane by lane (the values are finite)
+      top1 = v1 > top1 ? v1 : top1;
+    }
+    const Lane4 top = top0 > top1 ? top0 : top1;
+    const double lane_best = std::max(std::max(top[0], top[1]), std::max(top[2], top[3]));
+    if (lane_best > best) {
+      best = lane_best;
+      best_start = start;
+    }
+  }
+#endif
+  for (; start < m; ++start) {  // the vertices after the last full lane, one at a time
+    const double top = vertexMax(start);
+    if (top > best) {
+      best = top;
+      best_start = start;
+    }
+  }
   vertex = -1;
   edge = -1;
-  for (Eigen::Index start = 0; start < m; start += kBlock) {
-    const Eigen::Index count = std::min(kBlock, m - start);
-    const double* __restrict rx = arms + start;
-    const double* __restrict ry = arms + m + start;
-    const double* __restrict rz = arms + 2 * m + start;
-    for (Eigen::Index i = 0; i < count; ++i) {
-      gx[i] = ax + (by * rz[i] - bz * ry[i]);
-      gy[i] = ay + (bz * rx[i] - bx * rz[i]);
-      gz[i] = az + (bx * ry[i] - by * rx[i]);
-      top[i] = -std::numeric_limits<double>::infinity();
-    }
+  if (best_start < 0) return best;
+  for (Eigen::Index i = best_start; i < std::min(m, best_start + kLanes) && vertex < 0; ++i) {
+    double gx, gy, gz;
+    field(i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
-      const double* __restrict ex = edges + (3 * j) * m + start;
-      const double* __restrict ey = edges + (3 * j + 1) * m + start;
-      const double* __restrict ez = edges + (3 * j + 2) * m + start;
-      for (Eigen::Index i = 0; i < count; ++i) top[i] = std::max(top[i], ex[i] * gx[i] + ey[i] * gy[i] + ez[i] * gz[i]);
-    }
-    double block_best = top[0];
-    for (Eigen::Index i = 1; i < count; ++i) block_best = std::max(block_best, top[i]);
-    if (block_best > best) {
-      best = block_best;
-      for (Eigen::Index i = 0; i < count; ++i) {
-        if (top[i] != block_best) continue;
-        for (int j = 0; j < d; ++j) {
-          const double* ex = edges + (3 * j) * m + start;
-          const double* ey = edges + (3 * j + 1) * m + start;
-          const double* ez = edges + (3 * j + 2) * m + start;
-          if (ex[i] * gx[i] + ey[i] * gy[i] + ez[i] * gz[i] == block_best) {
-            vertex = start + i;
-            edge = j;
-            break;
-          }
-        }
+      const double* e = edges + 3 * j * m + i;
+      if (e[0] * gx + e[m] * gy + e[2 * m] * gz == best) {
+        vertex = i;
+        edge = j;
         break;
       }
     }

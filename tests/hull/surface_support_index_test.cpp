@@ -156,7 +156,7 @@ GroupedSet groupedSet(int kind, int groups, int d, std::mt19937_64& random) {
 TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
   std::mt19937_64 random(29);
   for (int kind = 0; kind < 4; ++kind) {
-    for (int groups : {1, 7, 60, 250}) {
+    for (int groups : {1, 7, 9, 16, 17, 60, 250}) {
       const int d = kind == 2 ? 4 : 8;
       const GroupedSet set = groupedSet(kind, groups, d, random);
       const GroupedSet other = groupedSet(0, 5, d, random);

@@ -29,8 +29,10 @@ struct SurfaceSupportIndexOptions {
   /// Up to this many points, a query with no budget or a budget above 1 node scans every point
   /// (one vectorized pass) instead of searching the tree: on a small round object nearly every
   /// point ties for the maximum and the search visits most of the tree anyway (sphere.off's 1,296
-  /// points: half the instructions per grasp; box.off's 2,000: 14% more). 0: always the tree.
-  std::size_t flat_scan_points = 1536;
+  /// points; with the lane kernel, instructions per grasp against the tree's: joint.off's 1,768
+  /// points 0.81, box.off's 2,000 0.92, oblong.off's 3,376 1.03, and worse on most larger meshes,
+  /// docs/support-index.md). 0: always the tree.
+  std::size_t flat_scan_points = 2048;
 };
 
 class SurfaceSupportIndex final : public SupportQueries {
