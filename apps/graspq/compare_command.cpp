@@ -62,6 +62,7 @@ CLI::App* addCompareCommand(CLI::App& app, CompareArguments& a) {
       ->add_option("--cone-edges,-d", a.cone_edges, "friction cone edges d >= 3 (a grasp's \"cone_edges\" overrides)")
       ->default_val(8);
   addOwsModelOption(command, a.ows_model);
+  addGwsOption(command, a.gws);
   addContactModelOptions(command, a.contact_model, a.torsional_friction);
   addContactCheckOptions(command, a.contact_check);
   command->add_option("--top-pairs", a.top_pairs, "how many of the most discordant pairs to report")->default_val(5);
@@ -82,9 +83,13 @@ int runCompare(const CompareArguments& arguments) {
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
-  options.friction.contact = parseContactModel(arguments.contact_model);
+  if (!arguments.contact_model.empty()) {  // a named model applies to jaw grasps too, as in eval
+    options.friction.contact = parseContactModel(arguments.contact_model);
+    options.jaw_contact_model = options.friction.contact;
+  }
   options.friction.torsional_friction = arguments.torsional_friction;
   options.ows_model = parseOwsModel(arguments.ows_model);
+  options.gws = parseGwsNorm(arguments.gws);
   validateFrictionModel(options.friction);
   ContactCheckOptions check = arguments.contact_check.options();
   check.enabled = !arguments.grasps.empty();  // sampled contacts are on the surface by construction
@@ -164,7 +169,7 @@ int runCompare(const CompareArguments& arguments) {
     for (std::size_t k : {pair.preferred_by_x, pair.preferred_by_y}) {
       if (limits.count(k)) continue;
       const Candidate& c = candidates[closure[k]];
-      const DisturbanceResistance resistance(object.disturbanceCones(c.model, {}), c.grasp.contacts);
+      const DisturbanceResistance resistance(object.disturbanceCones(c.model, {}), c.grasp.contacts, options.gws);
       Limit limit;
       if (resistance.forceClosure()) {
         limit.valid = true;
@@ -211,7 +216,8 @@ int runCompare(const CompareArguments& arguments) {
   };
 
   if (arguments.format == "table") {
-    std::cout << "graspq compare: " << arguments.mesh.mesh << ": " << total << " grasps, " << closure.size()
+    std::cout << "graspq compare: " << arguments.mesh.mesh << (options.gws == GwsNorm::kLinf ? " (GWS linf)" : "")
+              << ": " << total << " grasps, " << closure.size()
               << " force closure, " << not_closure << " not force closure"
               << (failed ? ", " + std::to_string(failed) + " numerical failures" : "")
               << (malformed ? ", " + std::to_string(malformed) + " malformed" : "") << "\n";
@@ -251,6 +257,7 @@ int runCompare(const CompareArguments& arguments) {
     }
     out["method"] = std::string(toString(options.method));
     out["ows_model"] = std::string(toString(options.ows_model));
+    out["gws"] = std::string(toString(options.gws));
     out["contact_model"] = std::string(toString(options.friction.contact));
     if (options.friction.contact == ContactModel::kSoft) out["torsional_friction"] = options.friction.torsional_friction;
     out["grasps"] = total;

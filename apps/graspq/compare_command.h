@@ -24,7 +24,8 @@ struct CompareArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string ows_model = "vertex";
-  std::string contact_model = "hard";  // a grasp's or contact's own "contact_model" overrides
+  std::string gws = "l1";  // --gws: the GWS of Q1, Q_OWS and the limiting disturbances
+  std::string contact_model;  // empty: hard, soft for jaw grasps; a grasp's or contact's own overrides
   double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   ContactCheckArguments contact_check;  // grasps of a file only (sampled ones are on the surface)
   std::size_t top_pairs = 5;

@@ -170,6 +170,7 @@ PlanOptions planOptions(const PlanArguments& arguments) {
   if (!arguments.contact_model.empty()) options.jaw_contact_model = options.friction.contact;  // named: jaws too
   options.friction.torsional_friction = arguments.torsional_friction;
   options.ows_model = parseOwsModel(arguments.ows_model);
+  options.gws = parseGwsNorm(arguments.gws);
   validatePlanOptions(options);
   return options;
 }
@@ -196,7 +197,8 @@ RobustRanking rankRobustly(const GraspedObject& object, const PlanResult& nomina
     grasps.push_back(spec);
     indices.push_back(g.candidate);
   }
-  const EvaluationOptions evaluation = planEvaluationOptions(options.friction, options.ows_model);
+  const EvaluationOptions evaluation =
+      planEvaluationOptions(options.friction, options.ows_model, RankingMetric::kQows, options.gws);
   ContactCheckOptions unchecked;  // the candidates lie on the surface by construction
   unchecked.enabled = false;
   const std::vector<RobustEvaluation> results = evaluateRobust(
@@ -253,6 +255,7 @@ CLI::App* addPlanCommand(CLI::App& app, PlanArguments& arguments) {
   command->add_option("--friction,--mu", arguments.friction, "friction coefficient mu > 0")->default_val(0.5);
   command->add_option("--cone-edges,-d", arguments.cone_edges, "friction cone edges d >= 3")->default_val(8);
   addOwsModelOption(command, arguments.ows_model);
+  addGwsOption(command, arguments.gws);
   addContactModelOptions(command, arguments.contact_model, arguments.torsional_friction, /*per_grasp=*/false);
   command
       ->add_option("--gripper", arguments.gripper,
@@ -306,7 +309,7 @@ int runPlan(const PlanArguments& arguments) {
   }
   // Object set-up before the clock starts (planGrasps would build the same on its first line).
   const auto setup_start = std::chrono::steady_clock::now();
-  object.prepare(planEvaluationOptions(candidateFriction(options), options.ows_model, options.metric));
+  object.prepare(planEvaluationOptions(candidateFriction(options), options.ows_model, options.metric, options.gws));
   if (options.sampler == ContactSampler::kAntipodal) object.surfaceLocator();
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - setup_start).count();
   std::cerr << "graspq: plan: " << options.samples << " candidates of "

@@ -28,6 +28,7 @@ struct PlanArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string ows_model = "vertex";
+  std::string gws = "l1";  // --gws (cli_common's addGwsOption)
   std::string gripper = "contacts";
   double max_width = 0.0;  // --gripper jaw
   std::string contact_model;  // --contact-model (cli_common's addContactModelOptions; empty: hard, soft for jaws)

@@ -155,6 +155,7 @@ CLI::App* addSurfaceCommand(CLI::App& app, SurfaceArguments& a) {
                    "radians by which the cones are widened so that a vertex's own edges are admitted")
       ->default_val(1e-9);
   addOwsModelOption(command, a.ows_model);
+  addGwsOption(command, a.gws);
   addContactModelOptions(command, a.contact_model, a.torsional_friction);
   addContactCheckOptions(command, a.contact_check);
   command->add_option("--ply", a.ply, "output: the surface I(u) u as ASCII PLY, coloured by I (viridis)")->required();
@@ -170,14 +171,19 @@ int runSurface(const SurfaceArguments& arguments) {
   validateDisturbanceOptions(options.disturbance);
   options.friction.friction = arguments.friction;
   options.friction.cone_edges = arguments.cone_edges;
-  options.friction.contact = parseContactModel(arguments.contact_model);
+  if (!arguments.contact_model.empty()) {  // a named model applies to jaw grasps too, as in eval
+    options.friction.contact = parseContactModel(arguments.contact_model);
+    options.jaw_contact_model = options.friction.contact;
+  }
   options.friction.torsional_friction = arguments.torsional_friction;
   const OwsModel ows_model = parseOwsModel(arguments.ows_model);
+  options.gws = parseGwsNorm(arguments.gws);
   const ContactCheckOptions check = arguments.contact_check.options();
   validateContactCheckOptions(check);
   GraspSpec grasp = readOneGrasp(arguments.grasp, arguments.id);
   EvaluationOptions defaults;
   defaults.friction = options.friction;
+  defaults.jaw_contact_model = options.jaw_contact_model;
   validateFrictionModel(resolveGraspOptions(grasp, defaults).friction);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
@@ -194,7 +200,7 @@ int runSurface(const SurfaceArguments& arguments) {
   for (const std::string& w : snapWarnings(analysis.grasp_id, analysis.snapped, distance_tolerance)) warn(w);
   nlohmann::ordered_json out = surfaceReportInModel(
       surfaceReport(analysis, object, arguments.mesh.mesh, analysis.forceClosure() ? std::optional(arguments.ply) : std::nullopt),
-      object, analysis.contacts, analysis.model, ows_model);
+      object, analysis.contacts, analysis.model, ows_model, analysis.gws);
   if (analysis.model.contact != ContactModel::kHard) {
     out["contact_model"] = std::string(toString(analysis.model.contact));
     if (analysis.model.contact == ContactModel::kSoft) out["torsional_friction"] = analysis.model.torsional_friction;
@@ -210,7 +216,8 @@ int runSurface(const SurfaceArguments& arguments) {
   comment << "graspq disturbance-force surface: vertex = I(u) u for the icosphere directions u ("
           << arguments.directions << ", level " << analysis.level << ")\n"
           << "mesh " << arguments.mesh.mesh << ", grasp " << analysis.grasp_id << ", friction " << analysis.model.friction
-          << ", cone edges " << analysis.model.cone_edges << ", " << toString(analysis.options.cone) << " cones\n"
+          << ", cone edges " << analysis.model.cone_edges << ", " << toString(analysis.options.cone) << " cones"
+          << (analysis.gws == GwsNorm::kLinf ? ", GWS linf" : "") << "\n"
           << "colour: viridis from min I (dark) to max I (yellow); property intensity = I(u)\n"
           << surface.unadmitted << " directions no vertex admits are left out, with the "
           << surface.sphere.triangles.rows() - static_cast<Eigen::Index>(surface.complete_triangles.size())

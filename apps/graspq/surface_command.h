@@ -25,7 +25,8 @@ struct SurfaceArguments {
   std::string cone = "polyhedral";
   double angular_tolerance = 1e-9;
   std::string ows_model = "vertex";  // of "q_ows"; the surface is of the vertex cones either way
-  std::string contact_model = "hard";  // the grasp's or a contact's own "contact_model" overrides
+  std::string gws = "l1";            // --gws: the GWS norm of the surface, its check, q1 and q_ows
+  std::string contact_model;  // empty: hard, soft for jaw grasps; the grasp's or a contact's own overrides
   double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   ContactCheckArguments contact_check;
   std::string ply;

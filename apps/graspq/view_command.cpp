@@ -35,7 +35,9 @@ int runView(const ViewArguments& arguments) {
   FrictionModel model;
   model.friction = arguments.friction;
   model.cone_edges = arguments.cone_edges;
-  model.contact = parseContactModel(arguments.contact_model);
+  std::optional<ContactModel> contact_model;
+  if (!arguments.contact_model.empty()) contact_model = parseContactModel(arguments.contact_model);
+  model.contact = contact_model.value_or(ContactModel::kHard);
   model.torsional_friction = arguments.torsional_friction;
   validateFrictionModel(model);
   const auto owned = loadObject(arguments.mesh);
@@ -44,10 +46,7 @@ int runView(const ViewArguments& arguments) {
   input.mesh_name = std::filesystem::path(arguments.mesh.mesh).filename().string();
   input.title = arguments.title.empty() ? input.mesh_name : arguments.title;
   input.grasps = view::readViewGrasps(arguments.grasps, *owned, arguments.friction, arguments.cone_edges, input.warnings);
-  for (view::ViewGrasp& g : input.grasps) {  // the page shows each grasp's contact model
-    if (!g.grasp.contact_model) g.grasp.contact_model = model.contact;
-    if (!g.grasp.torsional_friction && model.contact == ContactModel::kSoft) g.grasp.torsional_friction = model.torsional_friction;
-  }
+  view::applyContactModel(input.grasps, contact_model, model.torsional_friction);  // the page shows them
   const std::size_t skipped_grasps = input.warnings.size();
   std::size_t skipped_results = 0;
   if (!arguments.results.empty()) {

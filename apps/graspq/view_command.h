@@ -21,7 +21,7 @@ struct ViewArguments {
   std::string title;     // default: the mesh's file name
   double friction = 0.5;
   int cone_edges = 8;
-  std::string contact_model = "hard";  // of grasps without their own "contact_model" (frictionless: no cone drawn)
+  std::string contact_model;  // of grasps without their own "contact_model" (empty: hard, soft for jaw grasps; frictionless: no cone drawn)
   double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
   std::string out;
 };

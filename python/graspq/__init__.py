@@ -78,7 +78,9 @@ if not hasattr(_graspq.GraspedObject, "_evaluate_grasps"):
         resisted up to intensity Q_OWS, and this one, pushing at `position` along `direction`,
         reaches the GWS boundary exactly there. `grasp`: a Grasp, or contact positions (n x 3, mesh
         units) with `normals` (n x 3 outward unit normals; None: snapped to the surface). friction:
-        mu > 0; cone_edges: d >= 3. None unless the grasp is force closure.
+        mu > 0; cone_edges: d >= 3; contact_model, torsional_friction: as evaluate(); gws: 'l1' or
+        'linf' (the disturbance of GraspIt!'s L-infinity GWS, as `graspq compare --gws linf`). None
+        unless the grasp is force closure.
         """
         return _results.limiting_disturbance_from(
             _compiled_limiting_disturbance(self, grasp, normals, friction=friction, cone_edges=cone_edges, **options))

@@ -57,7 +57,8 @@ def _record_json(value: Any, record_type: type, what: str) -> str:
 
 def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: Union[PathLike, Iterable[Any]],
          results: Union[None, PathLike, Iterable[Any]] = None, surface: Optional[PathLike] = None,
-         path: Optional[PathLike] = None, *, title: str = "", friction: float = 0.5, cone_edges: int = 8) -> View:
+         path: Optional[PathLike] = None, *, title: str = "", friction: float = 0.5, cone_edges: int = 8,
+         contact_model: Optional[str] = None, torsional_friction: float = 0.01) -> View:
     """The page of ``graspq view``: one self-contained HTML file (three.js bundled in, no network)
     with the mesh, each grasp's contacts, normals and friction cones, a sortable table of the
     grasps and their metrics (click a row to show that grasp), the disturbance-force surface with
@@ -72,6 +73,11 @@ def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: 
       surface: a PLY written by ``graspq surface`` (or graspq.DisturbanceSurface's PLY).
       path: write the page there too. title: the page's title (default: the mesh's file name).
       friction, cone_edges: the cones drawn for grasps that do not give their own.
+      contact_model, torsional_friction: the contact model of grasps that do not give their own, as
+          ``graspq view --contact-model`` and Grasp(): 'hard', 'soft' (a torsional moment, gamma =
+          torsional_friction >= 0) or 'frictionless' (no cone drawn); None: hard, and soft for jaw
+          grasps. The page shows each grasp's and contact's model. The page computes no quality
+          (results come from evaluate() or graspq eval), so it takes no gws.
 
     Returns a View (``.html``, ``.path``, ``.warnings``) that Jupyter shows inline. Raises
     InputError for invalid input, or when graspq was built without the viewer (no npm).
@@ -100,7 +106,8 @@ def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: 
             results_name = "results"
     page, warnings = _graspq._view_page(obj, grasp_lines, grasp_file=grasp_file, result_lines=result_lines,
                                         results_name=results_name, surface=os.fspath(surface) if surface else "",
-                                        title=title, friction=friction, cone_edges=cone_edges)
+                                        title=title, friction=friction, cone_edges=cone_edges,
+                                        contact_model=contact_model, torsional_friction=torsional_friction)
     result = View(page.decode("utf-8", errors="replace"), None, list(warnings))
     for warning in result.warnings:
         _warnings.warn(warning, stacklevel=2)

@@ -40,7 +40,7 @@ struct PyPlanResult {
 PyPlanResult makePlanResult(PlanResult result, const PlanOptions& options) {
   PyPlanResult out;
   const FrictionModel friction = candidateFriction(options);  // soft for jaw grasps
-  const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model, options.metric);
+  const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model, options.metric, options.gws);
   for (std::size_t r = 0; r < result.ranking.size(); ++r) {
     const PlannedGrasp& planned = result.ranking[r];
     PlannedRecord record;
@@ -131,20 +131,25 @@ struct PySurface {
 /// What `graspq surface` does for one grasp (analyzeDisturbanceSurface), without the files.
 PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
                          int cone_edges, const std::string& cone, double angular_tolerance,
-                         const std::string& ows_model, const std::string& contact_model, double torsional_friction) {
+                         const std::string& ows_model, const std::optional<std::string>& contact_model,
+                         double torsional_friction, const std::string& gws) {
   SurfaceAnalysisOptions options;
+  options.gws = parseGwsNorm(gws);
   options.directions = direction_count;
   options.disturbance.cone = parseAdmissibleCone(cone);
   options.disturbance.angular_tolerance = angular_tolerance;
   options.friction.friction = friction;
   options.friction.cone_edges = cone_edges;
-  options.friction.contact = parseContactModel(contact_model);
+  if (contact_model) {  // a named model applies to jaw grasps too, as `graspq surface --contact-model`
+    options.friction.contact = parseContactModel(*contact_model);
+    options.jaw_contact_model = options.friction.contact;
+  }
   options.friction.torsional_friction = torsional_friction;
   const OwsModel model = parseOwsModel(ows_model);
   const SurfaceAnalysis analysis = analyzeDisturbanceSurface(o.object(), std::move(grasp), options);
   PySurface s;
   s.summary = surfaceReportInModel(surfaceReport(analysis, o.object(), o.source(), std::nullopt), o.object(),
-                                   analysis.contacts, analysis.model, model);
+                                   analysis.contacts, analysis.model, model, analysis.gws);
   if (!analysis.forceClosure()) return s;
   const DisturbanceSurface& surface = *analysis.surface;
   const DisturbanceCones& cones = o.object().disturbanceCones(analysis.model, analysis.options);
@@ -404,7 +409,7 @@ void bindAnalysis(py::module_& m) {
          std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
          double friction, int cone_edges, const std::string& ows_model, const std::string& gripper,
          std::optional<double> max_width, const std::optional<std::string>& contact_model,
-         double torsional_friction) {
+         double torsional_friction, const std::string& gws) {
         PlanOptions options;
         options.gripper = parseGripper(gripper);
         options.contacts = contacts;
@@ -426,6 +431,7 @@ void bindAnalysis(py::module_& m) {
         if (contact_model) options.jaw_contact_model = options.friction.contact;  // named: jaws too
         options.friction.torsional_friction = torsional_friction;
         options.ows_model = parseOwsModel(ows_model);
+        options.gws = parseGwsNorm(gws);
         validatePlanOptions(options);
         return makePlanResult(planInterruptibly(o.object(), options), options);
       },
@@ -434,9 +440,10 @@ void bindAnalysis(py::module_& m) {
       py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
       py::arg("ows_model") = "vertex", py::arg("gripper") = "contacts", py::arg("max_width") = py::none(),
       py::arg("contact_model") = py::none(), py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
+      py::arg("gws") = "l1",
       "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
       "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex', gripper='contacts', max_width=None, "
-      "contact_model=None, torsional_friction=0.01) -> PlanResult\n\n"
+      "contact_model=None, torsional_friction=0.01, gws='l1') -> PlanResult\n\n"
       "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
       "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
       "threads None: every core), and keeps the best `top` force-closure grasps by 'qows', 'q1', 'msv', 'isotropy' or 'volume'. Candidate i "
@@ -445,44 +452,52 @@ void bindAnalysis(py::module_& m) {
       "gripper='jaw' (contacts=2, max_width required): parallel-jaw grasps around antipodal pairs, soft contacts, "
       "as `graspq plan --gripper jaw` (docs/planning.md); each PlannedGrasp.grasp is then a jaw grasp. "
       "contact_model, torsional_friction: as evaluate() (None: hard, soft for jaws; soft: a two-contact pinch can "
-      "be force closure).");
+      "be force closure). gws: 'l1' or 'linf' (GraspIt!'s L-infinity GWS), as evaluate(); the records then say "
+      "\"gws\": \"linf\".");
   cls.def(
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,
          double friction, int cone_edges, const std::string& cone, double angular_tolerance,
-         const std::string& ows_model, const std::string& contact_model, double torsional_friction) {
+         const std::string& ows_model, const std::optional<std::string>& contact_model, double torsional_friction,
+         const std::string& gws) {
         GraspSpec spec = graspArgument(grasp, normals, "");
         if (spec.id.empty()) spec.id = "grasp";
         validateGrasp(spec, "grasp " + spec.id);
         py::gil_scoped_release release;
         return computeSurface(o, std::move(spec), directions, friction, cone_edges, cone, angular_tolerance, ows_model,
-                              contact_model, torsional_friction);
+                              contact_model, torsional_friction, gws);
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("directions") = 2562,
       py::arg("friction") = 0.5, py::arg("cone_edges") = 8, py::arg("cone") = "polyhedral",
-      py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex", py::arg("contact_model") = "hard",
-      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
+      py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex", py::arg("contact_model") = py::none(),
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, py::arg("gws") = "l1",
       "disturbance_surface(grasp, normals=None, *, directions=2562, friction=0.5, cone_edges=8, cone='polyhedral', "
-      "angular_tolerance=1e-9, ows_model='vertex', contact_model='hard', torsional_friction=0.01) -> "
+      "angular_tolerance=1e-9, ows_model='vertex', contact_model=None, torsional_friction=0.01, gws='l1') -> "
       "DisturbanceSurface\n\n"
       "`graspq surface`: for every force direction u of an icosphere, I(u) = the largest intensity t such that "
       "the force t u, applied at any mesh vertex whose friction cone ('polyhedral': its d edges; 'circular': the "
       "Coulomb cone) contains u, is resisted by the grasp; the surface I(u) u, its volume, its extremes, and the "
       "check that at the OWS edge directions min I equals Q_OWS (ows_edge_check). `grasp` is a Grasp or contact "
       "positions (with `normals`). A grasp that is not force closure gives status 'not_force_closure' and no "
-      "surface. contact_model, torsional_friction: the grasp's contacts, as evaluate() (a Grasp's or contact's own "
-      "overrides). ows_model='face': q_ows is the face model's (as evaluate(ows_model='face')); the surface and its "
-      "check are of the vertex cones.");
+      "surface. contact_model, torsional_friction: the grasp's contacts, as evaluate() (None: hard, soft for jaw "
+      "grasps; a Grasp's or contact's own overrides). ows_model='face': q_ows is the face model's (as evaluate(ows_model='face')); the surface and its "
+      "check are of the vertex cones. gws='linf': the surface, its check, q1 and q_ows are of GraspIt!'s L-infinity "
+      "GWS (the hull of the enumerated sums, at most 200,000 points), as `graspq surface --gws linf`.");
   cls.def(
       "limiting_disturbance",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, double friction,
-         int cone_edges, const std::string& contact_model, double torsional_friction) -> py::object {
+         int cone_edges, const std::optional<std::string>& contact_model, double torsional_friction,
+         const std::string& gws) -> py::object {
+        const GwsNorm norm = parseGwsNorm(gws);
         GraspSpec spec = graspArgument(grasp, normals, "");
         validateGrasp(spec, "grasp " + spec.id);
         EvaluationOptions defaults;
         defaults.friction.friction = friction;
         defaults.friction.cone_edges = cone_edges;
-        defaults.friction.contact = parseContactModel(contact_model);
+        if (contact_model) {  // named: jaw grasps too, as `graspq compare --contact-model`
+          defaults.friction.contact = parseContactModel(*contact_model);
+          defaults.jaw_contact_model = defaults.friction.contact;
+        }
         defaults.friction.torsional_friction = torsional_friction;
         const FrictionModel model = resolveGraspOptions(spec, defaults).friction;
         validateFrictionModel(model);
@@ -490,20 +505,22 @@ void bindAnalysis(py::module_& m) {
         {
           py::gil_scoped_release release;
           snapGrasp(spec, o.object());
-          const DisturbanceResistance resistance(o.object().disturbanceCones(model, DisturbanceOptions{}), spec.contacts);
+          const DisturbanceResistance resistance(o.object().disturbanceCones(model, DisturbanceOptions{}), spec.contacts,
+                                                 norm);
           if (resistance.forceClosure()) out = limitingDisturbanceJson(resistance.limiting());
         }
         return out.is_null() ? py::object(py::none()) : toPython(out);
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("friction") = 0.5,
-      py::arg("cone_edges") = 8, py::arg("contact_model") = "hard",
-      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
-      "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8, contact_model='hard', "
-      "torsional_friction=0.01) -> dict | None\n\n"
+      py::arg("cone_edges") = 8, py::arg("contact_model") = py::none(),
+      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, py::arg("gws") = "l1",
+      "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8, contact_model=None, "
+      "torsional_friction=0.01, gws='l1') -> dict | None\n\n"
       "The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015), as `graspq compare` reports it: every unit "
       "disturbance force (any vertex, any cone edge) is resisted up to intensity Q_OWS, and this one, at "
       "'position' along 'direction', reaches the GWS boundary exactly there: {'intensity', 'vertex', 'position', "
-      "'direction', 'force', 'torque', 'facet_offset'}. None unless force closure.");
+      "'direction', 'force', 'torque', 'facet_offset'}. None unless force closure. gws='linf': of GraspIt!'s "
+      "L-infinity GWS, as `graspq compare --gws linf`.");
 }
 
 }  // namespace graspq::python

@@ -57,3 +57,40 @@ def test_bad_values_are_refused(ellipsoid):
     with pytest.raises(graspq.InputError, match="531441 points.*limit of 200000"):
         ellipsoid.evaluate(big, gws="linf", method="brute", metrics="q1")
     assert [n.value for n in graspq.GwsNorm] == ["l1", "linf"]
+
+
+def test_plan_surface_and_limiting_disturbance_take_gws(ellipsoid, cli, tmp_path):
+    # plan: the ranking is of the linf values, the records say so, and they equal `graspq plan --gws linf`'s.
+    keywords = dict(samples=150, top=4, seed=3, cone_edges=3, threads=1)
+    linf = ellipsoid.plan(3, gws="linf", **keywords)
+    l1 = ellipsoid.plan(3, **keywords)
+    assert len(linf) == len(l1) == 4
+    records = linf.records()
+    assert all(r["gws"] == "linf" for r in records) and all("gws" not in r for r in l1.records())
+    run = cli("plan", "--mesh", ellipsoid.source, "-n", "3", "-d", "3", "--samples", "150", "--top", "4", "--seed", "3",
+              "-j", "1", "--gws", "linf")
+    lines = [json.loads(line) for line in run.stdout.splitlines()]
+    assert [(r["id"], r["q1"], r["qows"]) for r in lines] == [(r["id"], r["q1"], r["qows"]) for r in records]
+    for planned in linf.ranking:
+        again = ellipsoid.evaluate(planned.grasp, gws="linf", cone_edges=3, metrics="q1,qows")
+        assert (again.q1, again.qows) == (planned.quality.q1, planned.quality.qows)
+        smaller = ellipsoid.evaluate(planned.grasp, cone_edges=3, metrics="q1,qows")
+        assert smaller.qows < planned.quality.qows <= 3 * smaller.qows * (1 + 1e-9)
+    # disturbance_surface and limiting_disturbance: of the hull of the enumerated sums.
+    grasp = linf.ranking[0].grasp
+    surface = ellipsoid.disturbance_surface(grasp, directions=162, cone_edges=3, gws="linf")
+    plain = ellipsoid.disturbance_surface(grasp, directions=162, cone_edges=3)
+    summary = surface.to_dict()
+    assert summary["gws"] == "linf" and "gws" not in plain.to_dict()
+    assert surface.qows == linf.ranking[0].quality.qows
+    assert summary["ows_edge_check"]["holds"]
+    assert summary["ows_edge_check"]["q_ows_own_edges"] == pytest.approx(surface.qows, rel=1e-9)
+    assert surface.volume > plain.volume * (1 + 1e-6)
+    limit = ellipsoid.limiting_disturbance(grasp, cone_edges=3, gws="linf")
+    assert limit.intensity == pytest.approx(surface.qows, rel=1e-9)
+    assert ellipsoid.limiting_disturbance(grasp, cone_edges=3).intensity == pytest.approx(plain.qows, rel=1e-9)
+    for call in (lambda: ellipsoid.plan(3, samples=5, gws="l2"),
+                 lambda: ellipsoid.disturbance_surface(grasp, gws="l2"),
+                 lambda: ellipsoid.limiting_disturbance(grasp, gws="l2")):
+        with pytest.raises(graspq.InputError, match=r"unknown GWS norm 'l2'"):
+            call()

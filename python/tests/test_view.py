@@ -90,6 +90,36 @@ def test_view_warns_about_unmatched_results(tmp_path):
     assert len(shown.warnings) == 1
 
 
+def test_view_takes_the_contact_model_as_the_command_line(tmp_path, cli):
+    page = tmp_path / "cli.html"
+    cli("view", "--mesh", ELLIPSOID, "--grasps", ELLIPSOID_GRASPS, "--contact-model", "soft",
+        "--torsional-friction", "0.004", "--out", page)
+    mine = graspq.view(ELLIPSOID, ELLIPSOID_GRASPS, contact_model="soft", torsional_friction=0.004)
+    assert mine.html == page.read_text(encoding="utf-8")
+    data = page_data(mine.html)
+    assert data["grasps"] and all(g["contact_model"] == "soft" for g in data["grasps"])
+    assert all(c["contact_model"] == "soft" for g in data["grasps"] for c in g["contacts"])
+    frictionless = page_data(graspq.view(ELLIPSOID, ELLIPSOID_GRASPS, contact_model=graspq.ContactModel.FRICTIONLESS,
+                                         friction=0.0).html)
+    assert all(g["contact_model"] == "frictionless" for g in frictionless["grasps"])
+    # None: hard point contacts, soft jaws (what evaluate() gives them); a grasp's own model wins.
+    grasps = [graspq.Grasp([[0.06, 0, 0], [-0.06, 0, 0], [0, 0.04, 0]], [[1, 0, 0], [-1, 0, 0], [0, 1, 0]], id="point"),
+              graspq.Grasp.from_jaw([0, 0, 0], [1, 0, 0], 0.2, [0, 0, 1], id="jaw"),
+              graspq.Grasp([[0.06, 0, 0], [-0.06, 0, 0]], [[1, 0, 0], [-1, 0, 0]], id="own", contact_model="frictionless")]
+    models = {g["id"]: g["contact_model"] for g in page_data(graspq.view(ELLIPSOID, grasps, friction=0.5).html)["grasps"]}
+    assert models == {"point": "hard", "jaw": "soft", "own": "frictionless"}
+    models = {g["id"]: g["contact_model"]
+              for g in page_data(graspq.view(ELLIPSOID, grasps, contact_model="hard").html)["grasps"]}
+    assert models == {"point": "hard", "jaw": "hard", "own": "frictionless"}
+    # The checks of Grasp() and graspq view.
+    with pytest.raises(graspq.InputError, match="unknown contact model 'sticky'"):
+        graspq.view(ELLIPSOID, ELLIPSOID_GRASPS, contact_model="sticky")
+    with pytest.raises(graspq.InputError, match="torsional"):
+        graspq.view(ELLIPSOID, ELLIPSOID_GRASPS, contact_model="soft", torsional_friction=-1.0)
+    with pytest.raises(graspq.InputError, match="friction"):
+        graspq.view(ELLIPSOID, ELLIPSOID_GRASPS, contact_model="hard", friction=0.0)
+
+
 def test_view_errors():
     with pytest.raises(graspq.InputError, match="missing.off"):
         graspq.view("missing.off", ELLIPSOID_GRASPS)

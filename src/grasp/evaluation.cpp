@@ -346,11 +346,12 @@ nlohmann::ordered_json contactsJson(std::span<const Contact> contacts) {
 
 nlohmann::ordered_json surfaceReportInModel(const nlohmann::ordered_json& report, const GraspedObject& object,
                                            std::span<const Contact> contacts, const FrictionModel& model,
-                                           OwsModel ows_model) {
+                                           OwsModel ows_model, GwsNorm gws) {
   if (ows_model == OwsModel::kVertex || !report.contains("q_ows")) return report;
   EvaluationOptions options;  // Q1 and Q_OWS by the support method, as eval
   options.friction = model;
   options.ows_model = ows_model;
+  options.gws = gws;
   const GraspQuality quality = object.evaluate(contacts, options);
   nlohmann::ordered_json out;
   for (auto it = report.begin(); it != report.end(); ++it) {

@@ -53,6 +53,9 @@ SurfaceAnalysis analyzeDisturbanceSurface(const GraspedObject& object, GraspSpec
   a.grasp_id = grasp.id;
   EvaluationOptions evaluation;  // Q1 and Q_OWS by the support method
   evaluation.friction = options.friction;
+  evaluation.gws = options.gws;
+  evaluation.jaw_contact_model = options.jaw_contact_model;
+  a.gws = options.gws;
   evaluation = resolveGraspOptions(grasp, evaluation);
   validateFrictionModel(evaluation.friction);
   a.model = evaluation.friction;
@@ -69,7 +72,7 @@ SurfaceAnalysis analyzeDisturbanceSurface(const GraspedObject& object, GraspSpec
 
   auto start = Clock::now();
   const DisturbanceCones& cones = object.disturbanceCones(a.model, a.options);
-  const DisturbanceResistance resistance(cones, a.contacts);
+  const DisturbanceResistance resistance(cones, a.contacts, a.gws);
   a.setup_ms = millisecondsSince(start);
   if (!resistance.forceClosure()) {
     a.status = resistance.status();
@@ -124,6 +127,7 @@ nlohmann::ordered_json surfaceReport(const SurfaceAnalysis& a, const GraspedObje
   out["cone_edges"] = a.model.cone_edges;
   out["cone"] = std::string(toString(a.options.cone));
   out["angular_tolerance"] = a.options.angular_tolerance;
+  if (a.gws != GwsNorm::kL1) out["gws"] = std::string(toString(a.gws));
   if (!a.snapped.empty()) out["snapped"] = snappedJson(a.snapped);
   if (!a.forceClosure()) {
     out["status"] = std::string(toString(a.status));

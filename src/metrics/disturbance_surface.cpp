@@ -211,12 +211,20 @@ void DisturbanceCones::admittingVertices(const Eigen::Vector3d& u, std::vector<i
 // ---------------------------------------------------------------------------------------------
 // DisturbanceResistance
 
-DisturbanceResistance::DisturbanceResistance(const DisturbanceCones& cones, std::span<const Contact> contacts)
+DisturbanceResistance::DisturbanceResistance(const DisturbanceCones& cones, std::span<const Contact> contacts,
+                                             GwsNorm norm)
     : cones_(cones) {
   if (contacts.empty()) throw InputError("a grasp needs at least 1 contact");
   for (std::size_t i = 0; i < contacts.size(); ++i) validateContact(contacts[i], "contact " + std::to_string(i));
   const DisturbanceOptions& options = cones.options();
-  const WrenchPoints gws = graspWrenchPoints(contacts, cones.centerOfMass(), cones.model(), cones.torqueScale());
+  WrenchPoints gws = graspWrenchPoints(contacts, cones.centerOfMass(), cones.model(), cones.torqueScale());
+  if (norm == GwsNorm::kLinf) {  // the Minkowski sum's points: each contact's wrenches or 0
+    std::vector<int> sizes;
+    for (const Contact& c : contacts) {
+      sizes.push_back(contactWrenchCount(contactModelOf(c, cones.model()), cones.coneEdges()));
+    }
+    gws = linfGwsPoints(gws, sizes);
+  }
   const ConvexHull hull = convexHull6(gws, options.hull);
   const ClosureVerdict closure = fullHullClosure(hull, options.force_closure_tolerance);
   if (!closure.forceClosure()) {

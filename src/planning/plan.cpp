@@ -257,9 +257,11 @@ int planThreadCount(const PlanOptions& options) {
   return options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
 }
 
-EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model, RankingMetric metric) {
+EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model, RankingMetric metric,
+                                        GwsNorm gws) {
   EvaluationOptions options;
   options.ows_model = ows_model;
+  options.gws = gws;
   options.method = Method::kSupport;
   options.metrics = {.q1 = true, .qows = true, .qellipsoid = false, .qtws = false};
   options.metrics.msv = metric == RankingMetric::kMsv;
@@ -272,7 +274,8 @@ EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel 
 PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, const std::atomic<bool>* stop,
                       PlanProgress* progress) {
   validatePlanOptions(options);
-  const EvaluationOptions evaluation = planEvaluationOptions(candidateFriction(options), options.ows_model, options.metric);
+  const EvaluationOptions evaluation =
+      planEvaluationOptions(candidateFriction(options), options.ows_model, options.metric, options.gws);
   validateEvaluationOptions(evaluation);
   // Object set-up, built once here and then only read by every thread: the OWS and its support
   // index, and (antipodal) the surface locator inside the drawer.
@@ -355,9 +358,10 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   const FrictionModel friction = candidateFriction(options);
   if (friction.contact != ContactModel::kHard) spec.contact_model = friction.contact;
   if (friction.contact == ContactModel::kSoft) spec.torsional_friction = friction.torsional_friction;
-  const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model, options.metric);
+  const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model, options.metric, options.gws);
   nlohmann::ordered_json record = qualityRecord(spec.id, grasp.quality, evaluation.metrics, friction, grasp.time_us);
   if (options.ows_model != OwsModel::kVertex) record["ows_model"] = std::string(toString(options.ows_model));
+  if (options.gws != GwsNorm::kL1) record["gws"] = std::string(toString(options.gws));  // as eval's record
   // As eval's record: the grasp's contact model when it is not hard, so that the line reads back as it was evaluated.
   if (spec.contact_model) record["contact_model"] = std::string(toString(*spec.contact_model));
   if (spec.torsional_friction) record["torsional_friction"] = *spec.torsional_friction;

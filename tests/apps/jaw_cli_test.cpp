@@ -117,6 +117,23 @@ TEST_F(JawCli, SurfaceAnalysesAJawGraspAtTheContactsItsJawsCloseOn) {
   EXPECT_EQ(out["status"], "ok");
   EXPECT_EQ(out["contact_model"], "soft");  // the jaw default
   EXPECT_EQ(out["q_ows"], records[0]["qows"]);  // the grasp eval evaluates
+  // A named model applies to the jaws too, as in eval (a hard pinch is not force closure), and
+  // compare reads the flag the same way.
+  const CliRun hard = graspq("surface --mesh " + cylinder() + " --grasp " + file +
+                             " --id pinch --directions 162 --contact-model hard --ply " + ply);
+  EXPECT_EQ(hard.exit_code, 2) << hard.err;
+  EXPECT_EQ(nlohmann::json::parse(hard.out)["status"], "not_force_closure") << hard.out;
+  const std::string pinches = writeLines(
+      "compare-jaws.jsonl",
+      R"({"id": "a", "jaw": {"center": [0, 0, 0], "axis": [0.9978589232386035, 0.06540312923014306, 0], "width": 0.08, "approach": [0, 0, 1]}})"
+      "\n"
+      R"({"id": "b", "jaw": {"center": [0, 0, 0], "axis": [-0.06540312923014306, 0.9978589232386035, 0], "width": 0.08, "approach": [0, 0, 1]}})"
+      "\n");
+  const nlohmann::json soft = nlohmann::json::parse(graspq("compare --mesh " + cylinder() + " --grasps " + pinches).out);
+  const nlohmann::json named =
+      nlohmann::json::parse(graspq("compare --mesh " + cylinder() + " --grasps " + pinches + " --contact-model hard").out);
+  EXPECT_EQ(soft["force_closure"], 2) << soft.dump(2);
+  EXPECT_EQ(named["force_closure"], 0) << named.dump(2);
   const CliRun miss =
       graspq("surface --mesh " + cylinder() + " --grasp " + file + " --id miss --directions 162 --ply " + ply);
   EXPECT_EQ(miss.exit_code, 1);

@@ -13,6 +13,7 @@
 namespace graspq {
 namespace {
 
+using testing::CliRun;
 using testing::example;
 using testing::graspq;
 using testing::jsonLines;
@@ -99,6 +100,128 @@ TEST_F(LinfCli, BenchTimesTheLinfMethods) {
   const auto refused = graspq("bench --gws linf --methods paper --mesh " + example("ellipsoid.off") + " --grasps 1 --no-setup");
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.err.find("does not compute the L-infinity GWS"), std::string::npos) << refused.err;
+}
+
+TEST_F(LinfCli, PlanRanksByTheLinfGwsAndEvalReproducesItsRecords) {
+  const std::string plan = "plan --mesh " + example("ellipsoid.off") + " -n 3 -d 3 --samples 150 --top 4 --seed 3 -j 1";
+  const auto linf = graspq(plan + " --gws linf");
+  const auto l1 = graspq(plan);
+  ASSERT_EQ(linf.exit_code, 0) << linf.err;
+  ASSERT_EQ(l1.exit_code, 0) << l1.err;
+  const auto records = jsonLines(linf.out), plain = jsonLines(l1.out);
+  ASSERT_EQ(records.size(), 4u) << linf.err;
+  ASSERT_EQ(plain.size(), records.size());
+  for (const auto& r : plain) EXPECT_FALSE(r.contains("gws")) << "the default l1 is not written";
+  const std::string planned = (directory_ / "planned.jsonl").string();
+  {
+    std::ofstream out(planned);
+    for (const auto& r : records) {
+      EXPECT_EQ(r["gws"], "linf");
+      out << r.dump() << "\n";
+    }
+  }
+  // The records read back as grasps: eval --gws linf gives the same values bit for bit, the brute
+  // reference to 1e-9, and the l1 values are smaller (the l1 GWS is inside the linf one).
+  const std::string files = " -d 3 --metric q1,qows --mesh " + example("ellipsoid.off") + " --grasps " + planned;
+  const auto again = graspq("eval --gws linf" + files);
+  const auto brute = graspq("eval --gws linf --method brute" + files);
+  const auto smaller = graspq("eval" + files);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  ASSERT_EQ(brute.exit_code, 0) << brute.err;
+  const auto a = jsonLines(again.out), b = jsonLines(brute.out), s = jsonLines(smaller.out);
+  ASSERT_EQ(a.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    SCOPED_TRACE(records[i]["id"].get<std::string>());
+    for (const char* metric : {"q1", "qows"}) {
+      EXPECT_EQ(a[i][metric].get<double>(), records[i][metric].get<double>()) << metric;
+      EXPECT_NEAR(b[i][metric].get<double>(), records[i][metric].get<double>(), 1e-9 * b[i][metric].get<double>());
+      EXPECT_GT(records[i][metric].get<double>(), s[i][metric].get<double>() * (1 + 1e-6)) << metric;
+    }
+  }
+  const auto bad = graspq(plan + " --gws l2");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--gws"), std::string::npos) << bad.err;
+}
+
+TEST_F(LinfCli, CompareAndSurfaceUseTheLinfGwsThroughout) {
+  // compare: the records say which norm, Q1 and Q_OWS are eval --gws linf's, and the limiting
+  // disturbance, from the full hull of the enumerated sums, agrees with Q_OWS (no warning).
+  const std::string mesh = " --mesh " + example("ellipsoid.off");
+  const std::string sample = " -d 3 --sample 300 --contacts 3 --seed 1 --top-pairs 2";
+  const auto compare = graspq("compare" + mesh + sample + " --gws linf");
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_EQ(compare.err.find("differ"), std::string::npos) << compare.err;
+  const nlohmann::json report = nlohmann::json::parse(compare.out);
+  EXPECT_EQ(report["gws"], "linf");
+  ASSERT_EQ(report["top_pairs"].size(), 2u) << report.dump(2);
+  const std::string paired = (directory_ / "paired.jsonl").string();
+  {
+    std::ofstream out(paired);
+    for (const auto& pair : report["top_pairs"]) {
+      for (const char* side : {"preferred_by_q1", "preferred_by_qows"}) out << pair[side]["grasp"].dump() << "\n";
+    }
+  }
+  const auto eval = jsonLines(graspq("eval --gws linf -d 3" + mesh + " --grasps " + paired).out);
+  ASSERT_EQ(eval.size(), 4u);
+  std::size_t k = 0;
+  for (const auto& pair : report["top_pairs"]) {
+    for (const char* side : {"preferred_by_q1", "preferred_by_qows"}) {
+      const nlohmann::json& g = pair[side];
+      const nlohmann::json& e = eval[k++];
+      EXPECT_EQ(g["q1"].get<double>(), e["q1"].get<double>());
+      EXPECT_EQ(g["qows"].get<double>(), e["qows"].get<double>());
+      EXPECT_NEAR(g["largest_disturbance"].get<double>(), g["qows"].get<double>(), 1e-9 * g["qows"].get<double>());
+    }
+  }
+  const nlohmann::json plain = nlohmann::json::parse(graspq("compare" + mesh + sample).out);
+  EXPECT_EQ(plain["gws"], "l1");
+  EXPECT_EQ(plain["force_closure"], report["force_closure"]) << "force closure does not depend on the norm";
+  const auto table = graspq("compare" + mesh + sample + " --gws linf --format table");
+  EXPECT_NE(table.out.find("(GWS linf)"), std::string::npos) << table.out;
+  const auto tripods = jsonLines(graspq("eval --gws linf -d 3" + mesh + " --grasps " + grasps()).out);
+
+  // surface: the check at the OWS edge directions holds on the linf hull, q_ows is eval's, and
+  // the surface encloses more than the l1 one.
+  const std::string ply = (directory_ / "tripod.ply").string();
+  const std::string surface = "surface" + mesh + " -d 3 --grasp " + grasps() + " --id tripod --directions 162 --ply " + ply;
+  const auto linf = graspq(surface + " --gws linf");
+  const auto l1 = graspq(surface);
+  ASSERT_EQ(linf.exit_code, 0) << linf.err;
+  ASSERT_EQ(l1.exit_code, 0) << l1.err;
+  const nlohmann::json s = nlohmann::json::parse(linf.out), t = nlohmann::json::parse(l1.out);
+  EXPECT_EQ(s["gws"], "linf");
+  EXPECT_FALSE(t.contains("gws"));
+  EXPECT_TRUE(s["ows_edge_check"]["holds"].get<bool>()) << s.dump(2);
+  double tripod_qows = 0;
+  for (const auto& r : tripods) {
+    if (r["id"] == "tripod") tripod_qows = r["qows"].get<double>();
+  }
+  EXPECT_EQ(s["q_ows"].get<double>(), tripod_qows);
+  EXPECT_NEAR(s["ows_edge_check"]["q_ows_own_edges"].get<double>(), tripod_qows, 1e-9 * tripod_qows);
+  EXPECT_GT(s["volume"].get<double>(), t["volume"].get<double>() * (1 + 1e-6));
+  EXPECT_GT(s["gws_facets"].get<int>(), t["gws_facets"].get<int>());
+  for (const std::string& command : {"compare" + mesh + " --grasps " + grasps(), surface}) {
+    const auto bad = graspq(command + " --gws l2");
+    EXPECT_NE(bad.exit_code, 0) << command;
+    EXPECT_NE(bad.err.find("--gws"), std::string::npos) << bad.err;
+  }
+}
+
+TEST_F(LinfCli, TheFlagReadsTheSameInEverySubcommand) {
+  for (const std::string command : {"eval", "robust", "plan", "compare", "surface", "bench"}) {
+    const CliRun help = graspq(command + " --help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_NE(help.out.find("linf (each normal force at most 1"), std::string::npos) << command << help.out;
+  }
+}
+
+TEST_F(LinfCli, RobustRecordsNameTheNorm) {
+  const auto run = graspq("robust --gws linf -d 3 --samples 3 --sigma-friction 0.05 --mesh " + example("ellipsoid.off") +
+                          " --grasps " + grasps());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto records = jsonLines(run.out);
+  ASSERT_EQ(records.size(), 3u);
+  for (const auto& r : records) EXPECT_EQ(r["gws"], "linf") << r.dump();
 }
 
 }  // namespace

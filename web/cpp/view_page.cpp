@@ -127,6 +127,18 @@ std::vector<unsigned char> base64Decode(const std::string& text) {
   return out;
 }
 
+void applyContactModel(std::vector<ViewGrasp>& grasps, std::optional<ContactModel> contact_model,
+                       double torsional_friction) {
+  for (ViewGrasp& g : grasps) {
+    if (!g.grasp.contact_model) {
+      g.grasp.contact_model = contact_model.value_or(g.grasp.jaw ? ContactModel::kSoft : ContactModel::kHard);
+    }
+    if (!g.grasp.torsional_friction && *g.grasp.contact_model == ContactModel::kSoft) {
+      g.grasp.torsional_friction = torsional_friction;
+    }
+  }
+}
+
 ViewGrasp makeViewGrasp(GraspSpec grasp, const GraspedObject& object, double friction, int cone_edges) {
   ViewGrasp view;
   view.friction = grasp.friction.value_or(friction);

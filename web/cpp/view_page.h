@@ -65,6 +65,13 @@ std::vector<ViewGrasp> readViewGrasps(const std::filesystem::path& path, const G
 /// One grasp given in memory (snapped like readViewGrasps).
 ViewGrasp makeViewGrasp(GraspSpec grasp, const GraspedObject& object, double friction, int cone_edges);
 
+/// Gives each grasp without its own "contact_model" the caller's: `contact_model` when one is
+/// named, else hard, and soft for jaw grasps (what `graspq eval` evaluates them with); and a soft
+/// grasp without its own "torsional_friction" gets `torsional_friction`. The page shows the model
+/// of each grasp and contact.
+void applyContactModel(std::vector<ViewGrasp>& grasps, std::optional<ContactModel> contact_model,
+                       double torsional_friction);
+
 /// Reads `graspq eval` records, JSON Lines; a line that is not a JSON object with an "id" is
 /// skipped with a warning. @throws InputError when the file cannot be read.
 std::vector<nlohmann::json> readResults(const std::filesystem::path& path, std::vector<std::string>& warnings);

@@ -175,10 +175,10 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
 /// the face-model Q_OWS of `contacts` by the support method (what `eval --ows-model face` gives),
 /// followed by "ows_model"; the disturbance surface, its check and the limiting disturbance stay
 /// those of the vertex cones (docs/ows-model.md). The vertex model, or a report without "q_ows"
-/// (not force closure), is returned unchanged.
+/// (not force closure), is returned unchanged. `gws`: the report's GWS norm.
 nlohmann::ordered_json surfaceReportInModel(const nlohmann::ordered_json& report, const GraspedObject& object,
                                            std::span<const Contact> contacts, const FrictionModel& model,
-                                           OwsModel ows_model);
+                                           OwsModel ows_model, GwsNorm gws = GwsNorm::kL1);
 
 /// {"id", "status": "error", "message"}: the record of a grasp that could not be read or used.
 nlohmann::ordered_json errorRecord(const std::string& id, const std::string& message);

@@ -24,6 +24,11 @@ struct SurfaceAnalysisOptions {
   std::size_t directions = 2562;  ///< icosphere vertices: 12, 42, 162, 642, 2562, 10242 or 40962
   DisturbanceOptions disturbance;
   FrictionModel friction;  ///< the default friction model (a grasp's own mu and d override it)
+  /// The contact model of a jaw grasp without its own (EvaluationOptions::jaw_contact_model).
+  ContactModel jaw_contact_model = ContactModel::kSoft;
+  /// The GWS norm of the surface, its check and of Q1 and Q_OWS (linf: the hull of the
+  /// enumerated sums, metrics/linf_quality.h).
+  GwsNorm gws = GwsNorm::kL1;
 };
 
 /// The surface of one grasp and everything the report says about it.
@@ -31,6 +36,7 @@ struct SurfaceAnalysis {
   std::string grasp_id;
   FrictionModel model;               ///< the grasp's resolved friction model
   DisturbanceOptions options;
+  GwsNorm gws = GwsNorm::kL1;        ///< the options' GWS norm
   int level = 0;                     ///< icosphere level of the directions
   std::vector<SnapRecord> snapped;   ///< contacts moved onto the surface first
   std::vector<Contact> contacts;     ///< as analysed (after snapping)

@@ -56,6 +56,7 @@
 #include "graspq/hull/convex_hull.h"
 #include "graspq/mesh/mass_properties.h"
 #include "graspq/metrics/grasp_quality.h"
+#include "graspq/metrics/linf_quality.h"
 #include "graspq/types.h"
 #include "graspq/wrench/friction_cone.h"
 #include "graspq/wrench/wrench_space.h"
@@ -213,9 +214,13 @@ struct OwsEdgeCheck {
 /// thread-safe. The cones object must outlive this one.
 class DisturbanceResistance {
  public:
-  /// Builds the GWS of `contacts` (normals normalized here) under cones.model().
-  /// Numerical outcomes are statuses; invalid contacts throw InputError.
-  DisturbanceResistance(const DisturbanceCones& cones, std::span<const Contact> contacts);
+  /// Builds the GWS of `contacts` (normals normalized here) under cones.model(): with `gws` linf,
+  /// the hull of the enumerated sums (linfGwsPoints(), at most kLinfEnumerationLimit points),
+  /// so that every query below is of the L-infinity GWS.
+  /// Numerical outcomes are statuses; invalid contacts, or an enumeration past the limit, throw
+  /// InputError.
+  DisturbanceResistance(const DisturbanceCones& cones, std::span<const Contact> contacts,
+                        GwsNorm gws = GwsNorm::kL1);
 
   /// kOk (force closure), kNotForceClosure (origin not strictly inside the GWS, or rank < 6), or
   /// kNumericalFailure (qhull failed). The queries below require kOk.

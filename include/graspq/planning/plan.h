@@ -74,6 +74,9 @@ struct PlanOptions {
   ContactSampler sampler = ContactSampler::kUniform;
   FrictionModel friction;  ///< mu and d of every candidate (default 0.5, 8)
   OwsModel ows_model = OwsModel::kVertex;  ///< the OWS of Q_OWS (docs/ows-model.md)
+  /// The norm of the contact forces (GraspedObject's EvaluationOptions::gws): l1, or linf for
+  /// GraspIt!'s L-infinity GWS (docs/design.md, "The L-infinity GWS").
+  GwsNorm gws = GwsNorm::kL1;
   Gripper gripper = Gripper::kContacts;
   /// kJaw: the widest the jaws open, > 0 (mesh length unit).
   double max_width = 0.0;
@@ -169,7 +172,7 @@ int planThreadCount(const PlanOptions& options);
 /// the given friction model (what `graspq eval --metric q1,qows[,metric]` does, so that it
 /// reproduces every value of the ranking).
 EvaluationOptions planEvaluationOptions(const FrictionModel& friction, OwsModel ows_model = OwsModel::kVertex,
-                                        RankingMetric metric = RankingMetric::kQows);
+                                        RankingMetric metric = RankingMetric::kQows, GwsNorm gws = GwsNorm::kL1);
 
 /// The friction model a candidate of `options` is evaluated with: options.friction, with the
 /// contact model options.jaw_contact_model for jaw grasps.
