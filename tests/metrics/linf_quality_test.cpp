@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -234,6 +235,7 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
   metrics.q1 = metrics.qows = metrics.qtws = metrics.resistance = true;
   std::size_t grasps = 0, closure = 0, qhull_failures = 0;
   double worst[4] = {0, 0, 0, 0};
+  const auto start = std::chrono::steady_clock::now();
   for (std::size_t m = 0; m < names.size(); ++m) {
     const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / names[m]).mesh);
     const SurfaceSampler sampler(object.mesh(), object.properties());
@@ -303,8 +305,9 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
     }
   }
   std::printf("linf sweep: %zu grasps, %zu force closure, %zu qhull failures; worst relative q1 %.3g, qows %.3g, "
-              "qtws %.3g, resistance %.3g\n",
-              grasps, closure, qhull_failures, worst[0], worst[1], worst[2], worst[3]);
+              "qtws %.3g, resistance %.3g; %.1f s\n",
+              grasps, closure, qhull_failures, worst[0], worst[1], worst[2], worst[3],
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   EXPECT_EQ(grasps, total) << "too few candidates";
   EXPECT_GT(closure, grasps / 4);
   EXPECT_LE(qhull_failures, grasps / 10);
