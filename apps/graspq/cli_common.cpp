@@ -59,7 +59,8 @@ void addGwsOption(CLI::App* command, std::string& gws) {
   command
       ->add_option("--gws", gws,
                    "grasp wrench space: l1 (the normal forces sum to at most 1: the hull of the contacts' wrenches) "
-                   "or linf (each normal force at most 1: GraspIt!'s L-infinity GWS, methods support and brute)")
+                   "or linf (each normal force at most 1: GraspIt!'s L-infinity GWS; eval, robust and bench: methods "
+                   "support and brute)")
       ->check(CLI::IsMember({"l1", "linf"}))
       ->default_val("l1");
 }
