@@ -197,6 +197,13 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
   nodes_.reserve(static_cast<std::size_t>(4 * vertex_count / options_.leaf_vertices + 4));
   build(vertices, 0, vertex_count, points, arms);
   mean_edges_.resize(3, 0);
+  root_ = nodes_[0];
+  wide_.reserve(nodes_.size() / 3 + 1);
+  leaves_.reserve(nodes_.size() / 2 + 1);
+  if (root_.left >= 0) fold(0);
+  else reference(0);
+  nodes_.clear();
+  nodes_.shrink_to_fit();
 
   points_.resize(6, points.rows());
   order_.resize(static_cast<std::size_t>(points.rows()));
@@ -301,10 +308,51 @@ int SurfaceSupportIndex::build(std::vector<int>& vertices, int begin, int end, c
   return index;
 }
 
-double SurfaceSupportIndex::scan(const Node& node, const Wrench& n, int& position) const {
-  const Eigen::Index begin = static_cast<Eigen::Index>(node.begin) * d_;
-  const Eigen::Index count = static_cast<Eigen::Index>(node.end - node.begin) * d_;
-  return scanRange(begin, count, n, position);
+int SurfaceSupportIndex::reference(int index) {
+  const Node& node = nodes_[static_cast<std::size_t>(index)];
+  if (node.left >= 0) return fold(index);
+  leaves_.emplace_back(node.begin, node.end);
+  return -static_cast<int>(leaves_.size());
+}
+
+int SurfaceSupportIndex::fold(int index) {
+  const int group = static_cast<int>(wide_.size());
+  wide_.emplace_back();
+  Group folded;
+  std::vector<int> lanes;
+  for (const int child : {nodes_[static_cast<std::size_t>(index)].left, nodes_[static_cast<std::size_t>(index)].right}) {
+    const Node& node = nodes_[static_cast<std::size_t>(child)];
+    if (node.left < 0) {
+      lanes.push_back(child);
+    } else {
+      lanes.push_back(node.left);
+      lanes.push_back(node.right);
+    }
+  }
+  for (std::size_t lane = 0; lane < lanes.size(); ++lane) {
+    const Node& node = nodes_[static_cast<std::size_t>(lanes[lane])];
+    const auto i = static_cast<Eigen::Index>(lane);
+    folded.cx(i) = node.centre.x();
+    folded.cy(i) = node.centre.y();
+    folded.cz(i) = node.centre.z();
+    folded.ax(i) = node.axis.x();
+    folded.ay(i) = node.axis.y();
+    folded.az(i) = node.axis.z();
+    folded.radius(i) = node.radius;
+    folded.cos_beta(i) = node.cos_beta;
+    folded.sin_beta(i) = node.sin_beta;
+    for (int k = 0; k < 6; ++k) {
+      folded.lo[k](i) = node.lo(k);
+      folded.hi[k](i) = node.hi(k);
+    }
+  }
+  for (int k = 0; k < 6; ++k) {
+    for (auto lane = static_cast<Eigen::Index>(lanes.size()); lane < 4; ++lane) folded.lo[k](lane) = folded.hi[k](lane) = 0.0;
+  }
+  folded.count = static_cast<int>(lanes.size());
+  for (std::size_t lane = 0; lane < lanes.size(); ++lane) folded.child[lane] = reference(lanes[lane]);
+  wide_[static_cast<std::size_t>(group)] = folded;
+  return group;
 }
 
 double SurfaceSupportIndex::scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const {
@@ -362,69 +410,96 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // terms bound every node's: a node's arms lie in the root's ball (centre c, radius R), so its
   // centre (the middle of their bounding box) is within sqrt(3) R < 2 R of c and its radius below
   // 3 R; hence |g0| <= |a| + |b| (|c| + 2 R), and its box lies in the root's box.
-  const Node& root = nodes_[0];
+  const Node& root = root_;
   const double c_norm = root.centre.norm(), r_root = root.radius;
   const double slack = 1e-12 * (2.0 * a.norm() + b_norm * (2.0 * c_norm + 7.0 * r_root) +
                                 n.cwiseAbs().dot(root.hi.cwiseAbs().cwiseMax(root.lo.cwiseAbs())));
-  // The node's bound: the smaller of the surface bound (header) and the box bound, both upper
-  // bounds of n . w for every point w below the node, plus the rounding slack.
-  const auto node_bound = [&](const Node& node) {
-    const Eigen::Vector3d g0 = a + b.cross(node.centre);
+  // A node's bound: the smaller of the surface bound (header) and the box bound, both upper
+  // bounds of n . w for every point w below the node, plus the rounding slack. The root's alone:
+  const auto root_bound = [&] {
+    const Eigen::Vector3d g0 = a + b.cross(root.centre);
     const double g_norm = g0.norm();
-    const double g_axis = node.axis.dot(g0);
+    const double g_axis = root.axis.dot(g0);
     // |g0| cos(max(0, theta0 - beta)) without trigonometry.
-    const double cone = g_axis >= g_norm * node.cos_beta
+    const double cone = g_axis >= g_norm * root.cos_beta
                             ? g_norm
-                            : g_axis * node.cos_beta + std::sqrt(std::max(0.0, g_norm * g_norm - g_axis * g_axis)) * node.sin_beta;
+                            : g_axis * root.cos_beta + std::sqrt(std::max(0.0, g_norm * g_norm - g_axis * g_axis)) * root.sin_beta;
     // The box: sum_k max(n_k lo_k, n_k hi_k) >= n . w for every w in it.
-    const double box = n.cwiseProduct(node.lo).cwiseMax(n.cwiseProduct(node.hi)).sum();
-    return std::min(cone + b_norm * node.radius, box) + slack;
+    const double box = n.cwiseProduct(root.lo).cwiseMax(n.cwiseProduct(root.hi)).sum();
+    return std::min(cone + b_norm * root.radius, box) + slack;
+  };
+  // ... and the same for the up to 4 children of a group at once, lane by lane.
+  const auto group_bounds = [&](const Group& group) {
+    const Eigen::Array4d gx = a(0) + (b(1) * group.cz - b(2) * group.cy);
+    const Eigen::Array4d gy = a(1) + (b(2) * group.cx - b(0) * group.cz);
+    const Eigen::Array4d gz = a(2) + (b(0) * group.cy - b(1) * group.cx);
+    const Eigen::Array4d g_square = gx * gx + gy * gy + gz * gz;
+    const Eigen::Array4d g_norm = g_square.sqrt();
+    const Eigen::Array4d g_axis = group.ax * gx + group.ay * gy + group.az * gz;
+    const Eigen::Array4d off_axis = (g_square - g_axis * g_axis).max(0.0).sqrt();
+    const Eigen::Array4d cone =
+        (g_axis >= g_norm * group.cos_beta).select(g_norm, g_axis * group.cos_beta + off_axis * group.sin_beta);
+    Eigen::Array4d box = (n(0) * group.lo[0]).max(n(0) * group.hi[0]);
+    for (int k = 1; k < 6; ++k) box += (n(k) * group.lo[k]).max(n(k) * group.hi[k]);
+    return Eigen::Array4d((cone + b_norm * group.radius).min(box) + slack);
   };
   // Best-first: `current` is the node with the largest bound; the heap holds the others. Going
-  // straight to the better child when it still has the largest bound saves a push and a pop.
+  // straight to the best child when it still has the largest bound saves a push and a pop.
   thread_local std::vector<FrontierEntry> frontier;
   frontier.clear();
-  double current_bound = node_bound(root);
-  int current = 0;
+  // A visit bounds up to 4 nodes (a group's children): a budget of k nodes allows ceil(k / 4)
+  // visits, at least 1 (header).
+  const std::size_t visit_budget = node_budget == 0 ? 0 : (node_budget + 3) / 4;
+  double current_bound = root_bound();
+  int current = wide_.empty() ? -1 : 0;  // a group, or a leaf (-leaf - 1)
+  bool have_current = true;
   for (;;) {
-    if (current < 0) {
+    if (!have_current) {
       if (frontier.empty()) break;
       const FrontierEntry top = popFrontier(frontier);
       current_bound = top.bound;
       current = top.node;
     }
     if (current_bound <= result.lower) break;  // nothing left can beat the best point: exact
-    if (node_budget > 0 && result.nodes_visited >= node_budget) {
+    if (visit_budget > 0 && result.nodes_visited >= visit_budget) {
       result.upper = std::max(current_bound, result.lower);
       return result;
     }
     ++result.nodes_visited;
-    const Node& node = nodes_[static_cast<std::size_t>(current)];
-    current = -1;
-    if (node.left < 0) {
+    have_current = false;
+    if (current < 0) {
+      const auto [first, last_vertex] = leaves_[static_cast<std::size_t>(-current - 1)];
       int best = -1;
-      const double value = scan(node, n, best);
-      result.points_scanned += static_cast<std::size_t>((node.end - node.begin) * d_);
+      const double value = scanRange(static_cast<Eigen::Index>(first) * d_, static_cast<Eigen::Index>(last_vertex - first) * d_, n, best);
+      result.points_scanned += static_cast<std::size_t>((last_vertex - first) * d_);
       if (value > result.lower) {
         result.lower = value;
         result.argmax = order_[static_cast<std::size_t>(best)];
       }
       continue;
     }
-    const double left_bound = node_bound(nodes_[static_cast<std::size_t>(node.left)]);
-    const double right_bound = node_bound(nodes_[static_cast<std::size_t>(node.right)]);
-    const bool left_first = left_bound >= right_bound;
-    const double near_bound = left_first ? left_bound : right_bound, far_bound = left_first ? right_bound : left_bound;
-    const int near = left_first ? node.left : node.right, far = left_first ? node.right : node.left;
-    if (far_bound > result.lower) {
-      pushFrontier(frontier, {far_bound, far});
-    }
-    if (near_bound > result.lower) {
-      if (frontier.empty() || near_bound >= frontier.front().bound) {
-        current = near;
-        current_bound = near_bound;
+    const Group& group = wide_[static_cast<std::size_t>(current)];
+    const Eigen::Array4d bounds = group_bounds(group);
+    int near = -1;
+    double near_bound = result.lower;
+    for (int lane = 0; lane < group.count; ++lane) {
+      const double bound = bounds(lane);
+      if (bound <= result.lower) continue;
+      if (bound > near_bound) {
+        if (near >= 0) pushFrontier(frontier, {near_bound, group.child[near]});
+        near = lane;
+        near_bound = bound;
       } else {
-        pushFrontier(frontier, {near_bound, near});
+        pushFrontier(frontier, {bound, group.child[lane]});
+      }
+    }
+    if (near >= 0) {
+      if (frontier.empty() || near_bound >= frontier.front().bound) {
+        current = group.child[near];
+        current_bound = near_bound;
+        have_current = true;
+      } else {
+        pushFrontier(frontier, {near_bound, group.child[near]});
       }
     }
   }
@@ -434,12 +509,12 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
 }
 
 double SurfaceSupportIndex::magnitude() const {
-  return nodes_[0].hi.cwiseAbs().cwiseMax(nodes_[0].lo.cwiseAbs()).sum();
+  return root_.hi.cwiseAbs().cwiseMax(root_.lo.cwiseAbs()).sum();
 }
 
 std::size_t SurfaceSupportIndex::memoryBytes() const {
   return static_cast<std::size_t>(points_.size()) * sizeof(double) + 2 * order_.size() * sizeof(int) +
-         nodes_.size() * sizeof(Node) + static_cast<std::size_t>(flat_arms_.size() + flat_edges_.size()) * sizeof(double);
+         sizeof(Node) + wide_.size() * sizeof(Group) + leaves_.size() * sizeof(std::pair<int, int>) + static_cast<std::size_t>(flat_arms_.size() + flat_edges_.size()) * sizeof(double);
 }
 
 }  // namespace graspq

@@ -42,10 +42,12 @@ void expectExactAgainstScan(const GraspedObject& object, const FrictionModel& mo
       ASSERT_TRUE(exact.exact());
       EXPECT_NEAR(exact.upper, scan(j), tolerance) << "leaf " << leaf << " direction " << j;
       EXPECT_NEAR(ows.row(exact.argmax).dot(n.transpose()), scan(j), tolerance);
-      for (std::size_t budget : {1, 2, 5}) {
+      for (std::size_t budget : {1, 2, 5, 8, 32}) {
         const SupportBound partial = index.query(n, budget);
         EXPECT_LE(partial.lower, scan(j) + tolerance);
         EXPECT_GE(partial.upper, scan(j) - tolerance) << "a bounded search must bound from above";
+        // A visit bounds a group of up to 4 patches: a budget of k patches is ceil(k / 4) visits.
+        EXPECT_LE(partial.nodes_visited, (budget + 3) / 4) << "budget " << budget;
       }
       const int hint = static_cast<int>(random() % static_cast<unsigned>(ows.rows()));
       EXPECT_NEAR(index.query(n, 0, hint).upper, scan(j), tolerance) << "hint";

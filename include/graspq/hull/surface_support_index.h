@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "graspq/hull/support_index.h"
@@ -41,11 +42,15 @@ class SurfaceSupportIndex final : public SupportQueries {
   SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& points, int cone_edges, const Eigen::Ref<const Points3>& arms,
                       const SurfaceSupportIndexOptions& options = {});
 
+  /// The search visits groups of up to 4 sibling patches (two levels of the binary tree of
+  /// patches, bounded together) and leaves; `node_budget` counts bounded patches, so a budget of
+  /// k allows ceil(k / 4) visits (at least 1), and nodes_visited counts visits.
   SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
   std::size_t size() const override { return static_cast<std::size_t>(points_.cols()); }
   std::size_t memoryBytes() const override;
   double magnitude() const override;
-  std::size_t nodeCount() const { return nodes_.size(); }
+  /// Nodes of the search tree: groups of up to 4 children bounded together, and leaves.
+  std::size_t nodeCount() const { return wide_.size() + leaves_.size(); }
 
  private:
   struct Node {
@@ -60,10 +65,24 @@ class SurfaceSupportIndex final : public SupportQueries {
     Eigen::Matrix<double, 6, 1> lo = Eigen::Matrix<double, 6, 1>::Zero();
     Eigen::Matrix<double, 6, 1> hi = Eigen::Matrix<double, 6, 1>::Zero();
   };
+  /// The search tree is the binary tree of patches with every second level folded in: a group
+  /// holds the bound terms of a binary node's grandchildren (its children where they are leaves),
+  /// coordinate by coordinate, so the search bounds the up to 4 of them in one vectorized pass.
+  /// child >= 0 is another group, child < 0 the leaf -child - 1; unused lanes have count <= lane.
+  struct Group {
+    Eigen::Array4d cx = Eigen::Array4d::Zero(), cy = Eigen::Array4d::Zero(), cz = Eigen::Array4d::Zero();
+    Eigen::Array4d ax = Eigen::Array4d::Zero(), ay = Eigen::Array4d::Zero(), az = Eigen::Array4d::Zero();
+    Eigen::Array4d radius = Eigen::Array4d::Zero(), cos_beta = Eigen::Array4d::Zero(), sin_beta = Eigen::Array4d::Zero();
+    Eigen::Array4d lo[6], hi[6];
+    int child[4] = {0, 0, 0, 0};
+    int count = 0;
+  };
   int build(std::vector<int>& vertices, int begin, int end, const Eigen::Ref<const WrenchPoints>& points,
             const Eigen::Ref<const Points3>& arms);
-  /// The largest n . w over the node's points (a leaf), and the tree position attaining it.
-  double scan(const Node& node, const Wrench& n, int& position) const;
+  /// Folds the binary node `index` (not a leaf) and the levels below it into groups; returns its group.
+  int fold(int index);
+  /// The search reference of binary node `index`: a group, or a leaf (-leaf - 1).
+  int reference(int index);
   /// The same over `count` points from tree position `begin`.
   double scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const;
 
@@ -75,7 +94,10 @@ class SurfaceSupportIndex final : public SupportQueries {
   Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> points_;
   std::vector<int> order_;                            // tree position of a point -> original row
   std::vector<int> position_;                         // original row -> tree position
-  std::vector<Node> nodes_;
+  Node root_;                                          // the binary root, for the first bound
+  std::vector<Node> nodes_;                           // the binary tree, during the build only
+  std::vector<Group> wide_;
+  std::vector<std::pair<int, int>> leaves_;           // vertex range of each leaf, in tree order
   // For the flat scan only (empty above flat_scan_points): the arms and the cone edges in tree
   // order, one row per coordinate (edges: row 3 j + c is coordinate c of edge j of each vertex).
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> flat_arms_;
