@@ -259,7 +259,9 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
       position_[static_cast<std::size_t>(original)] = position;
     }
   }
-  if (size() <= options_.flat_scan_points) {
+  const std::size_t flat_bytes = static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + 3 * d_) * sizeof(double);
+  const bool probe = size() > options_.flat_scan_points && flat_bytes <= options_.flat_probe_bytes;
+  if (size() <= options_.flat_scan_points || probe) {
     flat_arms_.resize(3, vertex_count);
     flat_edges_.resize(3 * d_, vertex_count);
     for (int k = 0; k < vertex_count; ++k) {
@@ -268,6 +270,33 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
       for (int j = 0; j < d_; ++j) flat_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
     }
   }
+  flat_ = size() <= options_.flat_scan_points || (probe && probeFavoursFlat());
+  if (!flat_) {
+    flat_arms_.resize(3, 0);
+    flat_edges_.resize(0, 0);
+  }
+}
+
+bool SurfaceSupportIndex::probeFavoursFlat() const {
+  // Instructions, in points scanned at a leaf: a visit (4 node bounds, the frontier) costs about
+  // 200, a point of the flat scan about 1.6 (fitted on data/meshes, docs/support-index.md).
+  constexpr int kProbes = 32;
+  constexpr double kVisitPoints = 200.0, kFlatPoint = 1.6;
+  // Fixed directions, normally distributed coordinates by Box-Muller from a 64-bit LCG (Knuth's
+  // MMIX constants): the same on every platform.
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  const auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return (static_cast<double>(state >> 11) + 0.5) * 0x1.0p-53;
+  };
+  double work = 0.0;
+  for (int probe = 0; probe < kProbes; ++probe) {
+    Wrench n;
+    for (int k = 0; k < 6; ++k) n(k) = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * M_PI * uniform());
+    const SupportBound bound = query(n.normalized());
+    work += static_cast<double>(bound.points_scanned) + kVisitPoints * static_cast<double>(bound.nodes_visited);
+  }
+  return work > kProbes * kFlatPoint * static_cast<double>(size());
 }
 
 int SurfaceSupportIndex::build(std::vector<int>& vertices, int begin, int end, const Eigen::Ref<const WrenchPoints>& points,
@@ -432,7 +461,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
   // vectorized pass costs less than a search that ties everywhere. A 1-node budget still gets the
   // tree's cheap root bound.
-  if (size() <= options_.flat_scan_points && node_budget != 1) {
+  if (flat_ && node_budget != 1) {
     const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
     Eigen::Index vertex = -1;
     int edge = -1;

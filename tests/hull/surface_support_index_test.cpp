@@ -175,8 +175,10 @@ TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
         for (int leaf : {1, 8}) {
           SCOPED_TRACE("kind " + std::to_string(kind) + ", groups " + std::to_string(groups) + ", flat " +
                        std::to_string(flat) + ", leaf " + std::to_string(leaf));
-          const SurfaceSupportIndex index(set.ows, d, set.arms, {.leaf_vertices = leaf, .flat_scan_points = flat});
-          const SurfaceSupportIndex other_index(other.ows, d, other.arms, {.leaf_vertices = leaf, .flat_scan_points = flat});
+          const SurfaceSupportIndexOptions options{.leaf_vertices = leaf, .flat_scan_points = flat, .flat_probe_bytes = 0};
+          const SurfaceSupportIndex index(set.ows, d, set.arms, options);
+          const SurfaceSupportIndex other_index(other.ows, d, other.arms, options);
+          ASSERT_EQ(index.scansFlat(), flat > 0);
           for (Eigen::Index j = 0; j < directions.rows(); ++j) {
             const Wrench n = directions.row(j).transpose();
             for (std::size_t budget : {1, 2, 5}) EXPECT_GE(index.query(n, budget).upper, scan(j) - 1e-13);
@@ -198,6 +200,72 @@ TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
         }
       }
     }
+  }
+}
+
+// Above flat_scan_points the build probes the tree and may keep the flat scan: exact either way,
+// on random and degenerate sets (sets where every point ties choose flat, round ones the tree),
+// with bounded searches around the exact ones; without the probe's memory it is always the tree.
+TEST(SurfaceSupportIndex, ProbeChoosesFlatOrTreeAndStaysExact) {
+  std::mt19937_64 random(31);
+  int chose_flat = 0, chose_tree = 0;
+  for (int kind = 0; kind < 4; ++kind) {
+    for (int groups : {9, 60, 250, 700}) {
+      const int d = kind == 2 ? 4 : 8;
+      const GroupedSet set = groupedSet(kind, groups, d, random);
+      WrenchPoints directions(40, 6);
+      for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+        Wrench n = randomDirection(random);
+        if (j % 4 == 1) n.tail<3>().setZero();
+        if (j % 4 == 2) n.head<3>() *= 1e-3;
+        directions.row(j) = n.normalized().transpose();
+      }
+      const Eigen::VectorXd scan = supportFunction(set.ows, directions);
+      const auto size = static_cast<std::size_t>(set.ows.rows());
+      for (int leaf : {1, 8}) {
+        SCOPED_TRACE("kind " + std::to_string(kind) + ", groups " + std::to_string(groups) + ", leaf " + std::to_string(leaf));
+        const SurfaceSupportIndex index(set.ows, d, set.arms, {.leaf_vertices = leaf, .flat_scan_points = 0});
+        const SurfaceSupportIndex tree(set.ows, d, set.arms, {.leaf_vertices = leaf, .flat_scan_points = 0, .flat_probe_bytes = 0});
+        ASSERT_FALSE(tree.scansFlat());
+        (index.scansFlat() ? chose_flat : chose_tree) += 1;
+        const std::size_t flat_bytes = static_cast<std::size_t>(groups) * (3 + 3 * d) * sizeof(double);
+        EXPECT_EQ(index.memoryBytes() - tree.memoryBytes(), index.scansFlat() ? flat_bytes : 0u);
+        for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+          const Wrench n = directions.row(j).transpose();
+          EXPECT_GE(index.query(n, 1).upper, scan(j) - 1e-13);
+          const int hint = static_cast<int>(random() % static_cast<unsigned>(size));
+          const SupportBound exact = index.query(n, 0, j % 2 == 0 ? hint : -1);
+          ASSERT_TRUE(exact.exact());
+          EXPECT_NEAR(exact.upper, scan(j), 1e-13) << "direction " << j;
+          ASSERT_GE(exact.argmax, 0);
+          EXPECT_NEAR(set.ows.row(exact.argmax).dot(n.transpose()), scan(j), 1e-13);
+          if (index.scansFlat()) {
+            EXPECT_EQ(exact.points_scanned, size);
+          }
+          const SupportBound by_tree = tree.query(n);
+          EXPECT_NEAR(by_tree.upper, scan(j), 1e-13) << "direction " << j;
+          EXPECT_LE(by_tree.points_scanned, size);
+          const SupportBound again = index.query(n, 3);
+          EXPECT_GE(again.upper, scan(j) - 1e-13) << "direction " << j;
+          EXPECT_LE(again.lower, scan(j) + 1e-13) << "direction " << j;
+        }
+      }
+    }
+  }
+  EXPECT_GT(chose_flat, 0);
+  EXPECT_GT(chose_tree, 0);
+}
+
+// The bundled ellipsoid (5,136 points at d = 8) is scanned flat by the probe's choice, the knot
+// (25,600) searches the tree; the memory cap keeps the flat arrays away from larger meshes.
+TEST(SurfaceSupportIndex, ProbeChoiceOnMeshes) {
+  for (const auto& [file, flat] : {std::pair{"examples/ellipsoid.off", true}, std::pair{"data/meshes/knot1.off", false}}) {
+    const GraspedObject object(loadMesh(testing::sourceDir() / file).mesh);
+    const double s = object.properties().rho;
+    const WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), {0.5, 8}, s);
+    const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+    EXPECT_EQ(SurfaceSupportIndex(ows, 8, arms).scansFlat(), flat) << file;
+    EXPECT_FALSE(SurfaceSupportIndex(ows, 8, arms, {.flat_probe_bytes = 1000}).scansFlat()) << file;
   }
 }
 

@@ -32,8 +32,14 @@ struct SurfaceSupportIndexOptions {
   /// point ties for the maximum and the search visits most of the tree anyway (sphere.off's 1,296
   /// points; with the lane kernel, instructions per grasp against the tree's: joint.off's 1,768
   /// points 0.81, box.off's 2,000 0.92, oblong.off's 3,376 1.03, and worse on most larger meshes,
-  /// docs/support-index.md). 0: always the tree.
+  /// docs/support-index.md). 0: the tree unless the probe below chooses the flat scan.
   std::size_t flat_scan_points = 2048;
+  /// Above flat_scan_points, while the flat scan's arrays ((3 + 3 d) doubles a vertex: 216 bytes
+  /// at d = 8) take at most this many bytes, the build sends 32 fixed directions through the tree
+  /// and keeps the flat scan for every query if the tree's estimated work (points scanned plus
+  /// 200 a visit) exceeds 1.6 times the point count, the flat scan's in the same units
+  /// (docs/support-index.md, "Flat or tree by probe queries"). 0: by size alone.
+  std::size_t flat_probe_bytes = std::size_t{1} << 20;
 };
 
 class SurfaceSupportIndex final : public SupportQueries {
@@ -51,6 +57,8 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::size_t size() const override { return static_cast<std::size_t>(points_.cols()); }
   std::size_t memoryBytes() const override;
   double magnitude() const override;
+  /// Whether a query with no budget or a budget above 1 node scans every point (by size or probe).
+  bool scansFlat() const { return flat_; }
   /// Nodes of the search tree: groups of up to 4 children bounded together, and leaves.
   std::size_t nodeCount() const { return wide_.size() + leaves_.size(); }
 
@@ -85,6 +93,9 @@ class SurfaceSupportIndex final : public SupportQueries {
   int fold(int index);
   /// The search reference of binary node `index`: a group, or a leaf (-leaf - 1).
   int reference(int index);
+  /// The build's choice above flat_scan_points: whether the tree's work on fixed probe directions
+  /// exceeds the flat scan's (the tree and the flat arrays must be built, flat_ false).
+  bool probeFavoursFlat() const;
   /// The same over `count` points from tree position `begin`.
   double scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const;
 
@@ -100,11 +111,12 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::vector<Node> nodes_;                           // the binary tree, during the build only
   std::vector<Group> wide_;
   std::vector<std::pair<int, int>> leaves_;           // vertex range of each leaf, in tree order
-  // For the flat scan only (empty above flat_scan_points): the arms and the cone edges in tree
+  // For the flat scan only (empty unless scansFlat()): the arms and the cone edges in tree
   // order, one row per coordinate (edges: row 3 j + c is coordinate c of edge j of each vertex).
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> flat_arms_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> flat_edges_;
   Eigen::Matrix3Xd mean_edges_;  // during the build only
+  bool flat_ = false;            // queries scan flat_arms_ and flat_edges_ (see scansFlat)
 };
 
 }  // namespace graspq
