@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <atomic>
+#include <numbers>
 #include <numeric>
 
 namespace graspq {
@@ -292,7 +293,7 @@ bool SurfaceSupportIndex::probeFavoursFlat() const {
   double work = 0.0;
   for (int probe = 0; probe < kProbes; ++probe) {
     Wrench n;
-    for (int k = 0; k < 6; ++k) n(k) = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * M_PI * uniform());
+    for (int k = 0; k < 6; ++k) n(k) = std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * std::numbers::pi * uniform());
     const SupportBound bound = query(n.normalized());
     work += static_cast<double>(bound.points_scanned) + kVisitPoints * static_cast<double>(bound.nodes_visited);
   }
