@@ -82,9 +82,9 @@ void addContactModelOptions(CLI::App* command, std::string& contact_model, doubl
       "--contact-model", contact_model,
       std::string(several ? "comma-separated contact models, each timed on the same grasps: " : "") +
           "hard (point contact with friction), soft (adds a torsional moment about the normal, |tau| <= "
-          "--torsional-friction times the normal force) or frictionless (normal force only; --friction 0 allowed); "
-          "default hard, and soft for jaw grasps" +
-          overrides);
+          "--torsional-friction times the normal force) or frictionless (normal force only; --friction 0 allowed); " +
+          // several: bench, which samples point contacts and no jaw grasps
+          std::string(several ? "default hard" : "default hard, and soft for jaw grasps") + overrides);
   if (!several) model->check(CLI::IsMember({"hard", "soft", "frictionless"}));
   command
       ->add_option("--torsional-friction", torsional_friction,

@@ -235,6 +235,7 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
   metrics.q1 = metrics.qows = metrics.qtws = metrics.resistance = true;
   std::size_t grasps = 0, closure = 0, qhull_failures = 0;
   double worst[4] = {0, 0, 0, 0};
+  std::string worst_grasp = "none";  // where the largest difference of any metric came from
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t m = 0; m < names.size(); ++m) {
     const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / names[m]).mesh);
@@ -294,6 +295,11 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
       const Metric checked[] = {Metric::kQ1, Metric::kQows, Metric::kQtws, Metric::kResistance};
       for (int k = 0; k < 4; ++k) {
         const double e = relativeDifference(support.value(checked[k]), brute.value(checked[k]));
+        if (e > *std::max_element(worst, worst + 4)) {
+          worst_grasp = names[m] + " candidate " + std::to_string(candidate) + " (" +
+                        std::string(toString(model.contact)) + ", n " + std::to_string(n) + ", " +
+                        std::string(toString(checked[k])) + ")";
+        }
         worst[k] = std::max(worst[k], e);
         EXPECT_LE(e, 1e-9) << toString(checked[k]) << ": " << support.value(checked[k]) << " vs "
                            << brute.value(checked[k]);
@@ -305,8 +311,8 @@ TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
     }
   }
   std::printf("linf sweep: %zu grasps, %zu force closure, %zu qhull failures; worst relative q1 %.3g, qows %.3g, "
-              "qtws %.3g, resistance %.3g; %.1f s\n",
-              grasps, closure, qhull_failures, worst[0], worst[1], worst[2], worst[3],
+              "qtws %.3g, resistance %.3g (the largest at %s); %.1f s\n",
+              grasps, closure, qhull_failures, worst[0], worst[1], worst[2], worst[3], worst_grasp.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   EXPECT_EQ(grasps, total) << "too few candidates";
   EXPECT_GT(closure, grasps / 4);
