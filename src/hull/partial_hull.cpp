@@ -44,12 +44,8 @@ FacetId PartialHull::allocateFacet() {
     id = free_slots_.back();
     free_slots_.pop_back();
   } else {
-    id = static_cast<FacetId>(facets_.size());
-    facets_.emplace_back();
-    key_version_.push_back(0);
-    visit_mark_.push_back(0);
-    visit_distance_.push_back(0.0);
-    outside_bits_.resize(outside_bits_.size() + words_, 0);
+    // slots past slots_ are kept from earlier hulls (reserveSlots() made room): no construction
+    id = static_cast<FacetId>(slots_++);
   }
   HullFacet& f = facets_[static_cast<std::size_t>(id)];
   f.alive = true;
@@ -70,6 +66,17 @@ void PartialHull::freeFacet(FacetId id) {
   ++key_version_[static_cast<std::size_t>(id)];
   --alive_count_;
   free_slots_.push_back(id);
+}
+
+void PartialHull::reserveSlots(std::size_t more) {
+  const std::size_t need = slots_ + more;
+  if (need <= facets_.size()) return;
+  const std::size_t size = std::max(need, 2 * facets_.size());
+  facets_.resize(size);
+  key_version_.resize(size, 0);
+  visit_mark_.resize(size, 0);
+  visit_distance_.resize(size, 0.0);
+  outside_bits_.resize(size * words_, 0);
 }
 
 bool PartialHull::computePlane(HullFacet& facet) const {
@@ -212,6 +219,7 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
 PartialHull::HeapEntry PartialHull::keyEntry(FacetId id, int level) {
   const auto slot = static_cast<std::size_t>(id);
   const HullFacet& facet = facets_[slot];
+  if (offset_keyed_) return {facet.offset, id, ++key_version_[slot], 0};  // no virtual call (a finite plane)
   level = std::min(level, key_levels_ - 1);
   double key = level == key_levels_ - 1 ? (*key_)(facet) : key_->bound(facet, level);
   if (std::isnan(key)) key = std::numeric_limits<double>::infinity();
@@ -248,10 +256,13 @@ bool PartialHull::pastDeadline() {
 void PartialHull::setKey(const FacetKey& key) {
   key_ = &key;
   key_levels_ = key.levels();
+  offset_keyed_ = dynamic_cast<const OffsetKey*>(&key) != nullptr;
   heap_.clear();
   // a support bound belongs to the key that computed it
-  for (HullFacet& f : facets_) f.support_bound = std::numeric_limits<double>::infinity();
-  for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+  for (std::size_t slot = 0; slot < slots_; ++slot) {
+    facets_[slot].support_bound = std::numeric_limits<double>::infinity();
+  }
+  for (std::size_t slot = 0; slot < slots_; ++slot) {
     // keys may be costly (support queries): the time limit is checked every 256 facets
     if ((slot & 255) == 255 && pastDeadline()) return;
     if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
@@ -266,22 +277,20 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
 
   status_ = PartialHullStatus::kOk;
   message_.clear();
-  facets_.clear();
+  // The slot arrays keep their size across hulls; only slots below slots_ are in use. Versions
+  // and visit marks stay valid: the heap is emptied and epoch_ only grows.
+  slots_ = 0;
   free_slots_.clear();
   heap_.clear();
   key_refinements_ = 0;
-  key_version_.clear();
-  visit_mark_.clear();
-  visit_distance_.clear();
-  outside_bits_.clear();
   alive_count_ = 0;
   facets_built_ = 0;
   iterations_ = 0;
   outside_repairs_ = 0;
   plane_recomputations_ = 0;
-  epoch_ = 1;
   key_ = &offset_key_;
   key_levels_ = 1;
+  offset_keyed_ = true;
   max_iterations_ = options_.max_iterations != 0 ? options_.max_iterations : n + 16;
   if (n > kMaxPoints) {
     points_.clear();
@@ -299,6 +308,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   eps_ = options_.distance_tolerance * scale_;
   consistency_eps_ = std::max(options_.consistency_tolerance, options_.distance_tolerance) * scale_;
   words_ = (n + 63) / 64;
+  outside_bits_.resize(facets_.size() * words_);  // contents do not matter: fillOutside() writes
   used_bits_.assign(words_, 0);
   candidate_bits_.assign(words_, 0);
 
@@ -367,6 +377,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
 
   // Facet i omits simplex vertex i; across its vertex slot holding simplex vertex j lies facet j.
   std::array<FacetId, 7> ids{};
+  reserveSlots(7);
   for (int i = 0; i < 7; ++i) ids[static_cast<std::size_t>(i)] = allocateFacet();
   for (int i = 0; i < 7; ++i) {
     HullFacet& f = facets_[static_cast<std::size_t>(ids[static_cast<std::size_t>(i)])];
@@ -481,7 +492,7 @@ PartialHullStatus PartialHull::expand(FacetId start) {
                 "more than " + std::to_string(options_.max_facets_built) + " facets built");
   }
   if (free_slots_.size() < horizon_.size() &&
-      (facets_.size() + horizon_.size() - free_slots_.size()) * words_ * 8 > options_.max_outside_bytes) {
+      (slots_ + horizon_.size() - free_slots_.size()) * words_ * 8 > options_.max_outside_bytes) {
     return fail(PartialHullStatus::kFacetLimit, "the outside sets would take more than " +
                                                     std::to_string(options_.max_outside_bytes >> 20) + " MiB");
   }
@@ -490,10 +501,8 @@ PartialHullStatus PartialHull::expand(FacetId start) {
   // 2. New facets: each horizon ridge coned to the apex, which takes the slot of the vertex of
   // the visible facet that the ridge omits, so the kept facet is across that slot.
   new_facets_.clear();
-  // no reallocation while references into the pool are held below; grow geometrically
-  if (facets_.capacity() < facets_.size() + horizon_.size()) {
-    facets_.reserve(std::max(2 * facets_.capacity(), facets_.size() + horizon_.size()));
-  }
+  // no reallocation while references into the pool are held below (grows geometrically)
+  reserveSlots(horizon_.size());
   // hash table of sub-ridges: 5 per new facet, load factor <= 1/2
   std::size_t table_size = 16;
   while (table_size < 10 * horizon_.size()) table_size *= 2;
@@ -723,7 +732,7 @@ PartialHullStatus PartialHull::growToCompletion() {
     if (r.status != PartialHullStatus::kOk) return r.status;
     // Every facet has an empty outside set; certify each against every point.
     bool repaired = false;
-    for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+    for (std::size_t slot = 0; slot < slots_; ++slot) {
       if (!facets_[slot].alive) continue;
       bool found = false;
       if (!certify(static_cast<FacetId>(slot), found)) return status_;
@@ -740,7 +749,7 @@ PartialHullStatus PartialHull::growToCompletion() {
 std::vector<FacetId> PartialHull::aliveFacets() const {
   std::vector<FacetId> ids;
   ids.reserve(alive_count_);
-  for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+  for (std::size_t slot = 0; slot < slots_; ++slot) {
     if (facets_[slot].alive) ids.push_back(static_cast<FacetId>(slot));
   }
   return ids;
@@ -748,7 +757,8 @@ std::vector<FacetId> PartialHull::aliveFacets() const {
 
 std::vector<std::int32_t> PartialHull::vertexIndices() const {
   std::vector<std::int32_t> v;
-  for (const HullFacet& f : facets_) {
+  for (std::size_t slot = 0; slot < slots_; ++slot) {
+    const HullFacet& f = facets_[slot];
     if (f.alive) v.insert(v.end(), f.vertices.begin(), f.vertices.end());
   }
   std::sort(v.begin(), v.end());
@@ -760,7 +770,7 @@ std::string PartialHull::validate(double slack) const {
   std::ostringstream os;
   const double tol = slack * eps_;
   std::size_t alive = 0;
-  for (std::size_t slot = 0; slot < facets_.size(); ++slot) {
+  for (std::size_t slot = 0; slot < slots_; ++slot) {
     const HullFacet& f = facets_[slot];
     if (!f.alive) continue;
     ++alive;
@@ -780,7 +790,7 @@ std::string PartialHull::validate(double slack) const {
         return os.str();
       }
       const FacetId g = f.neighbors[static_cast<std::size_t>(i)];
-      if (g < 0 || static_cast<std::size_t>(g) >= facets_.size() || !facets_[static_cast<std::size_t>(g)].alive) {
+      if (g < 0 || static_cast<std::size_t>(g) >= slots_ || !facets_[static_cast<std::size_t>(g)].alive) {
         os << "facet " << id << ": neighbour " << i << " is not an alive facet";
         return os.str();
       }

@@ -268,7 +268,7 @@ class PartialHull {
   std::size_t pointCount() const { return points_.size(); }
   const Wrench& point(std::int32_t index) const { return points_[static_cast<std::size_t>(index)]; }
   /// Size of the facet pool (alive and free slots); facet(id) for id < facetSlots().
-  std::size_t facetSlots() const { return facets_.size(); }
+  std::size_t facetSlots() const { return slots_; }
   const HullFacet& facet(FacetId id) const { return facets_[static_cast<std::size_t>(id)]; }
   std::size_t aliveFacetCount() const { return alive_count_; }
   /// The ids of the alive facets.
@@ -329,6 +329,9 @@ class PartialHull {
   /// Past options_.deadline: fails the engine with kTimeLimit (unless it failed already), true.
   bool pastDeadline();
   FacetId allocateFacet();
+  /// Makes room for `more` slots past slots_ in every per-slot array (references into the pool
+  /// stay valid until the next call).
+  void reserveSlots(std::size_t more);
   void freeFacet(FacetId id);
   /// Normal and offset through the 6 vertices, oriented away from interior_. False if the
   /// vertices do not define a plane to within eps (degenerate facet).
@@ -370,7 +373,8 @@ class PartialHull {
   std::vector<std::uint64_t> used_bits_;  // points that are (or were) hull vertices
   std::size_t max_iterations_ = 0;
 
-  std::vector<HullFacet> facets_;
+  std::vector<HullFacet> facets_;  // slots [0, slots_) in use; the rest kept from earlier hulls
+  std::size_t slots_ = 0;
   std::vector<std::uint64_t> outside_bits_;  // words_ per facet slot
   std::vector<FacetId> free_slots_;
   std::size_t alive_count_ = 0;
@@ -381,6 +385,7 @@ class PartialHull {
 
   const FacetKey* key_ = nullptr;
   int key_levels_ = 1;  // key_->levels(), read once per setKey()
+  bool offset_keyed_ = false;  // key_ is an OffsetKey (final): keyEntry() reads the offset itself
   OffsetKey offset_key_;
   FarthestPointKey farthest_key_;
   std::vector<HeapEntry> heap_;
@@ -390,7 +395,7 @@ class PartialHull {
   // scratch of expand(), kept to avoid allocation
   std::vector<std::uint32_t> visit_mark_;  // per slot: epoch * 2 + visible
   std::vector<double> visit_distance_;     // per slot: the apex's distance, when marked
-  std::uint32_t epoch_ = 0;
+  std::uint32_t epoch_ = 1;  // only grows (across reset() too), so old marks never match
   std::vector<FacetId> stack_;
   std::vector<FacetId> visible_;
   std::vector<Horizon> horizon_;
