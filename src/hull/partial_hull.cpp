@@ -189,8 +189,10 @@ bool PartialHull::rotatePlane(HullFacet& facet, const HullFacet& visible, const 
 void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
   HullFacet& f = facets_[static_cast<std::size_t>(id)];
   std::uint64_t* bits = outsideBits(id);
+  // Branch free in the points (whether a point is outside is data, not a pattern a predictor
+  // learns): the farthest point starts at eps, so only an outside point can replace it.
   std::int32_t best = -1;
-  double best_distance = 0.0;
+  double best_distance = eps_;
   std::int32_t count = 0;
   for (std::size_t w = 0; w < words_; ++w) {
     std::uint64_t word = candidates[w];
@@ -200,16 +202,13 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
       word &= word - 1;
       const auto i = static_cast<std::int32_t>(w * 64 + static_cast<std::size_t>(b));
       const double d = f.normal.dot(points_[static_cast<std::size_t>(i)]) - f.offset;
-      if (d > eps_) {
-        out |= std::uint64_t{1} << b;
-        ++count;
-        if (d > best_distance) {
-          best_distance = d;
-          best = i;
-        }
-      }
+      out |= static_cast<std::uint64_t>(d > eps_) << b;
+      const bool farther = d > best_distance;
+      best = farther ? i : best;
+      best_distance = farther ? d : best_distance;
     }
     bits[w] = out;
+    count += std::popcount(out);
   }
   f.farthest_point = best;
   f.farthest_distance = best >= 0 ? best_distance : 0.0;
@@ -530,13 +529,9 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     nf.vertices[static_cast<std::size_t>(h.slot)] = apex;
     nf.neighbors[static_cast<std::size_t>(h.slot)] = h.kept;
     HullFacet& kf = facets_[static_cast<std::size_t>(h.kept)];
+    // the kept facet's slot across the ridge (branch free: which slot it is is data)
     int back = -1;
-    for (int j = 0; j < kDim; ++j) {
-      if (kf.neighbors[static_cast<std::size_t>(j)] == h.visible) {
-        back = j;
-        break;
-      }
-    }
+    for (int j = kDim - 1; j >= 0; --j) back = kf.neighbors[static_cast<std::size_t>(j)] == h.visible ? j : back;
     if (back < 0) return fail(PartialHullStatus::kNumericalFailure, "adjacency is not symmetric");
     kf.neighbors[static_cast<std::size_t>(back)] = id;
     new_facets_.push_back(id);
@@ -570,10 +565,10 @@ PartialHullStatus PartialHull::expand(FacetId start) {
     // sub-ridge omitting one of them.
     std::array<std::uint64_t, 5> ridge{};
     {
-      int r = 0;
-      for (int m = 0; m < kDim; ++m) {
-        if (m == h.slot) continue;
-        ridge[static_cast<std::size_t>(r++)] =
+      // the 5 slots other than h.slot: slot r + (r >= h.slot), branch free
+      for (int r = 0; r < 5; ++r) {
+        const int m = r + static_cast<int>(r >= h.slot);
+        ridge[static_cast<std::size_t>(r)] =
             (static_cast<std::uint64_t>(nf.vertices[static_cast<std::size_t>(m)]) << 3) | static_cast<std::uint64_t>(m);
       }
       const auto exchange = [&ridge](std::size_t a, std::size_t b) {
