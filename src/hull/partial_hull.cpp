@@ -572,7 +572,10 @@ PartialHullStatus PartialHull::expand(FacetId start) {
             (static_cast<std::uint64_t>(nf.vertices[static_cast<std::size_t>(m)]) << 3) | static_cast<std::uint64_t>(m);
       }
       const auto exchange = [&ridge](std::size_t a, std::size_t b) {
-        const std::uint64_t lo = std::min(ridge[a], ridge[b]), hi = std::max(ridge[a], ridge[b]);
+        // min and max by a mask: the comparison's outcome is data, never a branch
+        const std::uint64_t x = ridge[a], y = ridge[b];
+        const std::uint64_t swap = (x ^ y) & (std::uint64_t{0} - static_cast<std::uint64_t>(y < x));
+        const std::uint64_t lo = x ^ swap, hi = y ^ swap;
         ridge[a] = lo;
         ridge[b] = hi;
       };
