@@ -253,9 +253,11 @@ bool PartialHull::pastDeadline() {
 }
 
 void PartialHull::setKey(const FacetKey& key) {
+  const bool offset = dynamic_cast<const OffsetKey*>(&key) != nullptr;
   key_ = &key;
+  if (offset && offset_keyed_) return;  // the queue is in offset order already (Q1 after containOrigin())
   key_levels_ = key.levels();
-  offset_keyed_ = dynamic_cast<const OffsetKey*>(&key) != nullptr;
+  offset_keyed_ = offset;
   heap_.clear();
   // a support bound belongs to the key that computed it
   for (std::size_t slot = 0; slot < slots_; ++slot) {
@@ -289,7 +291,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   plane_recomputations_ = 0;
   key_ = &offset_key_;
   key_levels_ = 1;
-  offset_keyed_ = true;
+  offset_keyed_ = false;  // the queue is empty: the setKey() at the end fills it
   max_iterations_ = options_.max_iterations != 0 ? options_.max_iterations : n + 16;
   if (n > kMaxPoints) {
     points_.clear();
