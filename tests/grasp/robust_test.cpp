@@ -222,11 +222,13 @@ TEST(Robust, JawGraspsCloseAgainOnThePerturbedObjectAndJawsThatMissCountAsFailur
   std::vector<double> q1;
   for (std::size_t s = 0; s < robust.samples; ++s) {
     const GraspPerturbation p = drawPerturbation(robust, 0, s, 2);
-    const Eigen::Matrix3d rt = Eigen::AngleAxisd(p.angle, p.axis).toRotationMatrix().transpose();
+    // R^T applied as the product with R's transpose, as the perturbation model is written, so that
+    // the jaws, and so the values, agree to the bit (a materialised R^T rounds differently)
+    const Eigen::Matrix3d rotation = Eigen::AngleAxisd(p.angle, p.axis).toRotationMatrix();
     GraspSpec spec = jaw_grasp;
-    spec.jaw->center = rt * (jaw_grasp.jaw->center - c - p.translation) + c;
-    spec.jaw->axis = (rt * jaw_grasp.jaw->axis).normalized();
-    spec.jaw->approach = (rt * jaw_grasp.jaw->approach).normalized();
+    spec.jaw->center = rotation.transpose() * (jaw_grasp.jaw->center - c - p.translation) + c;
+    spec.jaw->axis = (rotation.transpose() * jaw_grasp.jaw->axis).normalized();
+    spec.jaw->approach = (rotation.transpose() * jaw_grasp.jaw->approach).normalized();
     spec.friction = std::clamp(r.nominal.model.friction + p.friction_offset, kRobustMinFriction, kRobustMaxFriction);
     EvaluationOptions with_ows = options;
     with_ows.ows_friction = r.nominal.model.friction;
