@@ -125,6 +125,10 @@ bool PartialHull::computePlane(HullFacet& facet) const {
   }
   Wrench n;
   for (int c = 0; c < 6; ++c) n[perm[static_cast<std::size_t>(c)]] = y[static_cast<std::size_t>(c)];
+  return finishPlane(facet, n);
+}
+
+bool PartialHull::finishPlane(HullFacet& facet, Wrench n) const {
   const double norm = n.norm();
   if (!(norm > 0.0) || !std::isfinite(norm)) return false;
   n /= norm;
@@ -371,6 +375,15 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
     }
   }
 
+  // The simplex's edge vectors x_{k+1} - x_0 in the orthonormal basis: lower triangular (x_{k+1}
+  // has no component along later basis vectors), with the Gram-Schmidt lengths on the diagonal.
+  Eigen::Matrix<double, 6, 6> edge_coordinates = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < kDim; ++k) {
+    const Wrench e = points_[static_cast<std::size_t>(simplex[static_cast<std::size_t>(k + 1)])] -
+                     points_[static_cast<std::size_t>(simplex[0])];
+    for (int j = 0; j <= k; ++j) edge_coordinates(k, j) = basis[static_cast<std::size_t>(j)].dot(e);
+  }
+
   interior_ = Wrench::Zero();
   for (std::int32_t s : simplex) interior_ += points_[static_cast<std::size_t>(s)];
   interior_ /= 7.0;
@@ -389,7 +402,19 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
       f.neighbors[static_cast<std::size_t>(slot)] = ids[static_cast<std::size_t>(j)];
       ++slot;
     }
-    if (!computePlane(f) || !(f.offset - f.normal.dot(interior_) > eps_)) {
+    // Facet i's normal in the basis: orthogonal to the edges to the vertices it keeps, so
+    // c y = e_{i-1} for i >= 1 (only the edge to vertex i is off the plane) and c y = (1, ..., 1)
+    // for i = 0 (every edge from vertex 0 rises equally). Forward substitution, c lower triangular.
+    std::array<double, 6> y{};
+    for (int k = 0; k < kDim; ++k) {
+      double rhs = i == 0 ? 1.0 : (k == i - 1 ? 1.0 : 0.0);
+      for (int j = 0; j < k; ++j) rhs -= edge_coordinates(k, j) * y[static_cast<std::size_t>(j)];
+      y[static_cast<std::size_t>(k)] = rhs / edge_coordinates(k, k);
+    }
+    Wrench normal = Wrench::Zero();
+    for (int k = 0; k < kDim; ++k) normal += y[static_cast<std::size_t>(k)] * basis[static_cast<std::size_t>(k)];
+    const bool planed = finishPlane(f, normal) || computePlane(f);  // elimination if it does not fit
+    if (!planed || !(f.offset - f.normal.dot(interior_) > eps_)) {
       return fail(PartialHullStatus::kNumericalFailure,
                   "the initial simplex is too flat for the distance tolerance");
     }

@@ -336,6 +336,9 @@ class PartialHull {
   /// Normal and offset through the 6 vertices, oriented away from interior_. False if the
   /// vertices do not define a plane to within eps (degenerate facet).
   bool computePlane(HullFacet& facet) const;
+  /// Normalizes `n` into the facet's normal, sets the offset to the mean of its vertices' products
+  /// and orients it away from interior_; false if a vertex is more than eps off that plane.
+  bool finishPlane(HullFacet& facet, Wrench n) const;
   /// The plane of `facet` = (ridge of `visible` opposite `slot`) + apex, by rotation about the
   /// ridge (see plane_tolerance), else computePlane().
   bool rotatePlane(HullFacet& facet, const HullFacet& visible, const HullFacet& kept,
