@@ -22,6 +22,14 @@ std::atomic<std::uint64_t> instances{0};
 #define GRASPQ_SCAN_CLONES
 #endif
 
+// The node bounds are computed in two places of the search; inlined into both (a call costs the
+// search loop its registers: 2% more instructions on knot1.off).
+#if defined(__GNUC__)
+#define GRASPQ_INLINE __attribute__((always_inline))
+#else
+#define GRASPQ_INLINE
+#endif
+
 // The largest of n . x_i over `count` points stored coordinate-major (x[k][i] is coordinate k of
 // point i), and the first i attaining it. Blocks of dot products on the stack (no allocation; the
 // loop vectorizes), then their maximum.
@@ -241,6 +249,9 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
   build(vertices, 0, vertex_count, points, arms);
   mean_edges_.resize(3, 0);
   root_ = nodes_[0];
+  for (int k = 0; k < 6; ++k) root_group_.lo[k] = root_group_.hi[k] = Eigen::Array4d::Zero();  // unused lanes
+  setLane(root_group_, 0, root_);
+  root_group_.count = 1;
   wide_.reserve(nodes_.size() / 3 + 1);
   leaves_.reserve(nodes_.size() / 2 + 1);
   if (root_.left >= 0) fold(0);
@@ -261,8 +272,10 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
     }
   }
   const std::size_t flat_bytes = static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + 3 * d_) * sizeof(double);
-  const bool probe = size() > options_.flat_scan_points && flat_bytes <= options_.flat_probe_bytes;
-  if (size() <= options_.flat_scan_points || probe) {
+  // The probe runs on the tree alone (flat_ is still false), so the flat arrays are built only
+  // for an index that scans flat.
+  flat_ = size() <= options_.flat_scan_points || (flat_bytes <= options_.flat_probe_bytes && probeFavoursFlat());
+  if (flat_) {
     flat_arms_.resize(3, vertex_count);
     flat_edges_.resize(3 * d_, vertex_count);
     for (int k = 0; k < vertex_count; ++k) {
@@ -270,11 +283,6 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
       flat_arms_.col(k) = arms.row(v).transpose();
       for (int j = 0; j < d_; ++j) flat_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
     }
-  }
-  flat_ = size() <= options_.flat_scan_points || (probe && probeFavoursFlat());
-  if (!flat_) {
-    flat_arms_.resize(3, 0);
-    flat_edges_.resize(0, 0);
   }
 }
 
@@ -387,6 +395,23 @@ int SurfaceSupportIndex::reference(int index) {
   return -static_cast<int>(leaves_.size());
 }
 
+void SurfaceSupportIndex::setLane(Group& group, int lane, const Node& node) {
+  const Eigen::Index i = lane;
+  group.cx(i) = node.centre.x();
+  group.cy(i) = node.centre.y();
+  group.cz(i) = node.centre.z();
+  group.ax(i) = node.axis.x();
+  group.ay(i) = node.axis.y();
+  group.az(i) = node.axis.z();
+  group.radius(i) = node.radius;
+  group.cos_beta(i) = node.cos_beta;
+  group.sin_beta(i) = node.sin_beta;
+  for (int k = 0; k < 6; ++k) {
+    group.lo[k](i) = node.lo(k);
+    group.hi[k](i) = node.hi(k);
+  }
+}
+
 int SurfaceSupportIndex::fold(int index) {
   const int group = static_cast<int>(wide_.size());
   wide_.emplace_back();
@@ -401,23 +426,7 @@ int SurfaceSupportIndex::fold(int index) {
       lanes.push_back(node.right);
     }
   }
-  for (std::size_t lane = 0; lane < lanes.size(); ++lane) {
-    const Node& node = nodes_[static_cast<std::size_t>(lanes[lane])];
-    const auto i = static_cast<Eigen::Index>(lane);
-    folded.cx(i) = node.centre.x();
-    folded.cy(i) = node.centre.y();
-    folded.cz(i) = node.centre.z();
-    folded.ax(i) = node.axis.x();
-    folded.ay(i) = node.axis.y();
-    folded.az(i) = node.axis.z();
-    folded.radius(i) = node.radius;
-    folded.cos_beta(i) = node.cos_beta;
-    folded.sin_beta(i) = node.sin_beta;
-    for (int k = 0; k < 6; ++k) {
-      folded.lo[k](i) = node.lo(k);
-      folded.hi[k](i) = node.hi(k);
-    }
-  }
+  for (std::size_t lane = 0; lane < lanes.size(); ++lane) setLane(folded, static_cast<int>(lane), nodes_[static_cast<std::size_t>(lanes[lane])]);
   for (int k = 0; k < 6; ++k) {
     for (auto lane = static_cast<Eigen::Index>(lanes.size()); lane < 4; ++lane) folded.lo[k](lane) = folded.hi[k](lane) = 0.0;
   }
@@ -487,21 +496,9 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   const double slack = 1e-12 * (2.0 * a.norm() + b_norm * (2.0 * c_norm + 7.0 * r_root) +
                                 n.cwiseAbs().dot(root.hi.cwiseAbs().cwiseMax(root.lo.cwiseAbs())));
   // A node's bound: the smaller of the surface bound (header) and the box bound, both upper
-  // bounds of n . w for every point w below the node, plus the rounding slack. The root's alone:
-  const auto root_bound = [&] {
-    const Eigen::Vector3d g0 = a + b.cross(root.centre);
-    const double g_norm = g0.norm();
-    const double g_axis = root.axis.dot(g0);
-    // |g0| cos(max(0, theta0 - beta)) without trigonometry.
-    const double cone = g_axis >= g_norm * root.cos_beta
-                            ? g_norm
-                            : g_axis * root.cos_beta + std::sqrt(std::max(0.0, g_norm * g_norm - g_axis * g_axis)) * root.sin_beta;
-    // The box: sum_k max(n_k lo_k, n_k hi_k) >= n . w for every w in it.
-    const double box = n.cwiseProduct(root.lo).cwiseMax(n.cwiseProduct(root.hi)).sum();
-    return std::min(cone + b_norm * root.radius, box) + slack;
-  };
-  // ... and the same for the up to 4 children of a group at once, lane by lane.
-  const auto group_bounds = [&](const Group& group) {
+  // bounds of n . w for every point w below the node, plus the rounding slack; for the up to 4
+  // children of a group at once, lane by lane (the root is a group of one).
+  const auto group_bounds = [&](const Group& group) GRASPQ_INLINE {
     const Eigen::Array4d gx = a(0) + (b(1) * group.cz - b(2) * group.cy);
     const Eigen::Array4d gy = a(1) + (b(2) * group.cx - b(0) * group.cz);
     const Eigen::Array4d gz = a(2) + (b(0) * group.cy - b(1) * group.cx);
@@ -509,21 +506,60 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     const Eigen::Array4d g_norm = g_square.sqrt();
     const Eigen::Array4d g_axis = group.ax * gx + group.ay * gy + group.az * gz;
     const Eigen::Array4d off_axis = (g_square - g_axis * g_axis).max(0.0).sqrt();
+    // |g0| cos(max(0, theta0 - beta)) without trigonometry.
     const Eigen::Array4d cone =
         (g_axis >= g_norm * group.cos_beta).select(g_norm, g_axis * group.cos_beta + off_axis * group.sin_beta);
+    // The box: sum_k max(n_k lo_k, n_k hi_k) >= n . w for every w in it.
     Eigen::Array4d box = (n(0) * group.lo[0]).max(n(0) * group.hi[0]);
     for (int k = 1; k < 6; ++k) box += (n(k) * group.lo[k]).max(n(k) * group.hi[k]);
     return Eigen::Array4d((cone + b_norm * group.radius).min(box) + slack);
   };
   // Best-first: `current` is the node with the largest bound; the heap holds the others. Going
   // straight to the best child when it still has the largest bound saves a push and a pop.
-  thread_local std::vector<FrontierEntry> frontier;
-  frontier.clear();
+  //
+  // A search stopped by its budget is kept (per thread, a few at a time) and resumed when the
+  // same direction comes back with a larger budget or none: a facet at the top of the queue asks
+  // for its bound levels and its exact key in turn, and each continues the previous search instead
+  // of starting again from the root. Resuming is exact: the kept frontier holds every unvisited
+  // patch that was not pruned, and a patch is pruned only against a value attained by a point.
+  struct Search {
+    std::uint64_t serial = 0;  // 0: empty slot
+    Wrench n;
+    std::vector<FrontierEntry> frontier;
+    double lower = 0.0, current_bound = 0.0;
+    int argmax = -1, current = 0;
+    std::size_t visits = 0;
+  };
+  constexpr std::size_t kKept = 4;
+  thread_local Search kept[kKept];
+  thread_local std::size_t next_slot = 0;
   // A visit bounds up to 4 nodes (a group's children): a budget of k nodes allows ceil(k / 4)
   // visits, at least 1 (header).
   const std::size_t visit_budget = node_budget == 0 ? 0 : (node_budget + 3) / 4;
-  double current_bound = root_bound();
-  int current = wide_.empty() ? -1 : 0;  // a group, or a leaf (-leaf - 1)
+  Search* search = nullptr;
+  for (Search& slot : kept) {
+    if (slot.serial == serial_ && slot.n == n && (visit_budget == 0 || slot.visits < visit_budget)) search = &slot;
+  }
+  double current_bound;
+  int current;
+  std::size_t visits = 0;
+  if (search != nullptr) {
+    if (search->lower >= result.lower) {
+      result.lower = search->lower;
+      result.argmax = search->argmax;
+    }
+    current_bound = search->current_bound;
+    current = search->current;
+    visits = search->visits;
+  } else {
+    search = &kept[next_slot];
+    next_slot = (next_slot + 1) % kKept;
+    search->frontier.clear();
+    current_bound = group_bounds(root_group_)(0);
+    current = wide_.empty() ? -1 : 0;  // a group, or a leaf (-leaf - 1)
+  }
+  search->serial = 0;  // in use; kept again only if the budget stops it
+  std::vector<FrontierEntry>& frontier = search->frontier;
   bool have_current = true;
   for (;;) {
     if (!have_current) {
@@ -533,10 +569,18 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
       current = top.node;
     }
     if (current_bound <= result.lower) break;  // nothing left can beat the best point: exact
-    if (visit_budget > 0 && result.nodes_visited >= visit_budget) {
+    if (visit_budget > 0 && visits >= visit_budget) {
       result.upper = std::max(current_bound, result.lower);
+      search->serial = serial_;
+      search->n = n;
+      search->lower = result.lower;
+      search->argmax = result.argmax;
+      search->current_bound = current_bound;
+      search->current = current;
+      search->visits = visits;
       return result;
     }
+    ++visits;
     ++result.nodes_visited;
     have_current = false;
     if (current < 0) {

@@ -203,6 +203,53 @@ TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
   }
 }
 
+// A search stopped by its budget is resumed when the same direction comes back with a larger
+// budget or none (a facet's bound levels, then its exact key). Exact and the same bits as a fresh
+// search, with the bound levels of several directions interleaved (more directions than the kept
+// searches, so some are resumed and some start again) and another index's queries in between.
+TEST(SurfaceSupportIndex, ResumedSearchesStayExact) {
+  const GraspedObject object(loadMesh(testing::sourceDir() / "data/meshes/knot1.off").mesh);
+  const double s = object.properties().rho;
+  const WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), {0.5, 8}, s);
+  const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+  const SurfaceSupportIndex index(ows, 8, arms, {.flat_probe_bytes = 0});
+  const SurfaceSupportIndex fresh(ows, 8, arms, {.flat_probe_bytes = 0});
+  ASSERT_FALSE(index.scansFlat());
+  std::mt19937_64 random(47);
+  for (int round = 0; round < 6; ++round) {
+    const int count = 1 + 2 * round;  // 1 to 11 directions in flight
+    WrenchPoints directions(count, 6);
+    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+      Wrench n = randomDirection(random);
+      if (j % 3 == 1) n.tail<3>() *= 1e-2;
+      directions.row(j) = n.normalized().transpose();
+    }
+    const Eigen::VectorXd scan = supportFunction(ows, directions);
+    std::vector<std::size_t> visits(static_cast<std::size_t>(count), 0);
+    for (std::size_t budget : {1, 8, 32, 128}) {
+      for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+        const Wrench n = directions.row(j).transpose();
+        const SupportBound partial = index.query(n, budget);
+        EXPECT_GE(partial.upper, scan(j) - 1e-13) << "round " << round << " direction " << j << " budget " << budget;
+        EXPECT_LE(partial.lower, scan(j) + 1e-13);
+        visits[static_cast<std::size_t>(j)] += partial.nodes_visited;
+        // Resumed or not, the visits of one direction so far stay within the budget's.
+        if (count <= 4) EXPECT_LE(visits[static_cast<std::size_t>(j)], (budget + 3) / 4) << "direction " << j;
+        if (j % 4 == 3) fresh.query(n, budget);  // another index in between
+      }
+    }
+    for (Eigen::Index j = directions.rows() - 1; j >= 0; --j) {
+      const Wrench n = directions.row(j).transpose();
+      const SupportBound exact = index.query(n);
+      ASSERT_TRUE(exact.exact());
+      EXPECT_NEAR(exact.upper, scan(j), 1e-13) << "round " << round << " direction " << j;
+      EXPECT_EQ(exact.upper, fresh.query(n).upper) << "round " << round << " direction " << j;
+      ASSERT_GE(exact.argmax, 0);
+      EXPECT_NEAR(ows.row(exact.argmax).dot(n.transpose()), scan(j), 1e-13);
+    }
+  }
+}
+
 // Above flat_scan_points the build probes the tree and may keep the flat scan: exact either way,
 // on random and degenerate sets (sets where every point ties choose flat, round ones the tree),
 // with bounded searches around the exact ones; without the probe's memory it is always the tree.

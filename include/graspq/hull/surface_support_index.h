@@ -52,7 +52,10 @@ class SurfaceSupportIndex final : public SupportQueries {
 
   /// The search visits groups of up to 4 sibling patches (two levels of the binary tree of
   /// patches, bounded together) and leaves; `node_budget` counts bounded patches, so a budget of
-  /// k allows ceil(k / 4) visits (at least 1), and nodes_visited counts visits.
+  /// k allows ceil(k / 4) visits (at least 1), and nodes_visited counts visits. A search stopped by
+  /// its budget is kept (per thread, the last 4) and resumed by the next query of the same
+  /// direction with a larger budget or none: the budget then counts the visits of both, and
+  /// nodes_visited only the new ones.
   SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
   std::size_t size() const override { return static_cast<std::size_t>(points_.cols()); }
   std::size_t memoryBytes() const override;
@@ -91,10 +94,12 @@ class SurfaceSupportIndex final : public SupportQueries {
             const Eigen::Ref<const Points3>& arms);
   /// Folds the binary node `index` (not a leaf) and the levels below it into groups; returns its group.
   int fold(int index);
+  /// Copies the bound terms of `node` into lane `lane` of `group`.
+  static void setLane(Group& group, int lane, const Node& node);
   /// The search reference of binary node `index`: a group, or a leaf (-leaf - 1).
   int reference(int index);
   /// The build's choice above flat_scan_points: whether the tree's work on fixed probe directions
-  /// exceeds the flat scan's (the tree and the flat arrays must be built, flat_ false).
+  /// exceeds the flat scan's (the tree must be built and flat_ false; the flat arrays need not be).
   bool probeFavoursFlat() const;
   /// The same over `count` points from tree position `begin`.
   double scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const;
@@ -107,7 +112,8 @@ class SurfaceSupportIndex final : public SupportQueries {
   Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> points_;
   std::vector<int> order_;                            // tree position of a point -> original row
   std::vector<int> position_;                         // original row -> tree position
-  Node root_;                                          // the binary root, for the first bound
+  Node root_;                                          // the binary root: the rounding slack, magnitude()
+  Group root_group_;                                   // the root as a group of one, for the first bound
   std::vector<Node> nodes_;                           // the binary tree, during the build only
   std::vector<Group> wide_;
   std::vector<std::pair<int, int>> leaves_;           // vertex range of each leaf, in tree order
