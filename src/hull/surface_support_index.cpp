@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <atomic>
+#include <cstring>
 #include <numbers>
 #include <numeric>
 
@@ -412,6 +413,43 @@ void SurfaceSupportIndex::setLane(Group& group, int lane, const Node& node) {
   }
 }
 
+#if defined(GRASPQ_GROUP_AVX2)
+namespace {
+__attribute__((target("avx2"), always_inline)) inline Lane4 load(const Eigen::Array4d& x) {
+  return __builtin_ia32_loadupd256(x.data());
+}
+__attribute__((target("avx2"), always_inline)) inline Lane4 splat(double x) { return Lane4{x, x, x, x}; }
+}  // namespace
+// The same expressions as the search's group bound (same operations in the same order, no FMA),
+// on 4 lanes at once.
+__attribute__((target("avx2"))) void SurfaceSupportIndex::groupBoundsAvx2(const Group& group, const Wrench& n, double b_norm,
+                                                                          double slack, double* out) {
+  const Lane4 a0 = splat(n(0)), a1 = splat(n(1)), a2 = splat(n(2)), b0 = splat(n(3)), b1 = splat(n(4)), b2 = splat(n(5));
+  const Lane4 cx = load(group.cx), cy = load(group.cy), cz = load(group.cz);
+  const Lane4 gx = a0 + (b1 * cz - b2 * cy);
+  const Lane4 gy = a1 + (b2 * cx - b0 * cz);
+  const Lane4 gz = a2 + (b0 * cy - b1 * cx);
+  const Lane4 g_square = gx * gx + gy * gy + gz * gz;
+  const Lane4 g_norm = __builtin_ia32_sqrtpd256(g_square);
+  const Lane4 g_axis = load(group.ax) * gx + load(group.ay) * gy + load(group.az) * gz;
+  const Lane4 zero = splat(0.0);
+  const Lane4 off_square = g_square - g_axis * g_axis;
+  const Lane4 off_axis = __builtin_ia32_sqrtpd256(off_square > zero ? off_square : zero);
+  const Lane4 cos_beta = load(group.cos_beta), sin_beta = load(group.sin_beta);
+  const Lane4 cone = g_axis >= g_norm * cos_beta ? g_norm : g_axis * cos_beta + off_axis * sin_beta;
+  Lane4 box = zero;
+  for (int k = 0; k < 6; ++k) {
+    const Lane4 nk = splat(n(k));
+    const Lane4 low = nk * load(group.lo[k]), high = nk * load(group.hi[k]);
+    const Lane4 top = low > high ? low : high;
+    box = k == 0 ? top : box + top;
+  }
+  const Lane4 surface = cone + splat(b_norm) * load(group.radius);
+  const Lane4 bound = (surface < box ? surface : box) + splat(slack);
+  std::memcpy(out, &bound, sizeof bound);
+}
+#endif
+
 int SurfaceSupportIndex::fold(int index) {
   const int group = static_cast<int>(wide_.size());
   wide_.emplace_back();
@@ -498,7 +536,17 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // A node's bound: the smaller of the surface bound (header) and the box bound, both upper
   // bounds of n . w for every point w below the node, plus the rounding slack; for the up to 4
   // children of a group at once, lane by lane (the root is a group of one).
+#if defined(GRASPQ_GROUP_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+#else
+  constexpr bool avx2 = false;
+#endif
   const auto group_bounds = [&](const Group& group) GRASPQ_INLINE {
+    if (avx2) {
+      Eigen::Array4d out;
+      groupBoundsAvx2(group, n, b_norm, slack, out.data());
+      return out;
+    }
     const Eigen::Array4d gx = a(0) + (b(1) * group.cz - b(2) * group.cy);
     const Eigen::Array4d gy = a(1) + (b(2) * group.cx - b(0) * group.cz);
     const Eigen::Array4d gz = a(2) + (b(0) * group.cy - b(1) * group.cx);

@@ -22,6 +22,11 @@
 
 #include "graspq/hull/support_index.h"
 
+// GCC on x86-64 Linux: the search's node bounds have an AVX2 form, chosen at run time.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define GRASPQ_GROUP_AVX2 1
+#endif
+
 namespace graspq {
 
 /// Tuning of a SurfaceSupportIndex. Defaults are what the benchmarks chose.
@@ -94,6 +99,11 @@ class SurfaceSupportIndex final : public SupportQueries {
             const Eigen::Ref<const Points3>& arms);
   /// Folds the binary node `index` (not a leaf) and the levels below it into groups; returns its group.
   int fold(int index);
+#if defined(GRASPQ_GROUP_AVX2)
+  /// The bounds of the up to 4 children of `group` (lane by lane, as the search computes them) in
+  /// one 4-wide pass, for x86-64 CPUs with AVX2 (the search's portable form takes two SSE2 packets).
+  static void groupBoundsAvx2(const Group& group, const Wrench& n, double b_norm, double slack, double* out);
+#endif
   /// Copies the bound terms of `node` into lane `lane` of `group`.
   static void setLane(Group& group, int lane, const Node& node);
   /// The search reference of binary node `index`: a group, or a leaf (-leaf - 1).
