@@ -234,7 +234,9 @@ TEST(SurfaceSupportIndex, ResumedSearchesStayExact) {
         EXPECT_LE(partial.lower, scan(j) + 1e-13);
         visits[static_cast<std::size_t>(j)] += partial.nodes_visited;
         // Resumed or not, the visits of one direction so far stay within the budget's.
-        if (count <= 4) EXPECT_LE(visits[static_cast<std::size_t>(j)], (budget + 3) / 4) << "direction " << j;
+        if (count <= 4) {
+          EXPECT_LE(visits[static_cast<std::size_t>(j)], (budget + 3) / 4) << "direction " << j;
+        }
         if (j % 4 == 3) fresh.query(n, budget);  // another index in between
       }
     }
