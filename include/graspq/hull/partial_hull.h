@@ -236,7 +236,8 @@ class PartialHull {
   /// OffsetKey.
   PartialHullStatus containOrigin(double tolerance);
 
-  /// Orders the facets by `key`: recomputes the key of every alive facet. The engine keeps a
+  /// Orders the facets by `key`: recomputes the key of every alive facet (unless both `key` and
+  /// the key in use are OffsetKeys: the queue is in that order already). The engine keeps a
   /// pointer to `key` for the facets that later expansions create, so `key` must outlive every
   /// expand() and resume() call until the next setKey(), minimize(), containOrigin(),
   /// growToCompletion() or reset().
