@@ -313,7 +313,16 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
   eps_ = options_.distance_tolerance * scale_;
   consistency_eps_ = std::max(options_.consistency_tolerance, options_.distance_tolerance) * scale_;
   words_ = (n + 63) / 64;
-  outside_bits_.resize(facets_.size() * words_);  // contents do not matter: fillOutside() writes
+  if (words_ != slot_words_) {
+    // Kept slots are sized for one outside-set width: for another, start the pool anew rather
+    // than size every slot of an earlier, possibly much larger, hull to the new width.
+    facets_.clear();
+    key_version_.clear();
+    visit_mark_.clear();
+    visit_distance_.clear();
+    outside_bits_.clear();
+    slot_words_ = words_;
+  }
   used_bits_.assign(words_, 0);
   candidate_bits_.assign(words_, 0);
 

@@ -340,7 +340,10 @@ TEST(PartialHull, OriginOutsideIsDetected) {
 TEST(PartialHull, EngineReuseGivesIdenticalResults) {
   std::mt19937_64 random(11);
   std::vector<WrenchPoints> sets;
-  for (int i = 0; i < 6; ++i) sets.push_back(i % 2 ? gaussianPoints(40, random) : gwsLike(4, 8, 0.5, random));
+  // 32, 40 and 100 points: outside sets of one and of two words, so the kept slots change width
+  for (int i = 0; i < 6; ++i) {
+    sets.push_back(i % 3 == 2 ? gaussianPoints(100, random) : i % 2 ? gaussianPoints(40, random) : gwsLike(4, 8, 0.5, random));
+  }
   PartialHull reused;
   for (int round = 0; round < 2; ++round) {
     for (const WrenchPoints& points : sets) {
@@ -350,6 +353,7 @@ TEST(PartialHull, EngineReuseGivesIdenticalResults) {
       EXPECT_EQ(fresh.aliveFacetCount(), reused.aliveFacetCount());
       EXPECT_EQ(fresh.facetsBuilt(), reused.facetsBuilt());
       EXPECT_EQ(fresh.vertexIndices(), reused.vertexIndices());
+      EXPECT_EQ(reused.validate(), "");
     }
   }
 }

@@ -380,6 +380,7 @@ class PartialHull {
   std::vector<HullFacet> facets_;  // slots [0, slots_) in use; the rest kept from earlier hulls
   std::size_t slots_ = 0;
   std::vector<std::uint64_t> outside_bits_;  // words_ per facet slot
+  std::size_t slot_words_ = 0;               // the words_ the slot arrays are sized for
   std::vector<FacetId> free_slots_;
   std::size_t alive_count_ = 0;
   std::size_t facets_built_ = 0;
