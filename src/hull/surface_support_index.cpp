@@ -538,15 +538,15 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // children of a group at once, lane by lane (the root is a group of one).
 #if defined(GRASPQ_GROUP_AVX2)
   static const bool avx2 = __builtin_cpu_supports("avx2");
-#else
-  constexpr bool avx2 = false;
 #endif
   const auto group_bounds = [&](const Group& group) GRASPQ_INLINE {
+#if defined(GRASPQ_GROUP_AVX2)
     if (avx2) {
       Eigen::Array4d out;
       groupBoundsAvx2(group, n, b_norm, slack, out.data());
       return out;
     }
+#endif
     const Eigen::Array4d gx = a(0) + (b(1) * group.cz - b(2) * group.cy);
     const Eigen::Array4d gy = a(1) + (b(2) * group.cx - b(0) * group.cz);
     const Eigen::Array4d gz = a(2) + (b(0) * group.cy - b(1) * group.cx);
