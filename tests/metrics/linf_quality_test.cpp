@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -18,9 +19,11 @@
 
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/hull/implicit_hull.h"
+#include "graspq/hull/support_index.h"
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/surface_sampling.h"
 #include "graspq/metrics/gws_volume.h"
+#include "graspq/metrics/ows_support.h"
 #include "support/grasp_sweep.h"
 #include "support/lp_ray.h"
 #include "support/paths.h"
@@ -190,6 +193,60 @@ TEST(LinfGws, ImplicitHullIsConsistentAndNeedsRankSix) {
   EXPECT_EQ(engine.reset(cone, std::vector<int>{4}), PartialHullStatus::kRankDeficient);
   EXPECT_THROW(engine.reset(cone, std::vector<int>{3}), InputError);
   EXPECT_THROW(engine.reset(cone, std::vector<int>{4, 0}), InputError);
+}
+
+// A facet's support_bound is a cache of an upper bound of h at its normal (HullFacet): a slot
+// reused for a new facet, or a second key, must not see the bound of another normal or another h.
+// Random groups (the origin strictly inside their sum), OWS sets indexed for bounds: Q_OWS by the
+// implicit hull's keyed minimum, for two sets in a row on one engine, against the minimum of
+// o / h(n) over the facets of the fully grown hull with exact scans.
+TEST(LinfGws, KeyedMinimumMatchesTheFullHullForSetsInARow) {
+  std::mt19937_64 random(29);
+  std::normal_distribution<double> g;
+  ImplicitHull engine;  // reused: slots and bounds of one grasp and one key must not leak
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::vector<int> sizes{4, 4, 4, 4};
+    WrenchPoints w(16, 6);
+    for (Eigen::Index r = 0; r < w.rows(); ++r)
+      for (int c = 0; c < 6; ++c) w(r, c) = g(random);
+    std::vector<WrenchPoints> sets;
+    for (int s = 0; s < 2; ++s) {
+      WrenchPoints p(300, 6);
+      for (Eigen::Index r = 0; r < p.rows(); ++r)
+        for (int c = 0; c < 6; ++c) p(r, c) = g(random) * (1.0 + 3.0 * static_cast<double>((c + s + trial) % 3 == 0));
+      sets.push_back(p);
+    }
+    ASSERT_EQ(engine.reset(w, sizes), PartialHullStatus::kOk) << engine.message();
+    const PartialHullStatus closure = engine.containOrigin(1e-10);
+    if (closure == PartialHullStatus::kOriginOutside) continue;  // 16 random wrenches that do not span R^6 positively
+    ASSERT_EQ(closure, PartialHullStatus::kOk) << engine.message();
+    ++checked;
+    ImplicitHull full;
+    ASSERT_EQ(full.reset(w, sizes), PartialHullStatus::kOk);
+    FarthestPointKey grow;
+    ASSERT_TRUE(full.minimize(grow).converged) << full.message();
+    for (int s = 0; s < 2; ++s) {
+      const SupportIndex index(sets[static_cast<std::size_t>(s)]);
+      const IndexedPointSupport bounded(index);
+      const PointSetSupport exact(sets[static_cast<std::size_t>(s)]);
+      SupportKey key(bounded);
+      const MinimizeResult r = engine.minimize(key);
+      ASSERT_TRUE(r.converged) << engine.message();
+      double reference = std::numeric_limits<double>::infinity();
+      for (FacetId f : full.aliveFacets()) {
+        const HullFacet& facet = full.facet(f);
+        reference = std::min(reference, facet.offset / exact(facet.normal));
+      }
+      EXPECT_NEAR(r.key, reference, 1e-10 * reference) << "trial " << trial << " set " << s;
+      for (FacetId f : engine.aliveFacets()) {
+        const HullFacet& facet = engine.facet(f);
+        EXPECT_GE(facet.support_bound, exact(facet.normal) * (1 - 1e-12))
+            << "trial " << trial << " set " << s << ": facet " << f << " caches a bound below h";
+      }
+    }
+  }
+  EXPECT_GE(checked, 30);
 }
 
 TEST(LinfGws, Q1AgainstLpRayExits) {

@@ -5,9 +5,9 @@
 /// so the GWS is the sum over contacts of conv({0} U that contact's wrenches), the hull of
 /// prod_g (m_g + 1) points (docs/design.md, "The L-infinity GWS").
 ///
-/// The engine is PartialHull's QuickHull (include/graspq/hull/partial_hull.h: the same facet
-/// records, keys, tolerances and consistency checks) with one change: a facet has no stored
-/// outside set. Its farthest point is the support point of the implicit set in the direction of
+/// The engine is PartialHull's QuickHull (include/graspq/hull/partial_hull.h), built on the same
+/// core (include/graspq/hull/hull_core.h: the same facet records, keys, plane rules, expansion
+/// and consistency checks), with one change: a facet has no stored outside set. Its farthest point is the support point of the implicit set in the direction of
 /// its normal n_F, found group by group, because the support function of a Minkowski sum is the
 /// sum of the groups' supports:
 ///
@@ -39,7 +39,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "graspq/hull/partial_hull.h"
+#include "graspq/hull/hull_core.h"
 #include "graspq/types.h"
 
 namespace graspq {
@@ -52,17 +52,14 @@ namespace graspq {
 ///   OffsetKey key;
 ///   MinimizeResult r = hull.minimize(key);  // r.key == Q1 of the L-infinity GWS when r.converged
 /// @endcode
-class ImplicitHull {
+class ImplicitHull : public HullCore<ImplicitHull> {
  public:
-  explicit ImplicitHull(const PartialHullOptions& options = {});
-
-  const PartialHullOptions& options() const { return options_; }
-  /// Takes effect at the next reset(). max_iterations 0 means kMaxVertices.
-  void setOptions(const PartialHullOptions& options) { options_ = options; }
+  explicit ImplicitHull(const PartialHullOptions& options = {}) : HullCore(options) {}
 
   /// The most hull vertices (materialised points) the engine keeps: sub-ridge keys pack 4 vertex
-  /// indices in 16 bits each. Reaching it gives kPointLimit.
-  static constexpr std::size_t kMaxVertices = 65535;
+  /// indices in 16 bits each. Reaching it gives kPointLimit. options().max_iterations 0 means
+  /// this many expansions.
+  static constexpr std::size_t kMaxVertices = kMaxHullPoints;
 
   /// Loads the groups: `wrenches` holds their points, group g's in the group_sizes[g] rows after
   /// the previous groups' (as graspWrenchPoints() orders a grasp's contacts). Picks an initial
@@ -79,21 +76,11 @@ class ImplicitHull {
   /// The point of a choice tuple.
   Wrench pointOf(std::span<const int> choice) const;
 
-  /// As PartialHull::containOrigin. The origin is a point of the set (every group at zero), so
-  /// it is never outside; kOriginOutside means it is on the boundary to the tolerance.
-  PartialHullStatus containOrigin(double tolerance);
-  /// As PartialHull::setKey, minimize, resume, top.
-  void setKey(const FacetKey& key);
-  MinimizeResult minimize(const FacetKey& key, double stop_above = std::numeric_limits<double>::infinity());
-  MinimizeResult resume(double stop_above = std::numeric_limits<double>::infinity());
-  MinimizeResult top();
   /// Adds the support point of `facet`'s normal (its farthest point) to the hull.
   /// @pre the facet is alive and hasOutside().
   PartialHullStatus expand(FacetId facet);
 
-  // --- inspection ----------------------------------------------------------------------------
-  PartialHullStatus status() const { return status_; }
-  const std::string& message() const { return message_; }
+  // --- inspection (and HullCore's) -----------------------------------------------------------
   std::size_t groupCount() const { return group_begin_.empty() ? 0 : group_begin_.size() - 1; }
   /// prod_g (m_g + 1): the points of the set if they were enumerated (as a double: it can be
   /// astronomically large).
@@ -102,97 +89,39 @@ class ImplicitHull {
   std::size_t vertexCount() const { return points_.size(); }
   const Wrench& vertex(std::int32_t index) const { return points_[static_cast<std::size_t>(index)]; }
   std::span<const int> choiceOf(std::int32_t index) const;
-  std::size_t facetSlots() const { return facets_.size(); }
-  const HullFacet& facet(FacetId id) const { return facets_[static_cast<std::size_t>(id)]; }
-  std::size_t aliveFacetCount() const { return alive_count_; }
-  std::vector<FacetId> aliveFacets() const;
-  std::size_t facetsBuilt() const { return facets_built_; }
-  std::size_t iterations() const { return iterations_; }
   std::size_t supportQueries() const { return support_queries_; }
-  std::size_t planeRecomputations() const { return plane_recomputations_; }
-  double distanceTolerance() const { return eps_; }
-  double scale() const { return scale_; }
-  const Wrench& interiorPoint() const { return interior_; }
   /// Full consistency check (for tests): adjacency symmetric, ridges shared, normals unit, the
   /// interior point below every facet, vertices on their planes to `slack` * eps, and for each
   /// facet its stored farthest distance equal to a fresh support query (to `slack` * eps).
-  std::string validate(double slack = 4.0) const;
+  std::string validate(double slack = 4.0) const { return validateHull(slack); }
 
  private:
-  struct HeapEntry {
-    double key;
-    FacetId facet;
-    std::uint32_t version;
-    int level;
-  };
-  struct Horizon {
-    FacetId visible;
-    int slot;
-    FacetId kept;
-  };
-  struct SubRidge {
-    std::uint64_t key;
-    FacetId facet;
-    std::int32_t slot;
-    std::int32_t count;
-  };
+  friend class HullCore<ImplicitHull>;
 
-  PartialHullStatus fail(PartialHullStatus status, std::string message);
-  bool pastDeadline();
-  FacetId allocateFacet();
-  void freeFacet(FacetId id);
-  bool computePlane(HullFacet& facet) const;
-  bool rotatePlane(HullFacet& facet, const HullFacet& visible, const HullFacet& kept, double visible_distance,
-                   double kept_distance);
+  // HullCore's engine steps (see include/graspq/hull/hull_core.h)
+  void resizeSlotData(std::size_t /*slots*/) {}
+  bool admitHorizon(std::size_t /*ridges*/) { return true; }
   /// The facet's farthest point: a support query in its normal's direction.
-  void findFarthest(HullFacet& facet);
-  /// The index of the point of `choice`, materialising it (kNoFacet-like -1 past kMaxVertices).
-  std::int32_t vertexFor(const std::vector<int>& choice, bool& is_new);
-  double distance(FacetId id, std::int32_t point) const {
-    const HullFacet& f = facets_[static_cast<std::size_t>(id)];
-    return f.normal.dot(points_[static_cast<std::size_t>(point)]) - f.offset;
+  void fillNewFacet(FacetId id, FacetId /*visible*/, FacetId /*kept*/) { findFarthest(id); }
+  /// A facet without a point above it got that from an exact support query: it is final.
+  bool finalizeTop(FacetId /*id*/, bool& final) {
+    final = true;
+    return true;
   }
-  void pushKey(FacetId id, int level = 0);
-  HeapEntry keyEntry(FacetId id, int level);
-  FacetId heapTop();
+  std::string validateFacetPoints(FacetId id, double slack) const;
 
-  PartialHullOptions options_;
-  PartialHullStatus status_ = PartialHullStatus::kRankDeficient;
-  std::string message_;
+  void findFarthest(FacetId id);
+  /// The index of the point of `choice`, materialising it (-1 past kMaxVertices).
+  std::int32_t vertexFor(const std::vector<int>& choice, bool& is_new);
 
-  std::vector<Wrench> wrenches_;        // every group's points
+  std::vector<Wrench> wrenches_;          // every group's points
   std::vector<std::size_t> group_begin_;  // group g: wrenches_[group_begin_[g], group_begin_[g + 1])
-  std::vector<Wrench> points_;          // materialised points
-  std::vector<int> choices_;            // their tuples, groupCount() per point
+  std::vector<int> choices_;              // the tuples of points_, groupCount() per point
   std::unordered_map<std::string, std::int32_t> index_of_;  // tuple bytes -> point index
-  double scale_ = 0.0;
-  double eps_ = 0.0;
-  double consistency_eps_ = 0.0;
-  Wrench interior_ = Wrench::Zero();
-  std::size_t max_iterations_ = 0;
-
-  std::vector<HullFacet> facets_;
-  std::vector<FacetId> free_slots_;
-  std::size_t alive_count_ = 0;
-  std::size_t facets_built_ = 0;
-  std::size_t iterations_ = 0;
-  std::size_t plane_recomputations_ = 0;
   mutable std::size_t support_queries_ = 0;
-
-  const FacetKey* key_ = nullptr;
-  OffsetKey offset_key_;
-  std::vector<HeapEntry> heap_;
-  std::vector<std::uint32_t> key_version_;
-
-  std::vector<std::uint32_t> visit_mark_;
-  std::vector<double> visit_distance_;
-  std::uint32_t epoch_ = 0;
-  std::vector<FacetId> stack_;
-  std::vector<FacetId> visible_;
-  std::vector<Horizon> horizon_;
-  std::vector<FacetId> new_facets_;
-  std::vector<SubRidge> sub_ridges_;
   std::vector<int> choice_scratch_;
 };
+
+extern template class HullCore<ImplicitHull>;
 
 }  // namespace graspq
