@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -437,9 +439,21 @@ TEST_F(AssimpReader, OtherFormatsGoThroughAssimpInABoundedChild) {
   EXPECT_NE(late.find("box.dae: assimp (which reads this format) did not finish within 1e-09 s"), std::string::npos)
       << late;
 #if !defined(__SANITIZE_ADDRESS__)
-  // ... and one that runs out of memory (the address-space limit is not set under ASan).
-  const std::string small = errorOf([&] { loadMesh(path, MeshLoadOptions{.assimp_memory_mib = 1}); });
-  EXPECT_NE(small.find("box.dae: assimp (which reads this format) "), std::string::npos) << small;
+  // ... and one that runs out of memory (the address-space limit is not set under ASan). The
+  // limit counts from what this process maps when it forks, and the child may reuse heap that
+  // this process freed without mapping more, so after other tests in the same process 1 MiB can
+  // be enough. The check therefore runs in a fresh process: gtest's "threadsafe" death-test style
+  // runs this test again in a new copy of the binary, up to this point.
+  const std::string style = GTEST_FLAG_GET(death_test_style);
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        const std::string small = errorOf([&] { loadMesh(path, MeshLoadOptions{.assimp_memory_mib = 1}); });
+        std::fprintf(stderr, "%s\n", small.c_str());
+        std::_Exit(small.find("box.dae: assimp (which reads this format) ") != std::string::npos ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "box.dae: assimp");
+  GTEST_FLAG_SET(death_test_style, style);
 #endif
   EXPECT_EQ(loadMesh(path).mesh.triangles.rows(), box.triangles.rows());  // still here, and assimp still works
   EXPECT_NE(errorOf([&] { loadMesh(write("junk.dae", "this is not a mesh\n")); }).find("junk.dae"), std::string::npos);
