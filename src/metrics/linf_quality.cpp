@@ -13,6 +13,7 @@
 
 #include "graspq/hull/convex_hull.h"
 #include "graspq/metrics/force_closure.h"
+#include "keyed_minimum.h"
 
 namespace graspq {
 namespace {
@@ -51,19 +52,6 @@ void inflationsOnFullHull(const ConvexHull& hull, const LinfDisturbances& k, Gra
   }
 }
 
-void clearMetrics(GraspQuality& result) {
-  result.force_closure = false;
-  result.q1 = result.qows = result.qellipsoid = result.qtws = result.resistance = 0.0;
-}
-
-// The engine's failure as a result.
-void setFailure(GraspQuality& result, const ImplicitHull& engine, PartialHullStatus status, const std::string& what) {
-  result.status = status == PartialHullStatus::kOk ? QualityStatus::kNumericalFailure : qualityStatusOf(status);
-  clearMetrics(result);
-  const std::string& detail = engine.message();
-  result.message = what + ": " + std::string(toString(status)) + (detail.empty() ? "" : " (" + detail + ")");
-}
-
 GraspQuality evaluateOnEngine(ImplicitHull& engine, const Eigen::Ref<const WrenchPoints>& wrenches,
                               std::span<const int> group_sizes, const LinfDisturbances& k, bool want_q1,
                               const SupportMethodOptions& options) {
@@ -78,7 +66,7 @@ GraspQuality evaluateOnEngine(ImplicitHull& engine, const Eigen::Ref<const Wrenc
     return result;
   }
   if (status != PartialHullStatus::kOk) {
-    setFailure(result, engine, status, "GWS");
+    detail::setEngineFailure(result, engine, status, "GWS");
     return result;
   }
   status = engine.containOrigin(options.force_closure_tolerance);
@@ -91,7 +79,7 @@ GraspQuality evaluateOnEngine(ImplicitHull& engine, const Eigen::Ref<const Wrenc
     return result;
   }
   if (status != PartialHullStatus::kOk) {
-    setFailure(result, engine, status, "growing the partial hull around the origin");
+    detail::setEngineFailure(result, engine, status, "growing the partial hull around the origin");
     return result;
   }
   // The rank rule of every method, on W U {0} (the linear span of W, which GWS_inf spans): a
@@ -110,32 +98,24 @@ GraspQuality evaluateOnEngine(ImplicitHull& engine, const Eigen::Ref<const Wrenc
   }
   result.force_closure = true;
   if (want_q1) {
-    OffsetKey key;
-    const MinimizeResult r = engine.minimize(key);
-    result.facets_built = engine.facetsBuilt();
-    if (r.status != PartialHullStatus::kOk || !r.converged) {
-      setFailure(result, engine, r.status, "Q1");
-      return result;
-    }
-    result.q1 = r.key;
+    const OffsetKey key;
+    const std::optional<double> q1 = detail::keyedMinimum(engine, key, result, "Q1");
+    if (!q1) return result;
+    result.q1 = *q1;
   }
   const std::array<std::tuple<const SupportFunction*, double*, const char*>, 3> sets{
       {{k.ows, &result.qows, "Q_OWS"}, {k.tws, &result.qtws, "Q_TWS"}, {k.resist, &result.resistance, "resistance"}}};
   for (const auto& [h, field, name] : sets) {
     if (h == nullptr) continue;
-    SupportKey key(*h);
-    const MinimizeResult r = engine.minimize(key);
-    result.facets_built = engine.facetsBuilt();
-    if (r.status != PartialHullStatus::kOk || !r.converged) {
-      setFailure(result, engine, r.status, name);
-      return result;
-    }
-    if (!(r.key < kInf)) {
+    const SupportKey key(*h);
+    const std::optional<double> q = detail::keyedMinimum(engine, key, result, name);
+    if (!q) return result;
+    if (!(*q < kInf)) {
       result.status = QualityStatus::kDegenerateInput;
       result.message = std::string(name) + ": the disturbance set has h(n) <= 0 on every GWS facet: it is unbounded";
       return result;
     }
-    *field = r.key;
+    *field = *q;
   }
   return result;
 }
@@ -210,7 +190,7 @@ GraspQuality linfSupportQuality(ImplicitHull& engine, const Eigen::Ref<const Wre
   hull_options.max_facets = options.hull.max_facets_built;
   hull_options.deadline = options.hull.deadline;
   const ConvexHull hull = convexHull6(linfGwsPoints(wrenches, group_sizes), hull_options);
-  clearMetrics(result);
+  detail::clearMetrics(result);
   result.facets_built += hull.facetCount();
   result.full_hull_facets = hull.facetCount();
   const std::string prefix = "the partial hull failed (" + why + "); ";
@@ -258,7 +238,7 @@ GraspQuality linfBruteQuality(const Eigen::Ref<const WrenchPoints>& wrenches, st
     }
     const std::optional<Eigen::VectorXd> support = supportFunction(*set, hull.normals, options.hull.deadline);
     if (!support) {
-      clearMetrics(result);
+      detail::clearMetrics(result);
       result.status = QualityStatus::kTimeLimit;
       result.message = std::string("stopped at the time limit while computing the support of ") + name;
       return result;

@@ -5,26 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "graspq/hull/convex_hull.h"
 #include "graspq/metrics/force_closure.h"
+#include "keyed_minimum.h"
 
 namespace graspq {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Sets a failed result: metrics 0, not force closure, the engine's message.
-void setFailure(GraspQuality& result, const PartialHull& engine, PartialHullStatus status,
-                const std::string& what) {
-  // kOk here: stopped without converging, a failure
-  result.status = status == PartialHullStatus::kOk ? QualityStatus::kNumericalFailure : qualityStatusOf(status);
-  result.force_closure = false;
-  result.q1 = result.qows = result.qellipsoid = result.qtws = 0.0;
-  std::string detail = engine.message();
-  result.message = what + ": " + std::string(toString(status)) + (detail.empty() ? "" : " (" + detail + ")");
-}
 
 // Q_K = min over facets with h(n_j) > 0 of o_j / h(n_j) on a full hull (+inf if there is none).
 double inflationOnFullHull(const ConvexHull& hull, const SupportFunction& disturbance) {
@@ -89,31 +80,23 @@ GraspQuality evaluateOnEngine(PartialHull& engine, const Eigen::Ref<const Wrench
   }
   result.force_closure = true;
   if (want_q1) {
-    OffsetKey key;
-    const MinimizeResult r = engine.minimize(key);
-    result.facets_built = engine.facetsBuilt();
-    if (r.status != PartialHullStatus::kOk || !r.converged) {
-      setFailure(result, engine, r.status, "Q1");
-      return result;
-    }
-    result.q1 = r.key;
+    const OffsetKey key;
+    const std::optional<double> q1 = detail::keyedMinimum(engine, key, result, "Q1");
+    if (!q1) return result;
+    result.q1 = *q1;
   }
   if (disturbance != nullptr) {
-    SupportKey key(*disturbance);
-    const MinimizeResult r = engine.minimize(key);
-    result.facets_built = engine.facetsBuilt();
-    if (r.status != PartialHullStatus::kOk || !r.converged) {
-      setFailure(result, engine, r.status, "Q_K");
-      return result;
-    }
-    if (!(r.key < kInf)) {
+    const SupportKey key(*disturbance);
+    const std::optional<double> q = detail::keyedMinimum(engine, key, result, "Q_K");
+    if (!q) return result;
+    if (!(*q < kInf)) {
       result.status = QualityStatus::kDegenerateInput;
       result.force_closure = true;
       result.q1 = want_q1 ? result.q1 : 0.0;
       result.message = "the disturbance set has h(n) <= 0 on every GWS facet: Q_K is unbounded";
       return result;
     }
-    result.value(disturbance_metric) = r.key;
+    result.value(disturbance_metric) = *q;
   }
   return result;
 }
