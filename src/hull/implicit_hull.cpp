@@ -36,17 +36,19 @@ std::span<const int> ImplicitHull::choiceOf(std::int32_t index) const {
 double ImplicitHull::support(const Wrench& direction, std::vector<int>* choice) const {
   ++support_queries_;
   const std::size_t groups = groupCount();
-  if (choice != nullptr) choice->assign(groups, 0);
+  if (choice != nullptr) choice->resize(groups);
   double h = 0.0;
   for (std::size_t g = 0; g < groups; ++g) {
+    // Branch free in the wrenches (which one wins is data, not a pattern a predictor learns); the
+    // strict comparison keeps the ties with the zero wrench, then with the first wrench.
+    const std::size_t begin = group_begin_[g], end = group_begin_[g + 1];
     double best = 0.0;  // the zero wrench
     int pick = 0;
-    for (std::size_t k = group_begin_[g]; k < group_begin_[g + 1]; ++k) {
+    for (std::size_t k = begin; k < end; ++k) {
       const double d = direction.dot(wrenches_[k]);
-      if (d > best) {
-        best = d;
-        pick = static_cast<int>(k - group_begin_[g]) + 1;
-      }
+      const bool better = d > best;
+      best = better ? d : best;
+      pick = better ? static_cast<int>(k - begin) + 1 : pick;
     }
     h += best;
     if (choice != nullptr) (*choice)[g] = pick;
