@@ -57,9 +57,11 @@ double ImplicitHull::support(const Wrench& direction, std::vector<int>* choice) 
 }
 
 Wrench ImplicitHull::pointOf(std::span<const int> choice) const {
+  // Without a branch on the choice: group g's row 0 in choice_rows_ is the zero wrench. Adding it
+  // changes no bit (p starts at +0 and a sum is -0 only if both terms are).
   Wrench p = Wrench::Zero();
   for (std::size_t g = 0; g < choice.size(); ++g) {
-    if (choice[g] > 0) p += wrenches_[group_begin_[g] + static_cast<std::size_t>(choice[g] - 1)];
+    p += choice_rows_[group_begin_[g] + g + static_cast<std::size_t>(choice[g])];
   }
   return p;
 }
@@ -120,6 +122,12 @@ PartialHullStatus ImplicitHull::reset(const Eigen::Ref<const WrenchPoints>& wren
     }
     scale += largest;
     group_begin_.push_back(row);
+  }
+  choice_rows_.clear();
+  for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
+    choice_rows_.push_back(Wrench::Zero());
+    choice_rows_.insert(choice_rows_.end(), wrenches_.begin() + static_cast<std::ptrdiff_t>(group_begin_[g]),
+                        wrenches_.begin() + static_cast<std::ptrdiff_t>(group_begin_[g + 1]));
   }
   points_.clear();
   choices_.clear();

@@ -116,6 +116,7 @@ class ImplicitHull : public HullCore<ImplicitHull> {
 
   std::vector<Wrench> wrenches_;          // every group's points
   std::vector<std::size_t> group_begin_;  // group g: wrenches_[group_begin_[g], group_begin_[g + 1])
+  std::vector<Wrench> choice_rows_;       // group g from group_begin_[g] + g: the zero wrench, then its own
   std::vector<int> choices_;              // the tuples of points_, groupCount() per point
   std::unordered_map<std::string, std::int32_t> index_of_;  // tuple bytes -> point index
   mutable std::size_t support_queries_ = 0;
