@@ -478,6 +478,9 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
         (value[0] << 48) | (value[1] << 32) | (value[2] << 16) | value[4],
         (value[0] << 48) | (value[1] << 32) | (value[2] << 16) | value[3],
     };
+    // Unrolled: with the probe loop inside, the loop's own branch was mispredicted (callgrind,
+    // pqh on elephant: 8.6% fewer mispredictions and 2.2% fewer instructions unrolled).
+#pragma GCC unroll 5
     for (std::size_t omit = 0; omit < 5; ++omit) {
       const std::uint64_t key = keys[omit];
       const auto m = static_cast<std::int32_t>(ridge[omit] & 7U);
