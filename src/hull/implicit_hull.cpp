@@ -41,14 +41,15 @@ double ImplicitHull::support(const Wrench& direction, std::vector<int>* choice) 
   for (std::size_t g = 0; g < groups; ++g) {
     // Branch free in the wrenches (which one wins is data, not a pattern a predictor learns); the
     // strict comparison keeps the ties with the zero wrench, then with the first wrench.
-    const std::size_t begin = group_begin_[g], end = group_begin_[g + 1];
-    double best = 0.0;  // the zero wrench
+    const Wrench* row = rows_.data() + group_begin_[g] + g;  // row[0] is the zero wrench
+    const int m = static_cast<int>(group_begin_[g + 1] - group_begin_[g]);
+    double best = 0.0;
     int pick = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const double d = direction.dot(wrenches_[k]);
+    for (int k = 1; k <= m; ++k) {
+      const double d = direction.dot(row[k]);
       const bool better = d > best;
       best = better ? d : best;
-      pick = better ? static_cast<int>(k - begin) + 1 : pick;
+      pick = better ? k : pick;
     }
     h += best;
     if (choice != nullptr) (*choice)[g] = pick;
@@ -57,11 +58,11 @@ double ImplicitHull::support(const Wrench& direction, std::vector<int>* choice) 
 }
 
 Wrench ImplicitHull::pointOf(std::span<const int> choice) const {
-  // Without a branch on the choice: group g's row 0 in choice_rows_ is the zero wrench. Adding it
-  // changes no bit (p starts at +0 and a sum is -0 only if both terms are).
+  // Without a branch on the choice: group g's row 0 in rows_ is the zero wrench. Adding it changes
+  // no bit (p starts at +0 and a sum is -0 only if both terms are).
   Wrench p = Wrench::Zero();
   for (std::size_t g = 0; g < choice.size(); ++g) {
-    p += choice_rows_[group_begin_[g] + g + static_cast<std::size_t>(choice[g])];
+    p += rows_[group_begin_[g] + g + static_cast<std::size_t>(choice[g])];
   }
   return p;
 }
@@ -110,24 +111,19 @@ PartialHullStatus ImplicitHull::reset(const Eigen::Ref<const WrenchPoints>& wren
                      std::to_string(wrenches.rows()) + " wrenches");
   }
   clearHull(false);
-  wrenches_.resize(total);
+  rows_.clear();
   group_begin_.assign(1, 0);
   double scale = 0.0;
   std::size_t row = 0;
   for (int m : group_sizes) {
     double largest = 0.0;
+    rows_.push_back(Wrench::Zero());
     for (int k = 0; k < m; ++k, ++row) {
-      wrenches_[row] = wrenches.row(static_cast<Eigen::Index>(row)).transpose();
-      largest = std::max(largest, wrenches_[row].norm());
+      rows_.push_back(wrenches.row(static_cast<Eigen::Index>(row)).transpose());
+      largest = std::max(largest, rows_.back().norm());
     }
     scale += largest;
     group_begin_.push_back(row);
-  }
-  choice_rows_.clear();
-  for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
-    choice_rows_.push_back(Wrench::Zero());
-    choice_rows_.insert(choice_rows_.end(), wrenches_.begin() + static_cast<std::ptrdiff_t>(group_begin_[g]),
-                        wrenches_.begin() + static_cast<std::ptrdiff_t>(group_begin_[g + 1]));
   }
   points_.clear();
   choices_.clear();

@@ -7,9 +7,10 @@
 ///
 /// The engine is PartialHull's QuickHull (include/graspq/hull/partial_hull.h), built on the same
 /// core (include/graspq/hull/hull_core.h: the same facet records, keys, plane rules, expansion
-/// and consistency checks), with one change: a facet has no stored outside set. Its farthest point is the support point of the implicit set in the direction of
-/// its normal n_F, found group by group, because the support function of a Minkowski sum is the
-/// sum of the groups' supports:
+/// and consistency checks), with one change: a facet has no stored outside set. Its farthest
+/// point is the support point of the implicit set in the direction of its normal n_F, found
+/// group by group, because the support function of a Minkowski sum is the sum of the groups'
+/// supports:
 ///
 ///     h_S(n) = sum_g max(0, max_{w in group g} n . w),
 ///
@@ -114,9 +115,10 @@ class ImplicitHull : public HullCore<ImplicitHull> {
   /// The index of the point of `choice`, materialising it (-1 past kMaxVertices).
   std::int32_t vertexFor(const std::vector<int>& choice, bool& is_new);
 
-  std::vector<Wrench> wrenches_;          // every group's points
-  std::vector<std::size_t> group_begin_;  // group g: wrenches_[group_begin_[g], group_begin_[g + 1])
-  std::vector<Wrench> choice_rows_;       // group g from group_begin_[g] + g: the zero wrench, then its own
+  /// Group g's wrenches are input rows group_begin_[g] to group_begin_[g + 1] - 1, and rows_
+  /// from group_begin_[g] + g: the zero wrench (choice 0), then those wrenches (choices 1 to m_g).
+  std::vector<std::size_t> group_begin_;
+  std::vector<Wrench> rows_;
   std::vector<int> choices_;              // the tuples of points_, groupCount() per point
   std::unordered_map<std::string, std::int32_t> index_of_;  // tuple bytes -> point index
   mutable std::size_t support_queries_ = 0;
