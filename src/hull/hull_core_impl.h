@@ -81,7 +81,6 @@ FacetId HullCore<Derived>::allocateFacet() {
   f.serial = ++facets_built_;
   f.farthest_point = -1;
   f.farthest_distance = 0.0;
-  f.outside_count = 0;
   f.support_bound = std::numeric_limits<double>::infinity();  // a reused slot's bound was another plane's
   f.neighbors.fill(kNoFacet);
   ++key_version_[static_cast<std::size_t>(id)];

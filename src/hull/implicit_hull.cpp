@@ -91,11 +91,9 @@ void ImplicitHull::findFarthest(FacetId id) {
   if (d > eps_) {
     facet.farthest_point = 0;  // "has an outside point"; the point itself is found again on expansion
     facet.farthest_distance = d;
-    facet.outside_count = 1;   // unknown beyond "at least one"
   } else {
     facet.farthest_point = -1;
     facet.farthest_distance = 0.0;
-    facet.outside_count = 0;
   }
 }
 
@@ -220,7 +218,6 @@ PartialHullStatus ImplicitHull::expand(FacetId start) {
     }
     sf.farthest_point = -1;
     sf.farthest_distance = 0.0;
-    sf.outside_count = 0;
     pushKey(start);
     return PartialHullStatus::kOk;
   }

@@ -38,7 +38,6 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
   // learns): the farthest point starts at eps, so only an outside point can replace it.
   std::int32_t best = -1;
   double best_distance = eps_;
-  std::int32_t count = 0;
   for (std::size_t w = 0; w < words_; ++w) {
     std::uint64_t word = candidates[w];
     std::uint64_t out = 0;
@@ -53,11 +52,9 @@ void PartialHull::fillOutside(FacetId id, const std::uint64_t* candidates) {
       best_distance = farther ? d : best_distance;
     }
     bits[w] = out;
-    count += std::popcount(out);
   }
   f.farthest_point = best;
   f.farthest_distance = best >= 0 ? best_distance : 0.0;
-  f.outside_count = count;
 }
 
 PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& points) {
@@ -180,7 +177,6 @@ bool PartialHull::certify(FacetId id, bool& found_outside) {
       return false;
     }
     bits[i / 64] |= std::uint64_t{1} << (i % 64);
-    ++f.outside_count;
     found_outside = true;
     if (d > f.farthest_distance || f.farthest_point < 0) {
       f.farthest_distance = d;
@@ -285,8 +281,9 @@ std::string PartialHull::validateFacetPoints(FacetId id, double slack) const {
       return os.str();
     }
   }
-  if (count != f.outside_count) {
-    os << "facet " << id << ": outside count " << f.outside_count << " != " << count;
+  if ((count > 0) != f.hasOutside()) {
+    os << "facet " << id << ": " << count << " points in its outside set, but its farthest point is "
+       << f.farthest_point;
     return os.str();
   }
   return {};

@@ -15,7 +15,7 @@
 ///  - `bool admitHorizon(std::size_t ridges)`: an engine limit on an expansion that creates
 ///    `ridges` facets (false after fail());
 ///  - `void fillNewFacet(FacetId id, FacetId visible, FacetId kept)`: the new facet's farthest
-///    point (HullFacet::farthest_point, farthest_distance, outside_count), from the deleted facet
+///    point (HullFacet::farthest_point, farthest_distance), from the deleted facet
 ///    and the kept facet across its horizon ridge;
 ///  - `bool finalizeTop(FacetId id, bool& final)`: the facet at the top of the queue has no point
 ///    above it by the engine's records; `final` true if that is certain, false if the engine found
@@ -106,10 +106,9 @@ struct HullFacet {
   std::array<FacetId, 6> neighbors{};
   /// The point of the outside set farthest above the plane, or -1 if the set is empty.
   /// (ImplicitHull keeps no sets: 0 stands for the support point of `normal`, found again when
-  /// the facet is expanded, and outside_count is then 1: "at least one".)
+  /// the facet is expanded.) No engine needs the set's size, so none counts it.
   std::int32_t farthest_point = -1;
   double farthest_distance = 0.0;  ///< its signed distance (0 when the set is empty)
-  std::int32_t outside_count = 0;  ///< size of the outside set
   bool alive = false;
   std::uint64_t serial = 0;  ///< creation number (1-based); distinguishes reused slots
   /// An upper bound of a support function h at `normal`, for keys of the form o / h(n)
