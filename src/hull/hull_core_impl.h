@@ -43,6 +43,8 @@ void HullCore<Derived>::clearHull(bool drop_slots) {
   slots_ = 0;
   free_slots_.clear();
   heap_.clear();
+  deferred_.clear();
+  offset_bound_ = std::numeric_limits<double>::infinity();
   key_refinements_ = 0;
   alive_count_ = 0;
   facets_built_ = 0;
@@ -309,6 +311,7 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
   key_levels_ = key.levels();
   offset_keyed_ = offset;
   heap_.clear();
+  deferred_.clear();  // every alive facet is queued below
   // a support bound belongs to the key that computed it
   for (std::size_t slot = 0; slot < slots_; ++slot) {
     facets_[slot].support_bound = std::numeric_limits<double>::infinity();
@@ -316,7 +319,10 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
   for (std::size_t slot = 0; slot < slots_; ++slot) {
     // keys may be costly (support queries): the time limit is checked every 256 facets
     if ((slot & 255) == 255 && pastDeadline()) return;
-    if (facets_[slot].alive) heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
+    const HullFacet& f = facets_[slot];
+    if (!f.alive) continue;
+    heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
+    if (offset) offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
   }
   std::make_heap(heap_.begin(), heap_.end(), [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
 }
@@ -521,8 +527,42 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
 
   // 3. Delete the visible facets, then order the new ones.
   for (FacetId v : visible_) freeFacet(v);
-  for (FacetId id : new_facets_) pushKey(id);
+  if (offset_keyed_) {
+    for (FacetId id : new_facets_) {
+      const HullFacet& f = facets_[static_cast<std::size_t>(id)];
+      offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
+    }
+    const double queue_at_most = offset_bound_ + consistency_eps_;
+    for (FacetId id : new_facets_) {
+      const HullFacet& f = facets_[static_cast<std::size_t>(id)];
+      if (f.offset > queue_at_most) {
+        deferred_.push_back({id, f.serial});
+      } else {
+        pushKey(id);
+      }
+    }
+  } else {
+    for (FacetId id : new_facets_) pushKey(id);
+  }
   return PartialHullStatus::kOk;
+}
+
+template <class Derived>
+bool HullCore<Derived>::queueDeferred(double below) {
+  bool queued = false;
+  std::size_t kept = 0;
+  for (const Deferred& d : deferred_) {
+    const HullFacet& f = facets_[static_cast<std::size_t>(d.facet)];
+    if (!f.alive || f.serial != d.serial) continue;
+    if (f.offset < below) {
+      pushKey(d.facet);
+      queued = true;
+    } else {
+      deferred_[kept++] = d;
+    }
+  }
+  deferred_.resize(kept);
+  return queued;
 }
 
 template <class Derived>
@@ -546,18 +586,23 @@ MinimizeResult HullCore<Derived>::resume(double stop_above) {
     }
     const FacetId top = heapTop();
     if (top == kNoFacet) {
+      if (queueDeferred(std::numeric_limits<double>::infinity())) continue;
       result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
       return result;
     }
     result.facet = top;
     result.key = heap_.front().key;
-    if (result.key > stop_above) return result;
+    if (result.key > stop_above) {
+      if (queueDeferred(result.key)) continue;  // a facet left out is below the queue's smallest
+      return result;
+    }
     if (heap_.front().level < key_levels_ - 1) {  // a bound: tighten it, re-queue
       ++key_refinements_;
       pushKey(top, heap_.front().level + 1);
       continue;
     }
     if (!facets_[static_cast<std::size_t>(top)].hasOutside()) {
+      if (queueDeferred(result.key)) continue;
       bool final = false;
       if (!derived().finalizeTop(top, final)) {
         result.status = status_;
@@ -586,6 +631,9 @@ MinimizeResult HullCore<Derived>::top() {
     return result;
   }
   result.facet = heapTop();
+  if (queueDeferred(result.facet == kNoFacet ? std::numeric_limits<double>::infinity() : heap_.front().key)) {
+    result.facet = heapTop();
+  }
   if (result.facet == kNoFacet) {
     result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
     return result;

@@ -258,6 +258,12 @@ class HullCore {
     int slot;         // the ridge is opposite visible.vertices[slot]
     FacetId kept;     // the facet across the ridge, not visible
   };
+  /// A new facet left out of the queue (see queueDeferred()); `serial` tells whether its slot
+  /// still holds it.
+  struct Deferred {
+    FacetId facet;
+    std::uint64_t serial;
+  };
   struct SubRidge {
     std::uint64_t key;  // the 4 point indices of R \ {vertex}, sorted and packed
     FacetId facet;      // the first new facet on it; kNoFacet once a second one matched it
@@ -317,6 +323,14 @@ class HullCore {
   HeapEntry keyEntry(FacetId id, int level);
   /// Pops stale entries; returns the facet with the smallest key or kNoFacet.
   FacetId heapTop();
+  /// Under an OffsetKey, addApex() queues a new facet only if its offset is at most
+  /// offset_bound_ + consistency_eps_; the others wait in deferred_ (about 4 in 5 of them, which
+  /// are never expanded). This queues every deferred facet that is still alive with an offset
+  /// below `below` (the rest stay; dead ones are dropped) and returns whether there was one.
+  /// resume() and top() call it before they report a facet as the smallest, so every answer is
+  /// the one of a queue holding every facet, whatever offset_bound_ is (docs/design.md, "Facets
+  /// left out of the queue").
+  bool queueDeferred(double below);
   /// validate()'s structural part: adjacency symmetric, each ridge shared by its two facets,
   /// normals unit, the interior point below every facet, every vertex on its facet's plane to
   /// `slack` * eps, the alive count; and the engine's validateFacetPoints for each facet.
@@ -346,6 +360,11 @@ class HullCore {
   bool offset_keyed_ = false;   // key_ is an OffsetKey (final): keyEntry() reads the offset itself
   OffsetKey offset_key_;
   std::vector<HeapEntry> heap_;
+  /// min over the facets F made since reset() of o_F + max(d_F, 0), d_F the distance of F's
+  /// farthest point: h(n_F) <= that, so it bounds the smallest offset of the full hull from above
+  /// (with outside sets as exact as their tolerance; queueDeferred() makes answers independent of it).
+  double offset_bound_ = std::numeric_limits<double>::infinity();
+  std::vector<Deferred> deferred_;
   std::size_t key_refinements_ = 0;
   std::vector<std::uint32_t> key_version_;  // per slot; heap entries carry the version
 
