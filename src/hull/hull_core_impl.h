@@ -278,6 +278,7 @@ typename HullCore<Derived>::HeapEntry HullCore<Derived>::keyEntry(FacetId id, in
   const auto slot = static_cast<std::size_t>(id);
   const HullFacet& facet = facets_[slot];
   if (offset_keyed_) return {facet.offset, id, ++key_version_[slot], 0};  // no virtual call (a finite plane)
+  if (key_reads_outside_) derived().resolveFacet(id);
   level = std::min(level, key_levels_ - 1);
   double key = level == key_levels_ - 1 ? (*key_)(facet) : key_->bound(facet, level);
   if (std::isnan(key)) key = std::numeric_limits<double>::infinity();
@@ -309,6 +310,7 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
   key_ = &key;
   if (offset && offset_keyed_) return;  // the queue is in offset order already (Q1 after containOrigin())
   key_levels_ = key.levels();
+  key_reads_outside_ = key.readsOutsideSet();
   offset_keyed_ = offset;
   heap_.clear();
   deferred_.clear();  // every alive facet is queued below
@@ -322,7 +324,9 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
     const HullFacet& f = facets_[slot];
     if (!f.alive) continue;
     heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
-    if (offset) offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
+    if (offset && f.farthest_point != kUnresolvedPoint) {
+      offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
+    }
   }
   std::make_heap(heap_.begin(), heap_.end(), [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
 }
@@ -400,6 +404,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
     ridge_stamp_ = 0;
   }
   const std::uint32_t stamp = ++ridge_stamp_;
+  const double queue_at_most = offset_bound_ + consistency_eps_;  // for offset_keyed_ (queueDeferred())
   std::size_t unmatched = 0;
   bool overmatched = false;
   const bool check_convexity = options_.check_convexity;
@@ -439,7 +444,12 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
       const double d = distance(id, kf.vertices[static_cast<std::size_t>(back)]);
       if (d > consistency_eps_) return concave(d);
     }
-    derived().fillNewFacet(id, h.visible, h.kept);
+    // a facet that will wait outside the queue gets its outside set only when something reads it
+    if (offset_keyed_ && nf.offset > queue_at_most) {
+      derived().deferNewFacet(id, h.visible, h.kept);
+    } else {
+      derived().fillNewFacet(id, h.visible, h.kept);
+    }
 
     // Adjacency among the new facets: the ridge of a new facet opposite a non-apex vertex is
     // the apex plus a 4-face (sub-ridge) of the horizon ridge, which must belong to exactly two
@@ -530,14 +540,10 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
   if (offset_keyed_) {
     for (FacetId id : new_facets_) {
       const HullFacet& f = facets_[static_cast<std::size_t>(id)];
-      offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
-    }
-    const double queue_at_most = offset_bound_ + consistency_eps_;
-    for (FacetId id : new_facets_) {
-      const HullFacet& f = facets_[static_cast<std::size_t>(id)];
-      if (f.offset > queue_at_most) {
+      if (f.farthest_point == kUnresolvedPoint) {
         deferred_.push_back({id, f.serial});
       } else {
+        offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
         pushKey(id);
       }
     }
@@ -601,6 +607,7 @@ MinimizeResult HullCore<Derived>::resume(double stop_above) {
       pushKey(top, heap_.front().level + 1);
       continue;
     }
+    derived().resolveFacet(top);
     if (!facets_[static_cast<std::size_t>(top)].hasOutside()) {
       if (queueDeferred(result.key)) continue;
       bool final = false;
@@ -634,6 +641,7 @@ MinimizeResult HullCore<Derived>::top() {
   if (queueDeferred(result.facet == kNoFacet ? std::numeric_limits<double>::infinity() : heap_.front().key)) {
     result.facet = heapTop();
   }
+  if (result.facet != kNoFacet) derived().resolveFacet(result.facet);  // callers read its outside set
   if (result.facet == kNoFacet) {
     result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
     return result;

@@ -196,6 +196,7 @@ PartialHullStatus ImplicitHull::expand(FacetId start) {
   if (iterations_ >= max_iterations_) {
     return fail(PartialHullStatus::kIterationLimit, "reached max_iterations = " + std::to_string(max_iterations_));
   }
+  resolveFacet(start);
   HullFacet& sf = facets_[static_cast<std::size_t>(start)];
   if (!sf.hasOutside()) return fail(PartialHullStatus::kNumericalFailure, "expand(): no point above the facet");
   if (pastDeadline()) return status_;
@@ -228,6 +229,7 @@ PartialHullStatus ImplicitHull::expand(FacetId start) {
 std::string ImplicitHull::validateFacetPoints(FacetId id, double slack) const {
   const HullFacet& f = facets_[static_cast<std::size_t>(id)];
   const double tol = slack * eps_;
+  if (f.farthest_point == kUnresolvedPoint) return {};  // nothing recorded yet
   const double above = support(f.normal) - f.offset;
   if (f.hasOutside() ? std::abs(above - f.farthest_distance) > tol : above > tol) {
     std::ostringstream os;

@@ -161,6 +161,7 @@ PartialHullStatus PartialHull::reset(const Eigen::Ref<const WrenchPoints>& point
 
 bool PartialHull::certify(FacetId id, bool& found_outside) {
   found_outside = false;
+  resolveFacet(id);
   HullFacet& f = facets_[static_cast<std::size_t>(id)];
   std::uint64_t* bits = outsideBits(id);
   for (std::size_t i = 0; i < points_.size(); ++i) {
@@ -193,6 +194,7 @@ PartialHullStatus PartialHull::expand(FacetId start) {
                 "reached max_iterations = " + std::to_string(max_iterations_));
   }
   ++iterations_;
+  resolveFacet(start);
   const std::int32_t apex = facets_[static_cast<std::size_t>(start)].farthest_point;
   if (apex < 0) return fail(PartialHullStatus::kNumericalFailure, "expand(): empty outside set");
   used_bits_[static_cast<std::size_t>(apex) / 64] |= std::uint64_t{1} << (apex % 64);
@@ -210,10 +212,33 @@ bool PartialHull::admitHorizon(std::size_t ridges) {
 
 void PartialHull::fillNewFacet(FacetId id, FacetId visible, FacetId kept) {
   // Outside set: conflict(R + p) is inside conflict(visible) + conflict(kept).
+  resolveFacet(visible);
+  resolveFacet(kept);
   const std::uint64_t* a = outsideBits(visible);
   const std::uint64_t* b = outsideBits(kept);
   for (std::size_t w = 0; w < words_; ++w) candidate_bits_[w] = (a[w] | b[w]) & ~used_bits_[w];
   fillOutside(id, candidate_bits_.data());
+}
+
+void PartialHull::deferNewFacet(FacetId id, FacetId visible, FacetId kept) {
+  resolveFacet(visible);
+  resolveFacet(kept);
+  const std::uint64_t* a = outsideBits(visible);
+  const std::uint64_t* b = outsideBits(kept);
+  std::uint64_t* bits = outsideBits(id);
+  for (std::size_t w = 0; w < words_; ++w) bits[w] = (a[w] | b[w]) & ~used_bits_[w];
+  HullFacet& f = facets_[static_cast<std::size_t>(id)];
+  f.farthest_point = kUnresolvedPoint;
+  f.farthest_distance = 0.0;
+}
+
+void PartialHull::resolveOutside(FacetId id) {
+  // The kept candidates, without the points that became vertices since (an alive facet has none
+  // of them above it: it would have been visible from them); the scan overwrites them in place,
+  // each word after it is read.
+  std::uint64_t* bits = outsideBits(id);
+  for (std::size_t w = 0; w < words_; ++w) bits[w] &= ~used_bits_[w];
+  fillOutside(id, bits);
 }
 
 bool PartialHull::finalizeTop(FacetId id, bool& final) {
@@ -264,6 +289,18 @@ std::string PartialHull::validateFacetPoints(FacetId id, double slack) const {
   const double tol = slack * eps_;
   const HullFacet& f = facets_[static_cast<std::size_t>(id)];
   const std::uint64_t* bits = outsideBits(id);
+  if (f.farthest_point == kUnresolvedPoint) {
+    // the bits are candidates: every point above the facet that is not a vertex must be one
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const bool used = (used_bits_[i / 64] >> (i % 64)) & 1U;
+      const bool candidate = (bits[i / 64] >> (i % 64)) & 1U;
+      if (!used && !candidate && f.normal.dot(points_[i]) - f.offset > tol) {
+        os << "facet " << id << " (outside set not computed): point " << i << " is above it but not a candidate";
+        return os.str();
+      }
+    }
+    return {};
+  }
   std::int32_t count = 0;
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const double d = f.normal.dot(points_[i]) - f.offset;

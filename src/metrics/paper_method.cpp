@@ -30,6 +30,7 @@ class Association final : public FacetKey {
     if (slot >= serial_.size() || serial_[slot] != facet.serial) return kInf;  // not associated yet
     return r_min_[slot];
   }
+  bool readsOutsideSet() const override { return false; }  // the association only
 
   void reserve(std::size_t slots) {
     if (serial_.size() < slots) {

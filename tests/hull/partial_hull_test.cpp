@@ -315,6 +315,56 @@ TEST(PartialHull, MinimumOffsetWithEarlyStopIsQhullsSmallestOffset) {
   }
 }
 
+// Under an OffsetKey, facets far above the smallest offset wait outside the queue with their
+// outside sets not computed. Whatever waits, top() and minimize() must report the smallest offset
+// of every alive facet, the minimum must be qhull's, and the later keys (here the full hull by
+// FarthestPointKey, which reads the outside sets) must see every facet.
+TEST(PartialHull, FacetsLeftOutOfTheQueueNeverHideTheSmallestOffset) {
+  std::mt19937_64 random(21);
+  PartialHull hull;
+  std::size_t waiting = 0;  // alive facets without a computed outside set, over all trials
+  int minimized = 0;
+  const auto smallestAliveOffset = [&hull]() {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (FacetId id : hull.aliveFacets()) smallest = std::min(smallest, hull.facet(id).offset);
+    return smallest;
+  };
+  for (int trial = 0; trial < 60; ++trial) {
+    const WrenchPoints points =
+        trial % 2 == 0 ? gwsLike(3 + trial % 3, 6 + trial % 4, 0.5, random) : gaussianPoints(40 + trial, random);
+    const ConvexHull reference = convexHull6(points);
+    ASSERT_EQ(reference.status, ConvexHullStatus::kOk);
+    ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
+    const PartialHullStatus inside = hull.containOrigin(1e-10);
+    ASSERT_TRUE(inside == PartialHullStatus::kOk || inside == PartialHullStatus::kOriginOutside) << hull.message();
+    const MinimizeResult top = hull.top();
+    EXPECT_EQ(top.key, smallestAliveOffset()) << "trial " << trial;
+    EXPECT_NE(hull.facet(top.facet).farthest_point, kUnresolvedPoint);
+    for (FacetId id : hull.aliveFacets()) waiting += hull.facet(id).farthest_point == kUnresolvedPoint ? 1 : 0;
+    EXPECT_EQ(hull.validate(), "") << "trial " << trial;
+    if (inside == PartialHullStatus::kOk) {  // Q1's minimum: over the facets when the origin is inside
+      const MinimizeResult r = hull.minimize(OffsetKey{});
+      ASSERT_EQ(r.status, PartialHullStatus::kOk) << hull.message();
+      ASSERT_TRUE(r.converged);
+      EXPECT_EQ(r.key, smallestAliveOffset()) << "trial " << trial;
+      EXPECT_FALSE(hull.facet(r.facet).hasOutside());
+      EXPECT_NEAR(r.key, reference.offsets.minCoeff(), 1e-12) << "trial " << trial;
+      EXPECT_EQ(hull.validate(), "") << "trial " << trial;
+      ++minimized;
+    }
+    ASSERT_EQ(hull.growToCompletion(), PartialHullStatus::kOk) << hull.message();
+    // the same hull as qhull's (compared by distinct hyperplanes: on the GWS-like sets, facets
+    // through 3 points of an ellipse are not simplicial and each side triangulates them its own way)
+    const double tol = 1e-8 * (1.0 + hull.scale());
+    EXPECT_EQ(distinctPlanes(enginePlanes(hull), tol).size(), distinctPlanes(qhullPlanes(reference), tol).size())
+        << "trial " << trial;
+    for (FacetId id : hull.aliveFacets()) EXPECT_EQ(hull.facet(id).farthest_point, -1);
+    EXPECT_EQ(hull.validate(), "") << "trial " << trial;
+  }
+  EXPECT_GT(waiting, 0U);  // the case under test happened
+  EXPECT_GT(minimized, 40);
+}
+
 TEST(PartialHull, OriginOutsideIsDetected) {
   std::mt19937_64 random(10);
   PartialHull hull;

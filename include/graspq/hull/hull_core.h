@@ -17,6 +17,10 @@
 ///  - `void fillNewFacet(FacetId id, FacetId visible, FacetId kept)`: the new facet's farthest
 ///    point (HullFacet::farthest_point, farthest_distance), from the deleted facet
 ///    and the kept facet across its horizon ridge;
+///  - `void deferNewFacet(FacetId id, FacetId visible, FacetId kept)`: as fillNewFacet, but only
+///    what computing the farthest point later takes; farthest_point is then kUnresolvedPoint;
+///  - `void resolveFacet(FacetId id)`: computes the farthest point of a facet whose farthest_point
+///    is kUnresolvedPoint (nothing otherwise);
 ///  - `bool finalizeTop(FacetId id, bool& final)`: the facet at the top of the queue has no point
 ///    above it by the engine's records; `final` true if that is certain, false if the engine found
 ///    points after all (it has updated the facet); false on failure (after fail());
@@ -97,6 +101,9 @@ using FacetId = std::int32_t;
 inline constexpr FacetId kNoFacet = -1;
 
 /// A facet of the partial hull: a 5-simplex of 6 input points.
+/// HullFacet::farthest_point of a facet whose outside set is not computed yet.
+inline constexpr std::int32_t kUnresolvedPoint = -2;
+
 struct HullFacet {
   Wrench normal = Wrench::Zero();  ///< unit, outward
   double offset = 0.0;             ///< n . x <= offset inside
@@ -107,6 +114,9 @@ struct HullFacet {
   /// The point of the outside set farthest above the plane, or -1 if the set is empty.
   /// (ImplicitHull keeps no sets: 0 stands for the support point of `normal`, found again when
   /// the facet is expanded.) No engine needs the set's size, so none counts it.
+  /// kUnresolvedPoint: not computed yet (a facet left out of the queue, see
+  /// HullCore::queueDeferred()); the engines compute it before anything reads it, and top(),
+  /// resume() and the facets they report never have it.
   std::int32_t farthest_point = -1;
   double farthest_distance = 0.0;  ///< its signed distance (0 when the set is empty)
   bool alive = false;
@@ -147,12 +157,17 @@ class FacetKey {
   virtual int levels() const { return 1; }
   /// A lower bound of operator() at `level` < levels() - 1 (later levels usually tighter).
   virtual double bound(const HullFacet& facet, int /*level*/) const { return (*this)(facet); }
+  /// Whether the key reads a facet's outside set (farthest_point, farthest_distance,
+  /// hasOutside()). If so, the engine computes the set of a facet before it keys the facet;
+  /// a key that does not lets the engine leave the sets of facets it never expands uncomputed.
+  virtual bool readsOutsideSet() const { return true; }
 };
 
 /// k(F) = o_F: for Q1 and for growing until the origin is inside.
 class OffsetKey final : public FacetKey {
  public:
   double operator()(const HullFacet& facet) const override { return facet.offset; }
+  bool readsOutsideSet() const override { return false; }
 };
 
 /// k(F) = -(distance of the farthest outside point), +inf for an empty outside set: classic
@@ -325,7 +340,8 @@ class HullCore {
   FacetId heapTop();
   /// Under an OffsetKey, addApex() queues a new facet only if its offset is at most
   /// offset_bound_ + consistency_eps_; the others wait in deferred_ (about 4 in 5 of them, which
-  /// are never expanded). This queues every deferred facet that is still alive with an offset
+  /// are never expanded), their outside sets not computed until something reads them
+  /// (Derived::deferNewFacet(), Derived::resolveFacet()). This queues every deferred facet that is still alive with an offset
   /// below `below` (the rest stay; dead ones are dropped) and returns whether there was one.
   /// resume() and top() call it before they report a facet as the smallest, so every answer is
   /// the one of a queue holding every facet, whatever offset_bound_ is (docs/design.md, "Facets
@@ -357,6 +373,7 @@ class HullCore {
 
   const FacetKey* key_ = nullptr;
   int key_levels_ = 1;          // key_->levels(), read once per setKey()
+  bool key_reads_outside_ = false;  // key_->readsOutsideSet(), read once per setKey()
   bool offset_keyed_ = false;   // key_ is an OffsetKey (final): keyEntry() reads the offset itself
   OffsetKey offset_key_;
   std::vector<HeapEntry> heap_;

@@ -104,6 +104,15 @@ class ImplicitHull : public HullCore<ImplicitHull> {
   bool admitHorizon(std::size_t /*ridges*/) { return true; }
   /// The facet's farthest point: a support query in its normal's direction.
   void fillNewFacet(FacetId id, FacetId /*visible*/, FacetId /*kept*/) { findFarthest(id); }
+  /// The support query waits until something reads the farthest point (resolveFacet()).
+  void deferNewFacet(FacetId id, FacetId /*visible*/, FacetId /*kept*/) {
+    HullFacet& f = facets_[static_cast<std::size_t>(id)];
+    f.farthest_point = kUnresolvedPoint;
+    f.farthest_distance = 0.0;
+  }
+  void resolveFacet(FacetId id) {
+    if (facets_[static_cast<std::size_t>(id)].farthest_point == kUnresolvedPoint) findFarthest(id);
+  }
   /// A facet without a point above it got that from an exact support query: it is final.
   bool finalizeTop(FacetId /*id*/, bool& final) {
     final = true;

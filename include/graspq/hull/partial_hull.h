@@ -123,6 +123,13 @@ class PartialHull : public HullCore<PartialHull> {
   void resizeSlotData(std::size_t slots) { outside_bits_.resize(slots * words_, 0); }
   bool admitHorizon(std::size_t ridges);
   void fillNewFacet(FacetId id, FacetId visible, FacetId kept);
+  /// The candidates (the union of the parents' outside sets, without vertices) kept in the
+  /// facet's own bits, scanned by resolveFacet().
+  void deferNewFacet(FacetId id, FacetId visible, FacetId kept);
+  void resolveFacet(FacetId id) {
+    if (facets_[static_cast<std::size_t>(id)].farthest_point == kUnresolvedPoint) resolveOutside(id);
+  }
+  void resolveOutside(FacetId id);
   bool finalizeTop(FacetId id, bool& final);
   std::string validateFacetPoints(FacetId id, double slack) const;
 

@@ -139,6 +139,7 @@ class SupportKey final : public FacetKey {
   /// o_F / H_level(n_F) with the support function's upper bounds, cheapest first.
   double bound(const HullFacet& facet, int level) const override;
   int levels() const override { return support_.boundLevels() + 1; }
+  bool readsOutsideSet() const override { return false; }  // the plane and its support bound only
 
  private:
   const SupportFunction& support_;
