@@ -44,6 +44,7 @@ void HullCore<Derived>::clearHull(bool drop_slots) {
   free_slots_.clear();
   heap_.clear();
   deferred_.clear();
+  deferred_min_ = std::numeric_limits<double>::infinity();
   offset_bound_ = std::numeric_limits<double>::infinity();
   key_refinements_ = 0;
   alive_count_ = 0;
@@ -314,6 +315,7 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
   offset_keyed_ = offset;
   heap_.clear();
   deferred_.clear();  // every alive facet is queued below
+  deferred_min_ = std::numeric_limits<double>::infinity();
   // a support bound belongs to the key that computed it
   for (std::size_t slot = 0; slot < slots_; ++slot) {
     facets_[slot].support_bound = std::numeric_limits<double>::infinity();
@@ -542,6 +544,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
       const HullFacet& f = facets_[static_cast<std::size_t>(id)];
       if (f.farthest_point == kUnresolvedPoint) {
         deferred_.push_back({id, f.serial});
+        deferred_min_ = std::min(deferred_min_, f.offset);
       } else {
         offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
         pushKey(id);
@@ -555,8 +558,10 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
 
 template <class Derived>
 bool HullCore<Derived>::queueDeferred(double below) {
+  if (!(below > deferred_min_)) return false;  // the common case: no scan
   bool queued = false;
   std::size_t kept = 0;
+  deferred_min_ = std::numeric_limits<double>::infinity();
   for (const Deferred& d : deferred_) {
     const HullFacet& f = facets_[static_cast<std::size_t>(d.facet)];
     if (!f.alive || f.serial != d.serial) continue;
@@ -565,6 +570,7 @@ bool HullCore<Derived>::queueDeferred(double below) {
       queued = true;
     } else {
       deferred_[kept++] = d;
+      deferred_min_ = std::min(deferred_min_, f.offset);
     }
   }
   deferred_.resize(kept);

@@ -382,6 +382,7 @@ class HullCore {
   /// (with outside sets as exact as their tolerance; queueDeferred() makes answers independent of it).
   double offset_bound_ = std::numeric_limits<double>::infinity();
   std::vector<Deferred> deferred_;
+  double deferred_min_ = std::numeric_limits<double>::infinity();  // <= every deferred offset
   std::size_t key_refinements_ = 0;
   std::vector<std::uint32_t> key_version_;  // per slot; heap entries carry the version
 
