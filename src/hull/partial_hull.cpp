@@ -211,9 +211,9 @@ bool PartialHull::admitHorizon(std::size_t ridges) {
 }
 
 void PartialHull::fillNewFacet(FacetId id, FacetId visible, FacetId kept) {
-  // Outside set: conflict(R + p) is inside conflict(visible) + conflict(kept).
-  resolveFacet(visible);
-  resolveFacet(kept);
+  // Outside set: conflict(R + p) is inside conflict(visible) + conflict(kept). A parent whose
+  // set is not computed passes on its candidates, a superset of its set: scanning more points
+  // finds the same set (or points within the tolerance that the parents' sets missed).
   const std::uint64_t* a = outsideBits(visible);
   const std::uint64_t* b = outsideBits(kept);
   for (std::size_t w = 0; w < words_; ++w) candidate_bits_[w] = (a[w] | b[w]) & ~used_bits_[w];
@@ -221,8 +221,7 @@ void PartialHull::fillNewFacet(FacetId id, FacetId visible, FacetId kept) {
 }
 
 void PartialHull::deferNewFacet(FacetId id, FacetId visible, FacetId kept) {
-  resolveFacet(visible);
-  resolveFacet(kept);
+  // the candidates of fillNewFacet(), kept in the facet's own bits instead of scanned
   const std::uint64_t* a = outsideBits(visible);
   const std::uint64_t* b = outsideBits(kept);
   std::uint64_t* bits = outsideBits(id);

@@ -123,8 +123,9 @@ class PartialHull : public HullCore<PartialHull> {
   void resizeSlotData(std::size_t slots) { outside_bits_.resize(slots * words_, 0); }
   bool admitHorizon(std::size_t ridges);
   void fillNewFacet(FacetId id, FacetId visible, FacetId kept);
-  /// The candidates (the union of the parents' outside sets, without vertices) kept in the
-  /// facet's own bits, scanned by resolveFacet().
+  /// The candidates (the union of the parents' bits, without vertices: their outside sets, or
+  /// their own candidates if those are not scanned yet) kept in the facet's own bits, scanned by
+  /// resolveFacet() when something reads the set.
   void deferNewFacet(FacetId id, FacetId visible, FacetId kept);
   void resolveFacet(FacetId id) {
     if (facets_[static_cast<std::size_t>(id)].farthest_point == kUnresolvedPoint) resolveOutside(id);
