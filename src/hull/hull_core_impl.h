@@ -446,8 +446,9 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
       const double d = distance(id, kf.vertices[static_cast<std::size_t>(back)]);
       if (d > consistency_eps_) return concave(d);
     }
-    // a facet that will wait outside the queue gets its outside set only when something reads it
-    if (offset_keyed_ && nf.offset > queue_at_most) {
+    // A facet that will wait outside the queue, or that a key which reads no outside sets
+    // queues, gets its outside set only when something reads it.
+    if (offset_keyed_ ? nf.offset > queue_at_most : !key_reads_outside_) {
       derived().deferNewFacet(id, h.visible, h.kept);
     } else {
       derived().fillNewFacet(id, h.visible, h.kept);
