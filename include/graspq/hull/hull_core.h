@@ -100,10 +100,10 @@ std::string_view toString(PartialHullStatus status);
 using FacetId = std::int32_t;
 inline constexpr FacetId kNoFacet = -1;
 
-/// A facet of the partial hull: a 5-simplex of 6 input points.
 /// HullFacet::farthest_point of a facet whose outside set is not computed yet.
 inline constexpr std::int32_t kUnresolvedPoint = -2;
 
+/// A facet of the partial hull: a 5-simplex of 6 input points.
 struct HullFacet {
   Wrench normal = Wrench::Zero();  ///< unit, outward
   double offset = 0.0;             ///< n . x <= offset inside
@@ -341,8 +341,9 @@ class HullCore {
   /// Under an OffsetKey, addApex() queues a new facet only if its offset is at most
   /// offset_bound_ + consistency_eps_; the others wait in deferred_ (about 4 in 5 of them, which
   /// are never expanded), their outside sets not computed until something reads them
-  /// (Derived::deferNewFacet(), Derived::resolveFacet()). This queues every deferred facet that is still alive with an offset
-  /// below `below` (the rest stay; dead ones are dropped) and returns whether there was one.
+  /// (Derived::deferNewFacet(), Derived::resolveFacet()). This queues every deferred facet that
+  /// is still alive with an offset below `below` (the rest stay; dead ones are dropped) and
+  /// returns whether there was one.
   /// resume() and top() call it before they report a facet as the smallest, so every answer is
   /// the one of a queue holding every facet, whatever offset_bound_ is (docs/design.md, "Facets
   /// left out of the queue").
