@@ -327,7 +327,7 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
     if (!f.alive) continue;
     heap_.push_back(keyEntry(static_cast<FacetId>(slot), 0));
     if (offset && f.farthest_point != kUnresolvedPoint) {
-      offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
+      tightenOffsetBound(f);
     }
   }
   std::make_heap(heap_.begin(), heap_.end(), [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; });
@@ -547,7 +547,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
         deferred_.push_back({id, f.serial});
         deferred_min_ = std::min(deferred_min_, f.offset);
       } else {
-        offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
+        tightenOffsetBound(f);
         pushKey(id);
       }
     }
@@ -648,11 +648,11 @@ MinimizeResult HullCore<Derived>::top() {
   if (queueDeferred(result.facet == kNoFacet ? std::numeric_limits<double>::infinity() : heap_.front().key)) {
     result.facet = heapTop();
   }
-  if (result.facet != kNoFacet) derived().resolveFacet(result.facet);  // callers read its outside set
   if (result.facet == kNoFacet) {
     result.status = fail(PartialHullStatus::kNumericalFailure, "the hull has no facets");
     return result;
   }
+  derived().resolveFacet(result.facet);  // callers read its outside set
   result.key = heap_.front().key;
   return result;
 }

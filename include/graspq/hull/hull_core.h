@@ -28,6 +28,7 @@
 ///    facet's farthest point and outside records, "" when consistent.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstddef>
@@ -348,6 +349,10 @@ class HullCore {
   /// the one of a queue holding every facet, whatever offset_bound_ is (docs/design.md, "Facets
   /// left out of the queue").
   bool queueDeferred(double below);
+  /// offset_bound_ lowered to o_F + max(d_F, 0) of a facet whose outside set is computed.
+  void tightenOffsetBound(const HullFacet& f) {
+    offset_bound_ = std::min(offset_bound_, f.offset + std::max(f.farthest_distance, 0.0));
+  }
   /// validate()'s structural part: adjacency symmetric, each ridge shared by its two facets,
   /// normals unit, the interior point below every facet, every vertex on its facet's plane to
   /// `slack` * eps, the alive count; and the engine's validateFacetPoints for each facet.
