@@ -31,96 +31,44 @@ std::atomic<std::uint64_t> instances{0};
 #define GRASPQ_INLINE
 #endif
 
-// The largest of n . x_i over `count` points stored coordinate-major (x[k][i] is coordinate k of
-// point i), and the first i attaining it. Blocks of dot products on the stack (no allocation; the
-// loop vectorizes), then their maximum.
-GRASPQ_SCAN_CLONES
-double dotMax(const double* const* x, Eigen::Index count, const double* n, Eigen::Index& position) {
-  const double* __restrict x0 = x[0];
-  const double* __restrict x1 = x[1];
-  const double* __restrict x2 = x[2];
-  const double* __restrict x3 = x[3];
-  const double* __restrict x4 = x[4];
-  const double* __restrict x5 = x[5];
-  const double n0 = n[0], n1 = n[1], n2 = n[2], n3 = n[3], n4 = n[4], n5 = n[5];
-  constexpr Eigen::Index kBlock = 64;
-  alignas(32) double dots[kBlock];
-  double best = -std::numeric_limits<double>::infinity();
-  position = -1;
-  for (Eigen::Index start = 0; start < count; start += kBlock) {
-    const Eigen::Index m = std::min(kBlock, count - start);
-    double* __restrict out = dots;
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const Eigen::Index p = start + i;
-      out[i] = n0 * x0[p] + n1 * x1[p] + n2 * x2[p] + n3 * x3[p] + n4 * x4[p] + n5 * x5[p];
-    }
-    double m0 = dots[0], m1 = dots[0], m2 = dots[0], m3 = dots[0];
-    Eigen::Index i = 1;
-    for (; i + 3 < m; i += 4) {
-      m0 = std::max(m0, dots[i]);
-      m1 = std::max(m1, dots[i + 1]);
-      m2 = std::max(m2, dots[i + 2]);
-      m3 = std::max(m3, dots[i + 3]);
-    }
-    for (; i < m; ++i) m0 = std::max(m0, dots[i]);
-    const double block_best = std::max(std::max(m0, m1), std::max(m2, m3));
-    if (block_best > best) {
-      best = block_best;
-      for (Eigen::Index k = 0; k < m; ++k) {
-        if (dots[k] == block_best) {
-          position = start + k;
-          break;
-        }
-      }
-    }
-  }
-  return best;
-}
-
-// The same maximum for the flat scan, in the field form w . n = f . g(r), g(r) = a + b x r: per
-// vertex g once (12 flops), then 5 flops per cone edge instead of 11, from half the memory.
-// `arms` holds 3 rows of `m` (tree order), `edges` 3 d rows of `m` (row 3 j + c: coordinate c of
-// edge j of each vertex). Returns the maximum and the vertex and edge attaining it first.
+// The largest value n . w over the points of `count` vertices from column `begin`, in the field
+// form w . n = f . g(r), g(r) = a + b x r: per vertex g once (12 flops), then 5 flops per cone
+// edge instead of 11, from half the memory of the 6-D points. `arms` holds 3 rows of `stride`
+// columns (tree order), `edges` 3 d rows (row 3 j + c: coordinate c of edge j of each vertex);
+// the arrays have kLanes - 1 columns of padding after the last vertex. Used by the flat scan (all
+// vertices) and by the tree's leaves (up to 8 vertices: one lane). Returns the maximum; when it
+// exceeds `floor`, also the first vertex (a column) and edge attaining it, else vertex = -1.
 //
 // Lanes of 8 vertices (two vectors of 4 where the compiler has vector types): g and the running
 // maxima of a lane stay in registers across the d edges (a block of memory between the edges
-// costs twice the instructions). Only a lane's maximum is compared with the best one; the first
-// vertex and edge attaining the best value are found once, at the end, in the first lane that
-// reached it. Each value is the same expression, ex gx + ey gy + ez gz in that order, so every
-// clone and lane width returns the same bits.
+// costs twice the instructions); a lane past the last vertex reads padding and masks it. Only a
+// lane's maximum is compared with the best one; the first vertex and edge attaining the best value
+// are found once, at the end, in the first lane that reached it. Each value is the same
+// expression, ex gx + ey gy + ez gz in that order, so every clone and lane width returns the same
+// bits, in the flat scan and at a leaf alike.
+constexpr Eigen::Index kLanes = 8;
 #if defined(__GNUC__)
 // Four doubles; GCC lets a vector type alias its element type, and aligned(8) allows any double*.
 using Lane4 = double __attribute__((vector_size(32), aligned(8)));
 #endif
 
 GRASPQ_SCAN_CLONES
-double fieldMax(const double* arms, const double* edges, Eigen::Index m, int d, const double* n, Eigen::Index& vertex,
-                int& edge) {
+double fieldMax(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n, Eigen::Index begin,
+                Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
   const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
-  constexpr Eigen::Index kLanes = 8;
+  const Eigen::Index m = stride, end = begin + count;
   const auto field = [&](Eigen::Index i, double& gx, double& gy, double& gz) {
     gx = ax + (by * arms[2 * m + i] - bz * arms[m + i]);
     gy = ay + (bz * arms[i] - bx * arms[2 * m + i]);
     gz = az + (bx * arms[m + i] - by * arms[i]);
   };
-  const auto vertexMax = [&](Eigen::Index i) {
-    double gx, gy, gz;
-    field(i, gx, gy, gz);
-    double top = -std::numeric_limits<double>::infinity();
-    for (int j = 0; j < d; ++j) {
-      const double* e = edges + 3 * j * m + i;
-      top = std::max(top, e[0] * gx + e[m] * gy + e[2 * m] * gz);
-    }
-    return top;
-  };
   double best = -std::numeric_limits<double>::infinity();
   Eigen::Index best_start = -1;
-  Eigen::Index start = 0;
 #if defined(__GNUC__)
   const double inf = std::numeric_limits<double>::infinity();
   const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
   const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
-  for (; start + kLanes <= m; start += kLanes) {
+  for (Eigen::Index start = begin; start < end; start += kLanes) {
     const auto* rx = reinterpret_cast<const Lane4*>(arms + start);
     const auto* ry = reinterpret_cast<const Lane4*>(arms + m + start);
     const auto* rz = reinterpret_cast<const Lane4*>(arms + 2 * m + start);
@@ -139,6 +87,12 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index m, int d, 
       top0 = v0 > top0 ? v0 : top0;  // std::max lane by lane (the values are finite)
       top1 = v1 > top1 ? v1 : top1;
     }
+    if (end - start < kLanes) {  // the last lane: vertices at end and after are padding
+      const double left = static_cast<double>(end - start);
+      const Lane4 low = {0.0, 1.0, 2.0, 3.0}, high = {4.0, 5.0, 6.0, 7.0}, none = {-inf, -inf, -inf, -inf};
+      top0 = low < left ? top0 : none;
+      top1 = high < left ? top1 : none;
+    }
     const Lane4 top = top0 > top1 ? top0 : top1;
     const double lane_best = std::max(std::max(top[0], top[1]), std::max(top[2], top[3]));
     if (lane_best > best) {
@@ -146,18 +100,25 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index m, int d, 
       best_start = start;
     }
   }
-#endif
-  for (; start < m; ++start) {  // the vertices after the last full lane, one at a time
-    const double top = vertexMax(start);
+#else
+  for (Eigen::Index start = begin; start < end; ++start) {  // one vertex at a time
+    double gx, gy, gz;
+    field(start, gx, gy, gz);
+    double top = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < d; ++j) {
+      const double* e = edges + 3 * j * m + start;
+      top = std::max(top, e[0] * gx + e[m] * gy + e[2 * m] * gz);
+    }
     if (top > best) {
       best = top;
       best_start = start;
     }
   }
+#endif
   vertex = -1;
   edge = -1;
-  if (best_start < 0) return best;
-  for (Eigen::Index i = best_start; i < std::min(m, best_start + kLanes) && vertex < 0; ++i) {
+  if (best_start < 0 || !(best > floor)) return best;
+  for (Eigen::Index i = best_start; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
     double gx, gy, gz;
     field(i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
@@ -260,31 +221,28 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
   nodes_.clear();
   nodes_.shrink_to_fit();
 
-  points_.resize(6, points.rows());
   order_.resize(static_cast<std::size_t>(points.rows()));
   position_.resize(order_.size());
   for (int k = 0; k < vertex_count; ++k) {
     for (int j = 0; j < d_; ++j) {
       const int original = vertices[static_cast<std::size_t>(k)] * d_ + j;
       const int position = k * d_ + j;
-      points_.col(position) = points.row(original).transpose();
       order_[static_cast<std::size_t>(position)] = original;
       position_[static_cast<std::size_t>(original)] = position;
     }
   }
-  const std::size_t flat_bytes = static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + 3 * d_) * sizeof(double);
-  // The probe runs on the tree alone (flat_ is still false), so the flat arrays are built only
-  // for an index that scans flat.
-  flat_ = size() <= options_.flat_scan_points || (flat_bytes <= options_.flat_probe_bytes && probeFavoursFlat());
-  if (flat_) {
-    flat_arms_.resize(3, vertex_count);
-    flat_edges_.resize(3 * d_, vertex_count);
-    for (int k = 0; k < vertex_count; ++k) {
-      const int v = vertices[static_cast<std::size_t>(k)];
-      flat_arms_.col(k) = arms.row(v).transpose();
-      for (int j = 0; j < d_; ++j) flat_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
-    }
+  // The field form of the points, for the leaves and the flat scan: arms and cone edges in tree
+  // order, with a lane of padding (fieldMax reads whole lanes).
+  field_arms_.setZero(3, vertex_count + kLanes - 1);
+  field_edges_.setZero(3 * d_, vertex_count + kLanes - 1);
+  for (int k = 0; k < vertex_count; ++k) {
+    const int v = vertices[static_cast<std::size_t>(k)];
+    field_arms_.col(k) = arms.row(v).transpose();
+    for (int j = 0; j < d_; ++j) field_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
   }
+  const std::size_t flat_bytes = static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + 3 * d_) * sizeof(double);
+  // The probe runs on the tree alone (flat_ is still false).
+  flat_ = size() <= options_.flat_scan_points || (flat_bytes <= options_.flat_probe_bytes && probeFavoursFlat());
 }
 
 bool SurfaceSupportIndex::probeFavoursFlat() const {
@@ -474,15 +432,6 @@ int SurfaceSupportIndex::fold(int index) {
   return group;
 }
 
-double SurfaceSupportIndex::scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const {
-  const double* rows[6];
-  for (int k = 0; k < 6; ++k) rows[k] = points_.row(k).data() + begin;
-  const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
-  Eigen::Index best_at = -1;
-  const double best = dotMax(rows, count, direction, best_at);
-  position = best_at < 0 ? -1 : static_cast<int>(begin + best_at);
-  return best;
-}
 
 SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
@@ -501,9 +450,14 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     return result;
   }
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
-    const Eigen::Index p = position_[static_cast<std::size_t>(hint)];
-    result.lower = n(0) * points_(0, p) + n(1) * points_(1, p) + n(2) * points_(2, p) + n(3) * points_(3, p) +
-                   n(4) * points_(4, p) + n(5) * points_(5, p);
+    // the hint's value in the field form, as a leaf or the flat scan computes it
+    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], i = p / d_, m = field_arms_.cols();
+    const double* r = field_arms_.data();
+    const double* e = field_edges_.data() + 3 * (p % d_) * m + i;
+    const double gx = n(0) + (n(4) * r[2 * m + i] - n(5) * r[m + i]);
+    const double gy = n(1) + (n(5) * r[i] - n(3) * r[2 * m + i]);
+    const double gz = n(2) + (n(3) * r[m + i] - n(4) * r[i]);
+    result.lower = e[0] * gx + e[m] * gy + e[2 * m] * gz;
     result.argmax = hint;
   }
   // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
@@ -513,7 +467,8 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
     Eigen::Index vertex = -1;
     int edge = -1;
-    const double value = fieldMax(flat_arms_.data(), flat_edges_.data(), flat_arms_.cols(), d_, direction, vertex, edge);
+    const double value = fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, 0,
+                                  vertexCount(), -std::numeric_limits<double>::infinity(), vertex, edge);
     const int best = static_cast<int>(vertex) * d_ + edge;
     result.nodes_visited = 1;
     result.points_scanned = size();
@@ -633,12 +588,15 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     have_current = false;
     if (current < 0) {
       const auto [first, last_vertex] = leaves_[static_cast<std::size_t>(-current - 1)];
-      int best = -1;
-      const double value = scanRange(static_cast<Eigen::Index>(first) * d_, static_cast<Eigen::Index>(last_vertex - first) * d_, n, best);
+      Eigen::Index vertex = -1;
+      int edge = -1;
+      const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
+      const double value = fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, first,
+                                    last_vertex - first, result.lower, vertex, edge);
       result.points_scanned += static_cast<std::size_t>((last_vertex - first) * d_);
       if (value > result.lower) {
         result.lower = value;
-        result.argmax = order_[static_cast<std::size_t>(best)];
+        result.argmax = order_[static_cast<std::size_t>(static_cast<int>(vertex) * d_ + edge)];
       }
       continue;
     }
@@ -677,8 +635,8 @@ double SurfaceSupportIndex::magnitude() const {
 }
 
 std::size_t SurfaceSupportIndex::memoryBytes() const {
-  return static_cast<std::size_t>(points_.size()) * sizeof(double) + 2 * order_.size() * sizeof(int) +
-         sizeof(Node) + wide_.size() * sizeof(Group) + leaves_.size() * sizeof(std::pair<int, int>) + static_cast<std::size_t>(flat_arms_.size() + flat_edges_.size()) * sizeof(double);
+  return 2 * order_.size() * sizeof(int) +
+         sizeof(Node) + wide_.size() * sizeof(Group) + leaves_.size() * sizeof(std::pair<int, int>) + static_cast<std::size_t>(field_arms_.size() + field_edges_.size()) * sizeof(double);
 }
 
 }  // namespace graspq

@@ -277,8 +277,11 @@ TEST(SurfaceSupportIndex, ProbeChoosesFlatOrTreeAndStaysExact) {
         const SurfaceSupportIndex tree(set.ows, d, set.arms, {.leaf_vertices = leaf, .flat_scan_points = 0, .flat_probe_bytes = 0});
         ASSERT_FALSE(tree.scansFlat());
         (index.scansFlat() ? chose_flat : chose_tree) += 1;
-        const std::size_t flat_bytes = static_cast<std::size_t>(groups) * (3 + 3 * d) * sizeof(double);
-        EXPECT_EQ(index.memoryBytes() - tree.memoryBytes(), index.scansFlat() ? flat_bytes : 0u);
+        // every index holds the field arrays (3 + 3 d doubles a vertex, and a lane of padding):
+        // the leaves read them as the flat scan does
+        const std::size_t field_bytes = static_cast<std::size_t>(groups + 7) * (3 + 3 * d) * sizeof(double);
+        EXPECT_EQ(index.memoryBytes(), tree.memoryBytes());
+        EXPECT_GE(tree.memoryBytes(), field_bytes);
         for (Eigen::Index j = 0; j < directions.rows(); ++j) {
           const Wrench n = directions.row(j).transpose();
           EXPECT_GE(index.query(n, 1).upper, scan(j) - 1e-13);

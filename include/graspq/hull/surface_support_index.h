@@ -39,8 +39,8 @@ struct SurfaceSupportIndexOptions {
   /// points 0.81, box.off's 2,000 0.92, oblong.off's 3,376 1.03, and worse on most larger meshes,
   /// docs/support-index.md). 0: the tree unless the probe below chooses the flat scan.
   std::size_t flat_scan_points = 2048;
-  /// Above flat_scan_points, while the flat scan's arrays ((3 + 3 d) doubles a vertex: 216 bytes
-  /// at d = 8) take at most this many bytes, the build sends 32 fixed directions through the tree
+  /// Above flat_scan_points, while the field arrays that the flat scan reads ((3 + 3 d) doubles a
+  /// vertex: 216 bytes at d = 8; every index holds them) take at most this many bytes, the build sends 32 fixed directions through the tree
   /// and keeps the flat scan for every query if the tree's estimated work (points scanned plus
   /// 200 a visit) exceeds 1.6 times the point count, the flat scan's in the same units
   /// (docs/support-index.md, "Flat or tree by probe queries"). 0: by size alone.
@@ -62,7 +62,7 @@ class SurfaceSupportIndex final : public SupportQueries {
   /// direction with a larger budget or none: the budget then counts the visits of both, and
   /// nodes_visited only the new ones.
   SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
-  std::size_t size() const override { return static_cast<std::size_t>(points_.cols()); }
+  std::size_t size() const override { return order_.size(); }
   std::size_t memoryBytes() const override;
   double magnitude() const override;
   /// Whether a query with no budget or a budget above 1 node scans every point (by size or probe).
@@ -111,15 +111,12 @@ class SurfaceSupportIndex final : public SupportQueries {
   /// The build's choice above flat_scan_points: whether the tree's work on fixed probe directions
   /// exceeds the flat scan's (the tree must be built and flat_ false; the flat arrays need not be).
   bool probeFavoursFlat() const;
-  /// The same over `count` points from tree position `begin`.
-  double scanRange(Eigen::Index begin, Eigen::Index count, const Wrench& n, int& position) const;
+  /// Vertices of the object (columns of the field arrays before the padding).
+  Eigen::Index vertexCount() const { return static_cast<Eigen::Index>(order_.size()) / d_; }
 
   SurfaceSupportIndexOptions options_;
   int d_;
   std::uint64_t serial_;  // distinguishes indexes in the per-thread cache of the last exact answer
-  // In tree order, d columns per vertex; row-major, so each coordinate is contiguous and a leaf's
-  // dot products vectorize over its points.
-  Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> points_;
   std::vector<int> order_;                            // tree position of a point -> original row
   std::vector<int> position_;                         // original row -> tree position
   Node root_;                                          // the binary root: the rounding slack, magnitude()
@@ -127,12 +124,13 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::vector<Node> nodes_;                           // the binary tree, during the build only
   std::vector<Group> wide_;
   std::vector<std::pair<int, int>> leaves_;           // vertex range of each leaf, in tree order
-  // For the flat scan only (empty unless scansFlat()): the arms and the cone edges in tree
-  // order, one row per coordinate (edges: row 3 j + c is coordinate c of edge j of each vertex).
-  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> flat_arms_;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> flat_edges_;
+  // The points in the field form (w . n = f . g(r), docs/support-index.md), which the leaves and
+  // the flat scan read: the arms and the cone edges in tree order, one row per coordinate (edges:
+  // row 3 j + c is coordinate c of edge j of each vertex), and 7 columns of zero padding.
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> field_arms_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> field_edges_;
   Eigen::Matrix3Xd mean_edges_;  // during the build only
-  bool flat_ = false;            // queries scan flat_arms_ and flat_edges_ (see scansFlat)
+  bool flat_ = false;            // queries scan every vertex of the field arrays (see scansFlat)
 };
 
 }  // namespace graspq
