@@ -36,7 +36,7 @@ std::atomic<std::uint64_t> instances{0};
 // edge instead of 11, from half the memory of the 6-D points. `arms` holds 3 rows of `stride`
 // columns (tree order), `edges` 3 d rows (row 3 j + c: coordinate c of edge j of each vertex);
 // the arrays have kLanes - 1 columns of padding after the last vertex. Used by the flat scan (all
-// vertices) and by the tree's leaves (up to 8 vertices: one lane). Returns the maximum; when it
+// vertices) and by the tree's leaves (up to 48 vertices: 6 lanes). Returns the maximum; when it
 // exceeds `floor`, also the first vertex (a column) and edge attaining it, else vertex = -1.
 //
 // Lanes of 8 vertices (two vectors of 4 where the compiler has vector types): g and the running
@@ -247,9 +247,12 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
 
 bool SurfaceSupportIndex::probeFavoursFlat() const {
   // Instructions, in points scanned at a leaf: a visit (4 node bounds, the frontier) costs about
-  // 200, a point of the flat scan about 1.6 (fitted on data/meshes, docs/support-index.md).
+  // 200; a point of the flat scan, the leaves' kernel without a leaf's set-up, is set at 0.9, which
+  // sends the symmetric grasps' round objects (the bundled ellipsoid) flat and the meshes where
+  // random grasps run faster on the tree (spool, anchor, hand and the larger ones) to the tree
+  // (docs/support-index.md, "Leaves in the field form").
   constexpr int kProbes = 32;
-  constexpr double kVisitPoints = 200.0, kFlatPoint = 1.6;
+  constexpr double kVisitPoints = 200.0, kFlatPoint = 0.9;
   // Fixed directions, normally distributed coordinates by Box-Muller from a 64-bit LCG (Knuth's
   // MMIX constants): the same on every platform.
   std::uint64_t state = 0x9E3779B97F4A7C15ull;
@@ -449,17 +452,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     result.argmax = last.argmax;
     return result;
   }
-  if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
-    // the hint's value in the field form, as a leaf or the flat scan computes it
-    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], i = p / d_, m = field_arms_.cols();
-    const double* r = field_arms_.data();
-    const double* e = field_edges_.data() + 3 * (p % d_) * m + i;
-    const double gx = n(0) + (n(4) * r[2 * m + i] - n(5) * r[m + i]);
-    const double gy = n(1) + (n(5) * r[i] - n(3) * r[2 * m + i]);
-    const double gz = n(2) + (n(3) * r[m + i] - n(4) * r[i]);
-    result.lower = e[0] * gx + e[m] * gy + e[2 * m] * gz;
-    result.argmax = hint;
-  }
+
   // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
   // vectorized pass costs less than a search that ties everywhere. A 1-node budget still gets the
   // tree's cheap root bound.
@@ -477,10 +470,21 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     last = {serial_, n, value, result.argmax};
     return result;
   }
+  if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
+    // the hint's value in the field form, as a leaf or the flat scan computes it
+    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], i = p / d_, m = field_arms_.cols();
+    const double* r = field_arms_.data();
+    const double* e = field_edges_.data() + 3 * (p % d_) * m + i;
+    const double gx = n(0) + (n(4) * r[2 * m + i] - n(5) * r[m + i]);
+    const double gy = n(1) + (n(5) * r[i] - n(3) * r[2 * m + i]);
+    const double gz = n(2) + (n(3) * r[m + i] - n(4) * r[i]);
+    result.lower = e[0] * gx + e[m] * gy + e[2 * m] * gz;
+    result.argmax = hint;
+  }
   const Eigen::Vector3d a = n.head<3>(), b = n.tail<3>();
   const double b_norm = b.norm();
-  // Rounding: the leaf scan computes 6-D dot products, so a relative slack keeps each bound an
-  // upper bound of those computed values too. It is computed once per query from the root, whose
+  // Rounding: the leaves compute f . g(r) with g(r) rounded, so a relative slack keeps each bound
+  // an upper bound of those computed values too. It is computed once per query from the root, whose
   // terms bound every node's: a node's arms lie in the root's ball (centre c, radius R), so its
   // centre (the middle of their bounding box) is within sqrt(3) R < 2 R of c and its radius below
   // 3 R; hence |g0| <= |a| + |b| (|c| + 2 R), and its box lies in the root's box.

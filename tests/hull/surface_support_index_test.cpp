@@ -327,10 +327,24 @@ TEST(SurfaceSupportIndex, PrunesMostOfAnOws) {
   const GraspedObject object(testing::ellipsoid(4, 1.0, 0.6, 0.4));  // 2562 vertices, 20496 points
   const double s = object.properties().rho;
   const WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), {0.5, 8}, s);
-  const SurfaceSupportIndex index(ows, 8, objectWrenchArms(object.mesh(), object.properties(), s));
-  std::size_t scanned = 0;
-  for (int j = 0; j < 100; ++j) scanned += index.query(randomDirection(random)).points_scanned;
-  EXPECT_LT(static_cast<double>(scanned) / 100.0, 0.05 * static_cast<double>(ows.rows()));
+  const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+  // with leaves of up to 8 vertices, a query scans under 5% of the points; with the default
+  // leaves (up to 48 vertices, 6 lanes of the scan kernel) under 25%, in fewer visits
+  const SurfaceSupportIndex small_leaves(ows, 8, arms, {.leaf_vertices = 8, .flat_scan_points = 0, .flat_probe_bytes = 0});
+  const SurfaceSupportIndex index(ows, 8, arms, {.flat_scan_points = 0, .flat_probe_bytes = 0});
+  std::size_t scanned = 0, scanned_small = 0, visits = 0, visits_small = 0;
+  for (int j = 0; j < 100; ++j) {
+    const Wrench n = randomDirection(random);
+    const SupportBound small = small_leaves.query(n), bound = index.query(n);
+    EXPECT_EQ(small.upper, bound.upper);  // the same kernel: the same bits
+    scanned_small += small.points_scanned;
+    visits_small += small.nodes_visited;
+    scanned += bound.points_scanned;
+    visits += bound.nodes_visited;
+  }
+  EXPECT_LT(static_cast<double>(scanned_small) / 100.0, 0.05 * static_cast<double>(ows.rows()));
+  EXPECT_LT(static_cast<double>(scanned) / 100.0, 0.25 * static_cast<double>(ows.rows()));
+  EXPECT_LT(visits, visits_small);
 }
 
 TEST(SurfaceSupportIndex, RejectsPointsOfTheWrongForm) {

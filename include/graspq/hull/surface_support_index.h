@@ -31,7 +31,7 @@ namespace graspq {
 
 /// Tuning of a SurfaceSupportIndex. Defaults are what the benchmarks chose.
 struct SurfaceSupportIndexOptions {
-  int leaf_vertices = 8;  ///< vertices per leaf (each with d cone edges, scanned exactly)
+  int leaf_vertices = 48;  ///< vertices per leaf, at most (each with d cone edges, scanned exactly)
   /// Up to this many points, a query with no budget or a budget above 1 node scans every point
   /// (one vectorized pass) instead of searching the tree: on a small round object nearly every
   /// point ties for the maximum and the search visits most of the tree anyway (sphere.off's 1,296
@@ -42,7 +42,7 @@ struct SurfaceSupportIndexOptions {
   /// Above flat_scan_points, while the field arrays that the flat scan reads ((3 + 3 d) doubles a
   /// vertex: 216 bytes at d = 8; every index holds them) take at most this many bytes, the build sends 32 fixed directions through the tree
   /// and keeps the flat scan for every query if the tree's estimated work (points scanned plus
-  /// 200 a visit) exceeds 1.6 times the point count, the flat scan's in the same units
+  /// 200 a visit) exceeds 0.9 times the point count, the flat scan's in the same units
   /// (docs/support-index.md, "Flat or tree by probe queries"). 0: by size alone.
   std::size_t flat_probe_bytes = std::size_t{1} << 20;
 };
