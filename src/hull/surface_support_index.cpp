@@ -53,8 +53,8 @@ using Lane4 = double __attribute__((vector_size(32), aligned(8)));
 #endif
 
 GRASPQ_SCAN_CLONES
-double fieldMax(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n, Eigen::Index begin,
-                Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
+double fieldMax(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n,
+                Eigen::Index begin, Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
   const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
   const Eigen::Index m = stride, end = begin + count;
   const auto field = [&](Eigen::Index i, double& gx, double& gy, double& gz) {
@@ -435,7 +435,6 @@ int SurfaceSupportIndex::fold(int index) {
   return group;
 }
 
-
 SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   // The last exact answer on this thread: a facet whose bound came out exact asks again, with the
@@ -452,7 +451,6 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     result.argmax = last.argmax;
     return result;
   }
-
   // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
   // vectorized pass costs less than a search that ties everywhere. A 1-node budget still gets the
   // tree's cheap root bound.
@@ -488,6 +486,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // terms bound every node's: a node's arms lie in the root's ball (centre c, radius R), so its
   // centre (the middle of their bounding box) is within sqrt(3) R < 2 R of c and its radius below
   // 3 R; hence |g0| <= |a| + |b| (|c| + 2 R), and its box lies in the root's box.
+  const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};  // for the leaves
   const Node& root = root_;
   const double c_norm = root.centre.norm(), r_root = root.radius;
   const double slack = 1e-12 * (2.0 * a.norm() + b_norm * (2.0 * c_norm + 7.0 * r_root) +
@@ -594,7 +593,6 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
       const auto [first, last_vertex] = leaves_[static_cast<std::size_t>(-current - 1)];
       Eigen::Index vertex = -1;
       int edge = -1;
-      const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
       const double value = fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, first,
                                     last_vertex - first, result.lower, vertex, edge);
       result.points_scanned += static_cast<std::size_t>((last_vertex - first) * d_);
@@ -639,8 +637,9 @@ double SurfaceSupportIndex::magnitude() const {
 }
 
 std::size_t SurfaceSupportIndex::memoryBytes() const {
-  return 2 * order_.size() * sizeof(int) +
-         sizeof(Node) + wide_.size() * sizeof(Group) + leaves_.size() * sizeof(std::pair<int, int>) + static_cast<std::size_t>(field_arms_.size() + field_edges_.size()) * sizeof(double);
+  return 2 * order_.size() * sizeof(int) + sizeof(Node) + wide_.size() * sizeof(Group) +
+         leaves_.size() * sizeof(std::pair<int, int>) +
+         static_cast<std::size_t>(field_arms_.size() + field_edges_.size()) * sizeof(double);
 }
 
 }  // namespace graspq

@@ -40,10 +40,11 @@ struct SurfaceSupportIndexOptions {
   /// docs/support-index.md). 0: the tree unless the probe below chooses the flat scan.
   std::size_t flat_scan_points = 2048;
   /// Above flat_scan_points, while the field arrays that the flat scan reads ((3 + 3 d) doubles a
-  /// vertex: 216 bytes at d = 8; every index holds them) take at most this many bytes, the build sends 32 fixed directions through the tree
-  /// and keeps the flat scan for every query if the tree's estimated work (points scanned plus
-  /// 200 a visit) exceeds 0.9 times the point count, the flat scan's in the same units
-  /// (docs/support-index.md, "Flat or tree by probe queries"). 0: by size alone.
+  /// vertex: 216 bytes at d = 8; every index holds them) take at most this many bytes, the build
+  /// sends 32 fixed directions through the tree and keeps the flat scan for every query if the
+  /// tree's estimated work (points scanned plus 200 a visit) exceeds 0.9 times the point count,
+  /// the flat scan's in the same units (docs/support-index.md, "Flat or tree by probe queries" and
+  /// "Leaves in the field form"). 0: by size alone.
   std::size_t flat_probe_bytes = std::size_t{1} << 20;
 };
 
@@ -109,7 +110,7 @@ class SurfaceSupportIndex final : public SupportQueries {
   /// The search reference of binary node `index`: a group, or a leaf (-leaf - 1).
   int reference(int index);
   /// The build's choice above flat_scan_points: whether the tree's work on fixed probe directions
-  /// exceeds the flat scan's (the tree must be built and flat_ false; the flat arrays need not be).
+  /// exceeds the flat scan's (the tree and the field arrays must be built, and flat_ false).
   bool probeFavoursFlat() const;
   /// Vertices of the object (columns of the field arrays before the padding).
   Eigen::Index vertexCount() const { return static_cast<Eigen::Index>(order_.size()) / d_; }
