@@ -48,8 +48,13 @@ std::atomic<std::uint64_t> instances{0};
 // bits, in the flat scan and at a leaf alike.
 constexpr Eigen::Index kLanes = 8;
 #if defined(__GNUC__)
-// Four doubles; GCC lets a vector type alias its element type, and aligned(8) allows any double*.
-using Lane4 = double __attribute__((vector_size(32), aligned(8)));
+// Four doubles (GCC and Clang vector types). Loaded from any double* by memcpy, which both compile
+// to one unaligned vector load: a Lane4* there would need 32-byte alignment under Clang, and a
+// leaf's lane starts at any vertex.
+using Lane4 = double __attribute__((vector_size(32)));
+#define GRASPQ_LOAD_LANE(name, pointer) \
+  Lane4 name;                           \
+  __builtin_memcpy(&name, (pointer), sizeof(Lane4))
 #endif
 
 GRASPQ_SCAN_CLONES
@@ -69,21 +74,26 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
   const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
   for (Eigen::Index start = begin; start < end; start += kLanes) {
-    const auto* rx = reinterpret_cast<const Lane4*>(arms + start);
-    const auto* ry = reinterpret_cast<const Lane4*>(arms + m + start);
-    const auto* rz = reinterpret_cast<const Lane4*>(arms + 2 * m + start);
-    const Lane4 rx0 = rx[0], rx1 = rx[1], ry0 = ry[0], ry1 = ry[1], rz0 = rz[0], rz1 = rz[1];
+    GRASPQ_LOAD_LANE(rx0, arms + start);
+    GRASPQ_LOAD_LANE(rx1, arms + start + 4);
+    GRASPQ_LOAD_LANE(ry0, arms + m + start);
+    GRASPQ_LOAD_LANE(ry1, arms + m + start + 4);
+    GRASPQ_LOAD_LANE(rz0, arms + 2 * m + start);
+    GRASPQ_LOAD_LANE(rz1, arms + 2 * m + start + 4);
     const Lane4 gx0 = vax + (vby * rz0 - vbz * ry0), gx1 = vax + (vby * rz1 - vbz * ry1);
     const Lane4 gy0 = vay + (vbz * rx0 - vbx * rz0), gy1 = vay + (vbz * rx1 - vbx * rz1);
     const Lane4 gz0 = vaz + (vbx * ry0 - vby * rx0), gz1 = vaz + (vbx * ry1 - vby * rx1);
     Lane4 top0 = {-inf, -inf, -inf, -inf}, top1 = top0;
     const double* e = edges + start;
     for (int j = 0; j < d; ++j, e += 3 * m) {
-      const auto* ex = reinterpret_cast<const Lane4*>(e);
-      const auto* ey = reinterpret_cast<const Lane4*>(e + m);
-      const auto* ez = reinterpret_cast<const Lane4*>(e + 2 * m);
-      const Lane4 v0 = ex[0] * gx0 + ey[0] * gy0 + ez[0] * gz0;
-      const Lane4 v1 = ex[1] * gx1 + ey[1] * gy1 + ez[1] * gz1;
+      GRASPQ_LOAD_LANE(ex0, e);
+      GRASPQ_LOAD_LANE(ex1, e + 4);
+      GRASPQ_LOAD_LANE(ey0, e + m);
+      GRASPQ_LOAD_LANE(ey1, e + m + 4);
+      GRASPQ_LOAD_LANE(ez0, e + 2 * m);
+      GRASPQ_LOAD_LANE(ez1, e + 2 * m + 4);
+      const Lane4 v0 = ex0 * gx0 + ey0 * gy0 + ez0 * gz0;
+      const Lane4 v1 = ex1 * gx1 + ey1 * gy1 + ez1 * gz1;
       top0 = v0 > top0 ? v0 : top0;  // std::max lane by lane (the values are finite)
       top1 = v1 > top1 ? v1 : top1;
     }
