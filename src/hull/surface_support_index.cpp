@@ -47,6 +47,20 @@ std::atomic<std::uint64_t> instances{0};
 // expression, ex gx + ey gy + ez gz in that order, so every clone and lane width returns the same
 // bits, in the flat scan and at a leaf alike.
 constexpr Eigen::Index kLanes = 8;
+
+// The value f . g(r) of edge j of the vertex in column i, one point at a time: the expressions of
+// fieldMax's lanes in the same order, so the hint, the scalar loop and the search for the
+// maximiser return the bits the lanes do.
+inline void fieldAt(const double* arms, Eigen::Index m, const double* n, Eigen::Index i, double& gx, double& gy,
+                    double& gz) {
+  gx = n[0] + (n[4] * arms[2 * m + i] - n[5] * arms[m + i]);
+  gy = n[1] + (n[5] * arms[i] - n[3] * arms[2 * m + i]);
+  gz = n[2] + (n[3] * arms[m + i] - n[4] * arms[i]);
+}
+inline double edgeValue(const double* edges, Eigen::Index m, Eigen::Index i, int j, double gx, double gy, double gz) {
+  const double* e = edges + 3 * j * m + i;
+  return e[0] * gx + e[m] * gy + e[2 * m] * gz;
+}
 #if defined(__GNUC__)
 // Four doubles (GCC and Clang vector types). Loaded from any double* by memcpy, which both compile
 // to one unaligned vector load: a Lane4* there would need 32-byte alignment under Clang, and a
@@ -60,16 +74,11 @@ using Lane4 = double __attribute__((vector_size(32)));
 GRASPQ_SCAN_CLONES
 double fieldMax(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n,
                 Eigen::Index begin, Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
-  const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
   const Eigen::Index m = stride, end = begin + count;
-  const auto field = [&](Eigen::Index i, double& gx, double& gy, double& gz) {
-    gx = ax + (by * arms[2 * m + i] - bz * arms[m + i]);
-    gy = ay + (bz * arms[i] - bx * arms[2 * m + i]);
-    gz = az + (bx * arms[m + i] - by * arms[i]);
-  };
   double best = -std::numeric_limits<double>::infinity();
   Eigen::Index best_start = -1;
 #if defined(__GNUC__)
+  const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
   const double inf = std::numeric_limits<double>::infinity();
   const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
   const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
@@ -113,12 +122,9 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
 #else
   for (Eigen::Index start = begin; start < end; ++start) {  // one vertex at a time
     double gx, gy, gz;
-    field(start, gx, gy, gz);
+    fieldAt(arms, m, n, start, gx, gy, gz);
     double top = -std::numeric_limits<double>::infinity();
-    for (int j = 0; j < d; ++j) {
-      const double* e = edges + 3 * j * m + start;
-      top = std::max(top, e[0] * gx + e[m] * gy + e[2 * m] * gz);
-    }
+    for (int j = 0; j < d; ++j) top = std::max(top, edgeValue(edges, m, start, j, gx, gy, gz));
     if (top > best) {
       best = top;
       best_start = start;
@@ -130,10 +136,9 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   if (best_start < 0 || !(best > floor)) return best;
   for (Eigen::Index i = best_start; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
     double gx, gy, gz;
-    field(i, gx, gy, gz);
+    fieldAt(arms, m, n, i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
-      const double* e = edges + 3 * j * m + i;
-      if (e[0] * gx + e[m] * gy + e[2 * m] * gz == best) {
+      if (edgeValue(edges, m, i, j, gx, gy, gz) == best) {
         vertex = i;
         edge = j;
         break;
@@ -464,8 +469,8 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
   // vectorized pass costs less than a search that ties everywhere. A 1-node budget still gets the
   // tree's cheap root bound.
+  const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};  // for fieldMax
   if (flat_ && node_budget != 1) {
-    const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
     Eigen::Index vertex = -1;
     int edge = -1;
     const double value = fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, 0,
@@ -480,13 +485,10 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   }
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
     // the hint's value in the field form, as a leaf or the flat scan computes it
-    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], i = p / d_, m = field_arms_.cols();
-    const double* r = field_arms_.data();
-    const double* e = field_edges_.data() + 3 * (p % d_) * m + i;
-    const double gx = n(0) + (n(4) * r[2 * m + i] - n(5) * r[m + i]);
-    const double gy = n(1) + (n(5) * r[i] - n(3) * r[2 * m + i]);
-    const double gz = n(2) + (n(3) * r[m + i] - n(4) * r[i]);
-    result.lower = e[0] * gx + e[m] * gy + e[2 * m] * gz;
+    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], m = field_arms_.cols();
+    double gx, gy, gz;
+    fieldAt(field_arms_.data(), m, direction, p / d_, gx, gy, gz);
+    result.lower = edgeValue(field_edges_.data(), m, p / d_, static_cast<int>(p % d_), gx, gy, gz);
     result.argmax = hint;
   }
   const Eigen::Vector3d a = n.head<3>(), b = n.tail<3>();
@@ -496,7 +498,6 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // terms bound every node's: a node's arms lie in the root's ball (centre c, radius R), so its
   // centre (the middle of their bounding box) is within sqrt(3) R < 2 R of c and its radius below
   // 3 R; hence |g0| <= |a| + |b| (|c| + 2 R), and its box lies in the root's box.
-  const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};  // for the leaves
   const Node& root = root_;
   const double c_norm = root.centre.norm(), r_root = root.radius;
   const double slack = 1e-12 * (2.0 * a.norm() + b_norm * (2.0 * c_norm + 7.0 * r_root) +
