@@ -61,6 +61,18 @@ inline double edgeValue(const double* edges, Eigen::Index m, Eigen::Index i, int
   const double* e = edges + 3 * j * m + i;
   return e[0] * gx + e[m] * gy + e[2 * m] * gz;
 }
+// The same for the paired form (SurfaceSupportIndex::paired_): row block 0 holds each vertex's
+// centre u = (f_j + f_{j+d/2}) / 2, block 1 + j the half-difference h_j = (f_j - f_{j+d/2}) / 2 for
+// j < d/2, so that f_j = u + h_j and f_{j+d/2} = u - h_j: the value is c + delta or c - delta with
+// c = u . g and delta = h_j . g, as fieldMaxPaired's lanes compute it.
+inline double pairedEdgeValue(const double* edges, Eigen::Index m, Eigen::Index i, int j, int d, double gx, double gy,
+                              double gz) {
+  const int half = d / 2;
+  const double c = edges[i] * gx + edges[m + i] * gy + edges[2 * m + i] * gz;
+  const double* h = edges + 3 * (1 + j % half) * m + i;
+  const double delta = h[0] * gx + h[m] * gy + h[2 * m] * gz;
+  return j < half ? c + delta : c - delta;
+}
 #if defined(__GNUC__)
 // Four doubles (GCC and Clang vector types). Loaded from any double* by memcpy, which both compile
 // to one unaligned vector load: a Lane4* there would need 32-byte alignment under Clang, and a
@@ -134,16 +146,139 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   vertex = -1;
   edge = -1;
   if (best_start < 0 || !(best > floor)) return best;
+  Eigen::Index vertex_fallback = best_start;
+  int edge_fallback = 0;
+  // The lanes and this loop compute the same expressions, so some point equals best; should a
+  // compiler contract them differently, the lane's largest point is taken instead.
+  double nearest = -std::numeric_limits<double>::infinity();
   for (Eigen::Index i = best_start; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
     double gx, gy, gz;
     fieldAt(arms, m, n, i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
-      if (edgeValue(edges, m, i, j, gx, gy, gz) == best) {
+      const double value = edgeValue(edges, m, i, j, gx, gy, gz);
+      if (value == best) {
         vertex = i;
         edge = j;
         break;
       }
+      if (value > nearest) {
+        nearest = value;
+        vertex_fallback = i;
+        edge_fallback = j;
+      }
     }
+  }
+  if (vertex < 0) {
+    vertex = vertex_fallback;
+    edge = edge_fallback;
+  }
+  return best;
+}
+
+// fieldMax for the paired form (pairedEdgeValue): the maximum over a vertex's 2 k edges u +- h_j is
+// c + max_j |delta_j| with c = u . g and delta_j = h_j . g, since rounding is monotone and
+// c + (-delta) is c - delta to the bit. Per lane of 8 vertices: 3 + 3 k rows read instead of 6 k,
+// k + 1 products instead of 2 k.
+GRASPQ_SCAN_CLONES
+double fieldMaxPaired(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n,
+                      Eigen::Index begin, Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
+  const Eigen::Index m = stride, end = begin + count;
+  const int half = d / 2;
+  double best = -std::numeric_limits<double>::infinity();
+  Eigen::Index best_start = -1;
+#if defined(__GNUC__)
+  const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
+  const double inf = std::numeric_limits<double>::infinity();
+  const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
+  const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
+  for (Eigen::Index start = begin; start < end; start += kLanes) {
+    GRASPQ_LOAD_LANE(rx0, arms + start);
+    GRASPQ_LOAD_LANE(rx1, arms + start + 4);
+    GRASPQ_LOAD_LANE(ry0, arms + m + start);
+    GRASPQ_LOAD_LANE(ry1, arms + m + start + 4);
+    GRASPQ_LOAD_LANE(rz0, arms + 2 * m + start);
+    GRASPQ_LOAD_LANE(rz1, arms + 2 * m + start + 4);
+    const Lane4 gx0 = vax + (vby * rz0 - vbz * ry0), gx1 = vax + (vby * rz1 - vbz * ry1);
+    const Lane4 gy0 = vay + (vbz * rx0 - vbx * rz0), gy1 = vay + (vbz * rx1 - vbx * rz1);
+    const Lane4 gz0 = vaz + (vbx * ry0 - vby * rx0), gz1 = vaz + (vbx * ry1 - vby * rx1);
+    const double* e = edges + start;
+    GRASPQ_LOAD_LANE(ux0, e);
+    GRASPQ_LOAD_LANE(ux1, e + 4);
+    GRASPQ_LOAD_LANE(uy0, e + m);
+    GRASPQ_LOAD_LANE(uy1, e + m + 4);
+    GRASPQ_LOAD_LANE(uz0, e + 2 * m);
+    GRASPQ_LOAD_LANE(uz1, e + 2 * m + 4);
+    const Lane4 c0 = ux0 * gx0 + uy0 * gy0 + uz0 * gz0;
+    const Lane4 c1 = ux1 * gx1 + uy1 * gy1 + uz1 * gz1;
+    Lane4 top0 = {0.0, 0.0, 0.0, 0.0}, top1 = top0;  // the largest |delta| (at least 0)
+    e += 3 * m;
+    for (int j = 0; j < half; ++j, e += 3 * m) {
+      GRASPQ_LOAD_LANE(hx0, e);
+      GRASPQ_LOAD_LANE(hx1, e + 4);
+      GRASPQ_LOAD_LANE(hy0, e + m);
+      GRASPQ_LOAD_LANE(hy1, e + m + 4);
+      GRASPQ_LOAD_LANE(hz0, e + 2 * m);
+      GRASPQ_LOAD_LANE(hz1, e + 2 * m + 4);
+      const Lane4 v0 = hx0 * gx0 + hy0 * gy0 + hz0 * gz0;
+      const Lane4 v1 = hx1 * gx1 + hy1 * gy1 + hz1 * gz1;
+      const Lane4 a0 = v0 > -v0 ? v0 : -v0, a1 = v1 > -v1 ? v1 : -v1;
+      top0 = a0 > top0 ? a0 : top0;
+      top1 = a1 > top1 ? a1 : top1;
+    }
+    Lane4 value0 = c0 + top0, value1 = c1 + top1;
+    if (end - start < kLanes) {  // the last lane: vertices at end and after are padding
+      const double left = static_cast<double>(end - start);
+      const Lane4 low = {0.0, 1.0, 2.0, 3.0}, high = {4.0, 5.0, 6.0, 7.0}, none = {-inf, -inf, -inf, -inf};
+      value0 = low < left ? value0 : none;
+      value1 = high < left ? value1 : none;
+    }
+    const Lane4 top = value0 > value1 ? value0 : value1;
+    const double lane_best = std::max(std::max(top[0], top[1]), std::max(top[2], top[3]));
+    if (lane_best > best) {
+      best = lane_best;
+      best_start = start;
+    }
+  }
+#else
+  for (Eigen::Index start = begin; start < end; ++start) {  // one vertex at a time
+    double gx, gy, gz;
+    fieldAt(arms, m, n, start, gx, gy, gz);
+    double top = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < d; ++j) top = std::max(top, pairedEdgeValue(edges, m, start, j, d, gx, gy, gz));
+    if (top > best) {
+      best = top;
+      best_start = start;
+    }
+  }
+#endif
+  vertex = -1;
+  edge = -1;
+  if (best_start < 0 || !(best > floor)) return best;
+  Eigen::Index vertex_fallback = best_start;
+  int edge_fallback = 0;
+  // The lanes and this loop compute the same expressions, so some point equals best; should a
+  // compiler contract them differently, the lane's largest point is taken instead.
+  double nearest = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = best_start; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
+    double gx, gy, gz;
+    fieldAt(arms, m, n, i, gx, gy, gz);
+    for (int j = 0; j < d; ++j) {
+      const double value = pairedEdgeValue(edges, m, i, j, d, gx, gy, gz);
+      if (value == best) {
+        vertex = i;
+        edge = j;
+        break;
+      }
+      if (value > nearest) {
+        nearest = value;
+        vertex_fallback = i;
+        edge_fallback = j;
+      }
+    }
+  }
+  if (vertex < 0) {
+    vertex = vertex_fallback;
+    edge = edge_fallback;
   }
   return best;
 }
@@ -248,14 +383,36 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
   }
   // The field form of the points, for the leaves and the flat scan: arms and cone edges in tree
   // order, with a lane of padding (fieldMax reads whole lanes).
+  // With an even d whose edges come in opposite pairs about a centre (f_j + f_{j+d/2} the same for
+  // every j, as the cones of friction_cone.h are), the paired form: the centre and the d/2
+  // half-differences (pairedEdgeValue), about two thirds of the memory and of the scan's work.
+  const int half = d_ / 2;
+  paired_ = d_ % 2 == 0;
+  for (int v = 0; v < vertex_count && paired_; ++v) {
+    const Eigen::Vector3d sum = points.row(v * d_).head<3>() + points.row(v * d_ + half).head<3>();
+    for (int j = 1; j < half && paired_; ++j) {
+      const Eigen::Vector3d other = points.row(v * d_ + j).head<3>() + points.row(v * d_ + j + half).head<3>();
+      paired_ = (other - sum).cwiseAbs().maxCoeff() <= 1e-14;  // unit edges: a few roundings
+    }
+  }
   field_arms_.setZero(3, vertex_count + kLanes - 1);
-  field_edges_.setZero(3 * d_, vertex_count + kLanes - 1);
+  field_edges_.setZero(paired_ ? 3 * (1 + half) : 3 * d_, vertex_count + kLanes - 1);
   for (int k = 0; k < vertex_count; ++k) {
     const int v = vertices[static_cast<std::size_t>(k)];
     field_arms_.col(k) = arms.row(v).transpose();
-    for (int j = 0; j < d_; ++j) field_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
+    if (paired_) {
+      field_edges_.block(0, k, 3, 1) =
+          0.5 * (points.row(v * d_).head<3>() + points.row(v * d_ + half).head<3>()).transpose();
+      for (int j = 0; j < half; ++j) {
+        field_edges_.block(3 * (1 + j), k, 3, 1) =
+            0.5 * (points.row(v * d_ + j).head<3>() - points.row(v * d_ + j + half).head<3>()).transpose();
+      }
+    } else {
+      for (int j = 0; j < d_; ++j) field_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
+    }
   }
-  const std::size_t flat_bytes = static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + 3 * d_) * sizeof(double);
+  const std::size_t flat_bytes =
+      static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + field_edges_.rows()) * sizeof(double);
   // The probe runs on the tree alone (flat_ is still false).
   flat_ = size() <= options_.flat_scan_points || (flat_bytes <= options_.flat_probe_bytes && probeFavoursFlat());
 }
@@ -473,8 +630,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   if (flat_ && node_budget != 1) {
     Eigen::Index vertex = -1;
     int edge = -1;
-    const double value = fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, 0,
-                                  vertexCount(), -std::numeric_limits<double>::infinity(), vertex, edge);
+    const double value = scanField(direction, 0, vertexCount(), -std::numeric_limits<double>::infinity(), vertex, edge);
     const int best = static_cast<int>(vertex) * d_ + edge;
     result.nodes_visited = 1;
     result.points_scanned = size();
@@ -488,7 +644,10 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     const Eigen::Index p = position_[static_cast<std::size_t>(hint)], m = field_arms_.cols();
     double gx, gy, gz;
     fieldAt(field_arms_.data(), m, direction, p / d_, gx, gy, gz);
-    result.lower = edgeValue(field_edges_.data(), m, p / d_, static_cast<int>(p % d_), gx, gy, gz);
+    const auto i = p / d_;
+    const int j = static_cast<int>(p % d_);
+    result.lower = paired_ ? pairedEdgeValue(field_edges_.data(), m, i, j, d_, gx, gy, gz)
+                           : edgeValue(field_edges_.data(), m, i, j, gx, gy, gz);
     result.argmax = hint;
   }
   const Eigen::Vector3d a = n.head<3>(), b = n.tail<3>();
@@ -604,8 +763,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
       const auto [first, last_vertex] = leaves_[static_cast<std::size_t>(-current - 1)];
       Eigen::Index vertex = -1;
       int edge = -1;
-      const double value = fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, first,
-                                    last_vertex - first, result.lower, vertex, edge);
+      const double value = scanField(direction, first, last_vertex - first, result.lower, vertex, edge);
       result.points_scanned += static_cast<std::size_t>((last_vertex - first) * d_);
       if (value > result.lower) {
         result.lower = value;
@@ -641,6 +799,14 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   result.upper = result.lower;
   last = {serial_, n, result.lower, result.argmax};
   return result;
+}
+
+double SurfaceSupportIndex::scanField(const double* direction, Eigen::Index begin, Eigen::Index count, double floor,
+                                      Eigen::Index& vertex, int& edge) const {
+  return paired_ ? fieldMaxPaired(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, begin,
+                                  count, floor, vertex, edge)
+                 : fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, begin, count,
+                            floor, vertex, edge);
 }
 
 double SurfaceSupportIndex::magnitude() const {

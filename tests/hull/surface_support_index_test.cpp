@@ -69,6 +69,66 @@ TEST(SurfaceSupportIndex, ExactOnDataMeshes) {
   }
 }
 
+// Friction cones of even d are stored as opposite pairs (a centre and d/2 half-differences), odd d
+// and cones whose edges are not opposite in pairs as they are; every form, flat or tree, is exact.
+TEST(SurfaceSupportIndex, PairedFormForOppositeEdgesAndExactInEveryForm) {
+  std::mt19937_64 random(37);
+  const GraspedObject object(testing::ellipsoid(2, 1.0, 0.6, 0.4));
+  const double s = object.properties().rho;
+  const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+  const auto check = [&](const WrenchPoints& ows, int d, bool paired) {
+    WrenchPoints directions(60, 6);
+    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+      Wrench n = randomDirection(random);
+      if (j % 3 == 1) n.tail<3>() *= 1e-3;
+      if (j % 3 == 2) n.head<3>() *= 1e-3;
+      directions.row(j) = n.normalized().transpose();
+    }
+    const Eigen::VectorXd scan = supportFunction(ows, directions);
+    const double tolerance = 1e-13 * (1.0 + ows.cwiseAbs().maxCoeff());
+    const SurfaceSupportIndex flat(ows, d, arms, {.flat_scan_points = static_cast<std::size_t>(ows.rows())});
+    const SurfaceSupportIndex tree(ows, d, arms, {.leaf_vertices = 8, .flat_scan_points = 0, .flat_probe_bytes = 0});
+    ASSERT_TRUE(flat.scansFlat());
+    ASSERT_FALSE(tree.scansFlat());
+    EXPECT_EQ(flat.pairedForm(), paired);
+    EXPECT_EQ(tree.pairedForm(), paired);
+    // the field arrays: arms and the edges' rows (3 + 3 d/2 paired, 3 d otherwise) a vertex
+    const auto columns = static_cast<std::size_t>(arms.rows() + 7);
+    const std::size_t field_bytes = columns * (3 + (paired ? 3 + 3 * (d / 2) : 3 * d)) * sizeof(double);
+    EXPECT_GE(tree.memoryBytes(), field_bytes);
+    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+      const Wrench n = directions.row(j).transpose();
+      for (const SurfaceSupportIndex* index : {&flat, &tree}) {
+        const int hint = static_cast<int>(random() % static_cast<unsigned>(ows.rows()));
+        const SupportBound exact = index->query(n, 0, j % 2 == 0 ? hint : -1);
+        ASSERT_TRUE(exact.exact());
+        EXPECT_NEAR(exact.upper, scan(j), tolerance) << "d " << d << " direction " << j;
+        EXPECT_NEAR(ows.row(exact.argmax).dot(n.transpose()), scan(j), tolerance);
+        EXPECT_GE(index->query(n, 2).upper, scan(j) - tolerance);
+      }
+    }
+  };
+  for (int d : {3, 4, 5, 6, 7, 8, 16}) {
+    SCOPED_TRACE("friction cone, d = " + std::to_string(d));
+    check(objectWrenchPoints(object.mesh(), object.properties(), {0.5, d}, s), d, d % 2 == 0);
+  }
+  // Even d whose edges are not opposite in pairs: the angles jittered, vertex by vertex.
+  const int d = 8;
+  WrenchPoints irregular(arms.rows() * d, 6);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (Eigen::Index k = 0; k < arms.rows(); ++k) {
+    const Eigen::Vector3d r = arms.row(k).transpose(), u = -r.normalized();
+    const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
+    for (int j = 0; j < d; ++j) {
+      const double th = 2.0 * M_PI * j / d + jitter(random);
+      const Eigen::Vector3d f = (u + 0.5 * (std::cos(th) * t1 + std::sin(th) * t2)).normalized();
+      irregular.row(k * d + j) << f.transpose(), r.cross(f).transpose();
+    }
+  }
+  SCOPED_TRACE("irregular cones, d = 8");
+  check(irregular, d, false);
+}
+
 // Groups of d edges that share an arm, with arms repeated across groups and normals unrelated to
 // the arms (a "face" OWS, or a round object whose points nearly all tie): exact for every leaf size,
 // bounded searches bound from above.
@@ -277,9 +337,10 @@ TEST(SurfaceSupportIndex, ProbeChoosesFlatOrTreeAndStaysExact) {
         const SurfaceSupportIndex tree(set.ows, d, set.arms, {.leaf_vertices = leaf, .flat_scan_points = 0, .flat_probe_bytes = 0});
         ASSERT_FALSE(tree.scansFlat());
         (index.scansFlat() ? chose_flat : chose_tree) += 1;
-        // every index holds the field arrays (3 + 3 d doubles a vertex, and a lane of padding):
-        // the leaves read them as the flat scan does
-        const std::size_t field_bytes = static_cast<std::size_t>(groups + 7) * (3 + 3 * d) * sizeof(double);
+        // every index holds the field arrays (3 + 3 + 3 d/2 doubles a vertex for these cones of
+        // opposite edges, and a lane of padding): the leaves read them as the flat scan does
+        ASSERT_TRUE(tree.pairedForm());
+        const std::size_t field_bytes = static_cast<std::size_t>(groups + 7) * (6 + 3 * (d / 2)) * sizeof(double);
         EXPECT_EQ(index.memoryBytes(), tree.memoryBytes());
         EXPECT_GE(tree.memoryBytes(), field_bytes);
         for (Eigen::Index j = 0; j < directions.rows(); ++j) {

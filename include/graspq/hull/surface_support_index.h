@@ -68,6 +68,9 @@ class SurfaceSupportIndex final : public SupportQueries {
   double magnitude() const override;
   /// Whether a query with no budget or a budget above 1 node scans every point (by size or probe).
   bool scansFlat() const { return flat_; }
+  /// Whether the cone edges are stored as opposite pairs (even d, f_j + f_{j+d/2} the same for every
+  /// j of a vertex, as friction cones are): the scans then read the centre and d/2 half-differences.
+  bool pairedForm() const { return paired_; }
   /// Nodes of the search tree: groups of up to 4 children bounded together, and leaves.
   std::size_t nodeCount() const { return wide_.size() + leaves_.size(); }
 
@@ -112,6 +115,10 @@ class SurfaceSupportIndex final : public SupportQueries {
   /// The build's choice above flat_scan_points: whether the tree's work on fixed probe directions
   /// exceeds the flat scan's (the tree and the field arrays must be built, and flat_ false).
   bool probeFavoursFlat() const;
+  /// The largest point value of `count` vertices from column `begin` of the field arrays (the leaf
+  /// or flat kernel of the arrays' form); vertex and edge of the first maximiser when above floor.
+  double scanField(const double* direction, Eigen::Index begin, Eigen::Index count, double floor,
+                   Eigen::Index& vertex, int& edge) const;
   /// Vertices of the object (columns of the field arrays before the padding).
   Eigen::Index vertexCount() const { return static_cast<Eigen::Index>(order_.size()) / d_; }
 
@@ -127,11 +134,14 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::vector<std::pair<int, int>> leaves_;           // vertex range of each leaf, in tree order
   // The points in the field form (w . n = f . g(r), docs/support-index.md), which the leaves and
   // the flat scan read: the arms and the cone edges in tree order, one row per coordinate (edges:
-  // row 3 j + c is coordinate c of edge j of each vertex), and 7 columns of zero padding.
+  // row 3 j + c is coordinate c of edge j of each vertex; in the paired form, block 0 the centre
+  // of the opposite edges and block 1 + j the half-difference of edges j and j + d/2), and 7
+  // columns of zero padding.
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> field_arms_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> field_edges_;
   Eigen::Matrix3Xd mean_edges_;  // during the build only
   bool flat_ = false;            // queries scan every vertex of the field arrays (see scansFlat)
+  bool paired_ = false;          // field_edges_ in the paired form (even d, opposite edges)
 };
 
 }  // namespace graspq
