@@ -92,6 +92,7 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
 #if defined(__GNUC__)
   const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
   const double inf = std::numeric_limits<double>::infinity();
+  double best_lane[kLanes];  // the maxima of the vertices of the lane that holds the best value
   const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
   const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
   for (Eigen::Index start = begin; start < end; start += kLanes) {
@@ -129,6 +130,8 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
     if (lane_best > best) {
       best = lane_best;
       best_start = start;
+      __builtin_memcpy(best_lane, &top0, sizeof(Lane4));
+      __builtin_memcpy(best_lane + 4, &top1, sizeof(Lane4));
     }
   }
 #else
@@ -148,10 +151,14 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   if (best_start < 0 || !(best > floor)) return best;
   Eigen::Index vertex_fallback = best_start;
   int edge_fallback = 0;
+  Eigen::Index from = best_start;  // the first vertex whose maximum is best
+#if defined(__GNUC__)
+  while (from < best_start + kLanes - 1 && best_lane[from - best_start] != best) ++from;
+#endif
   // The lanes and this loop compute the same expressions, so some point equals best; should a
   // compiler contract them differently, the lane's largest point is taken instead.
   double nearest = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = best_start; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
+  for (Eigen::Index i = from; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
     double gx, gy, gz;
     fieldAt(arms, m, n, i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
@@ -189,6 +196,7 @@ double fieldMaxPaired(const double* arms, const double* edges, Eigen::Index stri
 #if defined(__GNUC__)
   const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
   const double inf = std::numeric_limits<double>::infinity();
+  double best_lane[kLanes];  // the maxima of the vertices of the lane that holds the best value
   const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
   const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
   for (Eigen::Index start = begin; start < end; start += kLanes) {
@@ -237,6 +245,8 @@ double fieldMaxPaired(const double* arms, const double* edges, Eigen::Index stri
     if (lane_best > best) {
       best = lane_best;
       best_start = start;
+      __builtin_memcpy(best_lane, &value0, sizeof(Lane4));
+      __builtin_memcpy(best_lane + 4, &value1, sizeof(Lane4));
     }
   }
 #else
@@ -256,10 +266,14 @@ double fieldMaxPaired(const double* arms, const double* edges, Eigen::Index stri
   if (best_start < 0 || !(best > floor)) return best;
   Eigen::Index vertex_fallback = best_start;
   int edge_fallback = 0;
+  Eigen::Index from = best_start;  // the first vertex whose maximum is best
+#if defined(__GNUC__)
+  while (from < best_start + kLanes - 1 && best_lane[from - best_start] != best) ++from;
+#endif
   // The lanes and this loop compute the same expressions, so some point equals best; should a
   // compiler contract them differently, the lane's largest point is taken instead.
   double nearest = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = best_start; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
+  for (Eigen::Index i = from; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
     double gx, gy, gz;
     fieldAt(arms, m, n, i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
