@@ -39,8 +39,9 @@ struct SurfaceSupportIndexOptions {
   /// points 0.81, box.off's 2,000 0.92, oblong.off's 3,376 1.03, and worse on most larger meshes,
   /// docs/support-index.md). 0: the tree unless the probe below chooses the flat scan.
   std::size_t flat_scan_points = 2048;
-  /// Above flat_scan_points, while the field arrays that the flat scan reads ((3 + 3 d) doubles a
-  /// vertex: 216 bytes at d = 8; every index holds them) take at most this many bytes, the build
+  /// Above flat_scan_points, while the field arrays that the flat scan reads (3 + 3 + 3 d/2 doubles
+  /// a vertex for cones of opposite edges, 144 bytes at d = 8, else 3 + 3 d; every index holds
+  /// them) take at most this many bytes, the build
   /// sends 32 fixed directions through the tree and keeps the flat scan for every query if the
   /// tree's estimated work (points scanned plus 200 a visit) exceeds 0.9 times the point count,
   /// the flat scan's in the same units (docs/support-index.md, "Flat or tree by probe queries" and
