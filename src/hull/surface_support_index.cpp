@@ -83,9 +83,22 @@ using Lane4 = double __attribute__((vector_size(32)));
   __builtin_memcpy(&name, (pointer), sizeof(Lane4))
 #endif
 
-GRASPQ_SCAN_CLONES
-double fieldMax(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n,
-                Eigen::Index begin, Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
+// The value of edge j of the vertex in column i, in the form of the edge arrays.
+template <bool kPaired>
+inline double formEdgeValue(const double* edges, Eigen::Index m, Eigen::Index i, int j, int d, double gx, double gy,
+                            double gz) {
+  if constexpr (kPaired) return pairedEdgeValue(edges, m, i, j, d, gx, gy, gz);
+  else return edgeValue(edges, m, i, j, gx, gy, gz);
+}
+
+// The kernel of fieldMax and fieldMaxPaired, inlined into each of their clones. In the paired form
+// (pairedEdgeValue) a vertex's maximum over its 2 k edges u +- h_j is c + max_j |delta_j| with
+// c = u . g and delta_j = h_j . g, since rounding is monotone and c + (-delta) is c - delta to the
+// bit: per lane of 8 vertices 3 + 3 k rows read instead of 6 k, k + 1 products instead of 2 k.
+template <bool kPaired>
+GRASPQ_INLINE inline double fieldMaxIn(const double* arms, const double* edges, Eigen::Index stride, int d,
+                                       const double* n, Eigen::Index begin, Eigen::Index count, double floor,
+                                       Eigen::Index& vertex, int& edge) {
   const Eigen::Index m = stride, end = begin + count;
   double best = -std::numeric_limits<double>::infinity();
   Eigen::Index best_start = -1;
@@ -105,19 +118,41 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
     const Lane4 gx0 = vax + (vby * rz0 - vbz * ry0), gx1 = vax + (vby * rz1 - vbz * ry1);
     const Lane4 gy0 = vay + (vbz * rx0 - vbx * rz0), gy1 = vay + (vbz * rx1 - vbx * rz1);
     const Lane4 gz0 = vaz + (vbx * ry0 - vby * rx0), gz1 = vaz + (vbx * ry1 - vby * rx1);
-    Lane4 top0 = {-inf, -inf, -inf, -inf}, top1 = top0;
     const double* e = edges + start;
-    for (int j = 0; j < d; ++j, e += 3 * m) {
-      GRASPQ_LOAD_LANE(ex0, e);
-      GRASPQ_LOAD_LANE(ex1, e + 4);
-      GRASPQ_LOAD_LANE(ey0, e + m);
-      GRASPQ_LOAD_LANE(ey1, e + m + 4);
-      GRASPQ_LOAD_LANE(ez0, e + 2 * m);
-      GRASPQ_LOAD_LANE(ez1, e + 2 * m + 4);
-      const Lane4 v0 = ex0 * gx0 + ey0 * gy0 + ez0 * gz0;
-      const Lane4 v1 = ex1 * gx1 + ey1 * gy1 + ez1 * gz1;
-      top0 = v0 > top0 ? v0 : top0;  // std::max lane by lane (the values are finite)
-      top1 = v1 > top1 ? v1 : top1;
+    // The value of the 3 rows at e (an edge, a centre or a half-difference) for both vectors.
+    const auto rows = [&](const double* at, Lane4& v0, Lane4& v1) GRASPQ_INLINE {
+      GRASPQ_LOAD_LANE(ex0, at);
+      GRASPQ_LOAD_LANE(ex1, at + 4);
+      GRASPQ_LOAD_LANE(ey0, at + m);
+      GRASPQ_LOAD_LANE(ey1, at + m + 4);
+      GRASPQ_LOAD_LANE(ez0, at + 2 * m);
+      GRASPQ_LOAD_LANE(ez1, at + 2 * m + 4);
+      v0 = ex0 * gx0 + ey0 * gy0 + ez0 * gz0;
+      v1 = ex1 * gx1 + ey1 * gy1 + ez1 * gz1;
+    };
+    Lane4 top0, top1;
+    if constexpr (kPaired) {
+      Lane4 c0, c1;
+      rows(e, c0, c1);
+      Lane4 abs0 = {0.0, 0.0, 0.0, 0.0}, abs1 = abs0;  // the largest |delta| (at least 0)
+      for (int j = 0; j < d / 2; ++j) {
+        Lane4 v0, v1;
+        rows(e + 3 * (1 + j) * m, v0, v1);
+        const Lane4 a0 = v0 > -v0 ? v0 : -v0, a1 = v1 > -v1 ? v1 : -v1;
+        abs0 = a0 > abs0 ? a0 : abs0;
+        abs1 = a1 > abs1 ? a1 : abs1;
+      }
+      top0 = c0 + abs0;
+      top1 = c1 + abs1;
+    } else {
+      top0 = Lane4{-inf, -inf, -inf, -inf};
+      top1 = top0;
+      for (int j = 0; j < d; ++j) {
+        Lane4 v0, v1;
+        rows(e + 3 * j * m, v0, v1);
+        top0 = v0 > top0 ? v0 : top0;  // std::max lane by lane (the values are finite)
+        top1 = v1 > top1 ? v1 : top1;
+      }
     }
     if (end - start < kLanes) {  // the last lane: vertices at end and after are padding
       const double left = static_cast<double>(end - start);
@@ -139,7 +174,7 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
     double gx, gy, gz;
     fieldAt(arms, m, n, start, gx, gy, gz);
     double top = -std::numeric_limits<double>::infinity();
-    for (int j = 0; j < d; ++j) top = std::max(top, edgeValue(edges, m, start, j, gx, gy, gz));
+    for (int j = 0; j < d; ++j) top = std::max(top, formEdgeValue<kPaired>(edges, m, start, j, d, gx, gy, gz));
     if (top > best) {
       best = top;
       best_start = start;
@@ -149,8 +184,6 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   vertex = -1;
   edge = -1;
   if (best_start < 0 || !(best > floor)) return best;
-  Eigen::Index vertex_fallback = best_start;
-  int edge_fallback = 0;
   Eigen::Index from = best_start;  // the first vertex whose maximum is best
 #if defined(__GNUC__)
   while (from < best_start + kLanes - 1 && best_lane[from - best_start] != best) ++from;
@@ -158,11 +191,13 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   // The lanes and this loop compute the same expressions, so some point equals best; should a
   // compiler contract them differently, the lane's largest point is taken instead.
   double nearest = -std::numeric_limits<double>::infinity();
+  Eigen::Index vertex_fallback = from;
+  int edge_fallback = 0;
   for (Eigen::Index i = from; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
     double gx, gy, gz;
     fieldAt(arms, m, n, i, gx, gy, gz);
     for (int j = 0; j < d; ++j) {
-      const double value = edgeValue(edges, m, i, j, gx, gy, gz);
+      const double value = formEdgeValue<kPaired>(edges, m, i, j, d, gx, gy, gz);
       if (value == best) {
         vertex = i;
         edge = j;
@@ -182,119 +217,17 @@ double fieldMax(const double* arms, const double* edges, Eigen::Index stride, in
   return best;
 }
 
-// fieldMax for the paired form (pairedEdgeValue): the maximum over a vertex's 2 k edges u +- h_j is
-// c + max_j |delta_j| with c = u . g and delta_j = h_j . g, since rounding is monotone and
-// c + (-delta) is c - delta to the bit. Per lane of 8 vertices: 3 + 3 k rows read instead of 6 k,
-// k + 1 products instead of 2 k.
+GRASPQ_SCAN_CLONES
+double fieldMax(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n,
+                Eigen::Index begin, Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
+  return fieldMaxIn<false>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
+}
+
+// fieldMax for the paired form (see fieldMaxIn).
 GRASPQ_SCAN_CLONES
 double fieldMaxPaired(const double* arms, const double* edges, Eigen::Index stride, int d, const double* n,
                       Eigen::Index begin, Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
-  const Eigen::Index m = stride, end = begin + count;
-  const int half = d / 2;
-  double best = -std::numeric_limits<double>::infinity();
-  Eigen::Index best_start = -1;
-#if defined(__GNUC__)
-  const double ax = n[0], ay = n[1], az = n[2], bx = n[3], by = n[4], bz = n[5];
-  const double inf = std::numeric_limits<double>::infinity();
-  double best_lane[kLanes];  // the maxima of the vertices of the lane that holds the best value
-  const Lane4 vax = {ax, ax, ax, ax}, vay = {ay, ay, ay, ay}, vaz = {az, az, az, az};
-  const Lane4 vbx = {bx, bx, bx, bx}, vby = {by, by, by, by}, vbz = {bz, bz, bz, bz};
-  for (Eigen::Index start = begin; start < end; start += kLanes) {
-    GRASPQ_LOAD_LANE(rx0, arms + start);
-    GRASPQ_LOAD_LANE(rx1, arms + start + 4);
-    GRASPQ_LOAD_LANE(ry0, arms + m + start);
-    GRASPQ_LOAD_LANE(ry1, arms + m + start + 4);
-    GRASPQ_LOAD_LANE(rz0, arms + 2 * m + start);
-    GRASPQ_LOAD_LANE(rz1, arms + 2 * m + start + 4);
-    const Lane4 gx0 = vax + (vby * rz0 - vbz * ry0), gx1 = vax + (vby * rz1 - vbz * ry1);
-    const Lane4 gy0 = vay + (vbz * rx0 - vbx * rz0), gy1 = vay + (vbz * rx1 - vbx * rz1);
-    const Lane4 gz0 = vaz + (vbx * ry0 - vby * rx0), gz1 = vaz + (vbx * ry1 - vby * rx1);
-    const double* e = edges + start;
-    GRASPQ_LOAD_LANE(ux0, e);
-    GRASPQ_LOAD_LANE(ux1, e + 4);
-    GRASPQ_LOAD_LANE(uy0, e + m);
-    GRASPQ_LOAD_LANE(uy1, e + m + 4);
-    GRASPQ_LOAD_LANE(uz0, e + 2 * m);
-    GRASPQ_LOAD_LANE(uz1, e + 2 * m + 4);
-    const Lane4 c0 = ux0 * gx0 + uy0 * gy0 + uz0 * gz0;
-    const Lane4 c1 = ux1 * gx1 + uy1 * gy1 + uz1 * gz1;
-    Lane4 top0 = {0.0, 0.0, 0.0, 0.0}, top1 = top0;  // the largest |delta| (at least 0)
-    e += 3 * m;
-    for (int j = 0; j < half; ++j, e += 3 * m) {
-      GRASPQ_LOAD_LANE(hx0, e);
-      GRASPQ_LOAD_LANE(hx1, e + 4);
-      GRASPQ_LOAD_LANE(hy0, e + m);
-      GRASPQ_LOAD_LANE(hy1, e + m + 4);
-      GRASPQ_LOAD_LANE(hz0, e + 2 * m);
-      GRASPQ_LOAD_LANE(hz1, e + 2 * m + 4);
-      const Lane4 v0 = hx0 * gx0 + hy0 * gy0 + hz0 * gz0;
-      const Lane4 v1 = hx1 * gx1 + hy1 * gy1 + hz1 * gz1;
-      const Lane4 a0 = v0 > -v0 ? v0 : -v0, a1 = v1 > -v1 ? v1 : -v1;
-      top0 = a0 > top0 ? a0 : top0;
-      top1 = a1 > top1 ? a1 : top1;
-    }
-    Lane4 value0 = c0 + top0, value1 = c1 + top1;
-    if (end - start < kLanes) {  // the last lane: vertices at end and after are padding
-      const double left = static_cast<double>(end - start);
-      const Lane4 low = {0.0, 1.0, 2.0, 3.0}, high = {4.0, 5.0, 6.0, 7.0}, none = {-inf, -inf, -inf, -inf};
-      value0 = low < left ? value0 : none;
-      value1 = high < left ? value1 : none;
-    }
-    const Lane4 top = value0 > value1 ? value0 : value1;
-    const double lane_best = std::max(std::max(top[0], top[1]), std::max(top[2], top[3]));
-    if (lane_best > best) {
-      best = lane_best;
-      best_start = start;
-      __builtin_memcpy(best_lane, &value0, sizeof(Lane4));
-      __builtin_memcpy(best_lane + 4, &value1, sizeof(Lane4));
-    }
-  }
-#else
-  for (Eigen::Index start = begin; start < end; ++start) {  // one vertex at a time
-    double gx, gy, gz;
-    fieldAt(arms, m, n, start, gx, gy, gz);
-    double top = -std::numeric_limits<double>::infinity();
-    for (int j = 0; j < d; ++j) top = std::max(top, pairedEdgeValue(edges, m, start, j, d, gx, gy, gz));
-    if (top > best) {
-      best = top;
-      best_start = start;
-    }
-  }
-#endif
-  vertex = -1;
-  edge = -1;
-  if (best_start < 0 || !(best > floor)) return best;
-  Eigen::Index vertex_fallback = best_start;
-  int edge_fallback = 0;
-  Eigen::Index from = best_start;  // the first vertex whose maximum is best
-#if defined(__GNUC__)
-  while (from < best_start + kLanes - 1 && best_lane[from - best_start] != best) ++from;
-#endif
-  // The lanes and this loop compute the same expressions, so some point equals best; should a
-  // compiler contract them differently, the lane's largest point is taken instead.
-  double nearest = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = from; i < std::min(end, best_start + kLanes) && vertex < 0; ++i) {
-    double gx, gy, gz;
-    fieldAt(arms, m, n, i, gx, gy, gz);
-    for (int j = 0; j < d; ++j) {
-      const double value = pairedEdgeValue(edges, m, i, j, d, gx, gy, gz);
-      if (value == best) {
-        vertex = i;
-        edge = j;
-        break;
-      }
-      if (value > nearest) {
-        nearest = value;
-        vertex_fallback = i;
-        edge_fallback = j;
-      }
-    }
-  }
-  if (vertex < 0) {
-    vertex = vertex_fallback;
-    edge = edge_fallback;
-  }
-  return best;
+  return fieldMaxIn<true>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
 }
 
 // The search frontier: a binary max-heap on the bound alone (std::pair's ordering would also

@@ -17,6 +17,19 @@ namespace {
 
 using testing::randomDirection;
 
+// Random unit directions, a third of them force-dominated (like most GWS facet normals) and a third
+// torque-dominated.
+WrenchPoints mixedDirections(Eigen::Index count, std::mt19937_64& random) {
+  WrenchPoints directions(count, 6);
+  for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+    Wrench n = randomDirection(random);
+    if (j % 3 == 1) n.tail<3>() *= 1e-3;
+    if (j % 3 == 2) n.head<3>() *= 1e-3;
+    directions.row(j) = n.normalized().transpose();
+  }
+  return directions;
+}
+
 // Exact against a scan, for random directions, every leaf size, bounded searches and hints.
 void expectExactAgainstScan(const GraspedObject& object, const FrictionModel& model, int directions_count,
                             std::uint64_t seed) {
@@ -24,13 +37,7 @@ void expectExactAgainstScan(const GraspedObject& object, const FrictionModel& mo
   const double s = object.properties().rho;
   const WrenchPoints ows = objectWrenchPoints(object.mesh(), object.properties(), model, s);
   const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
-  WrenchPoints directions(directions_count, 6);
-  for (Eigen::Index j = 0; j < directions.rows(); ++j) {
-    Wrench n = randomDirection(random);
-    if (j % 3 == 1) n.tail<3>() *= 1e-3;  // force-dominated, like most GWS facet normals
-    if (j % 3 == 2) n.head<3>() *= 1e-3;  // torque-dominated
-    directions.row(j) = n.normalized().transpose();
-  }
+  const WrenchPoints directions = mixedDirections(directions_count, random);
   const Eigen::VectorXd scan = supportFunction(ows, directions);
   const double tolerance = 1e-13 * (1.0 + ows.cwiseAbs().maxCoeff());
   for (int leaf : {1, 8, 32}) {
@@ -77,13 +84,7 @@ TEST(SurfaceSupportIndex, PairedFormForOppositeEdgesAndExactInEveryForm) {
   const double s = object.properties().rho;
   const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
   const auto check = [&](const WrenchPoints& ows, int d, bool paired) {
-    WrenchPoints directions(60, 6);
-    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
-      Wrench n = randomDirection(random);
-      if (j % 3 == 1) n.tail<3>() *= 1e-3;
-      if (j % 3 == 2) n.head<3>() *= 1e-3;
-      directions.row(j) = n.normalized().transpose();
-    }
+    const WrenchPoints directions = mixedDirections(60, random);
     const Eigen::VectorXd scan = supportFunction(ows, directions);
     const double tolerance = 1e-13 * (1.0 + ows.cwiseAbs().maxCoeff());
     const SurfaceSupportIndex flat(ows, d, arms, {.flat_scan_points = static_cast<std::size_t>(ows.rows())});
@@ -151,13 +152,7 @@ TEST(SurfaceSupportIndex, ExactWithRepeatedArmsAndAnyNormals) {
       ows.row(k * d + j) << f.transpose(), r.cross(f).transpose();
     }
   }
-  WrenchPoints directions(300, 6);
-  for (Eigen::Index j = 0; j < directions.rows(); ++j) {
-    Wrench n = randomDirection(random);
-    if (j % 3 == 1) n.tail<3>() *= 1e-3;
-    if (j % 3 == 2) n.head<3>() *= 1e-3;
-    directions.row(j) = n.normalized().transpose();
-  }
+  const WrenchPoints directions = mixedDirections(300, random);
   const Eigen::VectorXd scan = supportFunction(ows, directions);
   for (int leaf : {1, 8, 32}) {
     const SurfaceSupportIndex index(ows, d, arms, {.leaf_vertices = leaf});
