@@ -64,7 +64,7 @@ inline double edgeValue(const double* edges, Eigen::Index m, Eigen::Index i, int
 // The same for the paired form (SurfaceSupportIndex::paired_): row block 0 holds each vertex's
 // centre u = (f_j + f_{j+d/2}) / 2, block 1 + j the half-difference h_j = (f_j - f_{j+d/2}) / 2 for
 // j < d/2, so that f_j = u + h_j and f_{j+d/2} = u - h_j: the value is c + delta or c - delta with
-// c = u . g and delta = h_j . g, as fieldMaxPaired's lanes compute it.
+// c = u . g and delta = h_j . g, as the lanes of fieldMaxIn<true> compute it.
 inline double pairedEdgeValue(const double* edges, Eigen::Index m, Eigen::Index i, int j, int d, double gx, double gy,
                               double gz) {
   const int half = d / 2;
