@@ -329,10 +329,10 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
     }
   }
   // The field form of the points, for the leaves and the flat scan: arms and cone edges in tree
-  // order, with a lane of padding (fieldMax reads whole lanes).
-  // With an even d whose edges come in opposite pairs about a centre (f_j + f_{j+d/2} the same for
-  // every j, as the cones of friction_cone.h are), the paired form: the centre and the d/2
-  // half-differences (pairedEdgeValue), about two thirds of the memory and of the scan's work.
+  // order, with a lane of padding (fieldMax reads whole lanes). With an even d whose edges come in
+  // opposite pairs about a centre (f_j + f_{j+d/2} the same for every j, as the cones of
+  // friction_cone.h are), the paired form: the centre and the d/2 half-differences
+  // (pairedEdgeValue), about two thirds of the memory and of the scan's work.
   const int half = d_ / 2;
   paired_ = d_ % 2 == 0;
   for (int v = 0; v < vertex_count && paired_; ++v) {
@@ -588,11 +588,10 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   }
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
     // the hint's value in the field form, as a leaf or the flat scan computes it
-    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], m = field_arms_.cols();
-    double gx, gy, gz;
-    fieldAt(field_arms_.data(), m, direction, p / d_, gx, gy, gz);
-    const auto i = p / d_;
+    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], m = field_arms_.cols(), i = p / d_;
     const int j = static_cast<int>(p % d_);
+    double gx, gy, gz;
+    fieldAt(field_arms_.data(), m, direction, i, gx, gy, gz);
     result.lower = paired_ ? pairedEdgeValue(field_edges_.data(), m, i, j, d_, gx, gy, gz)
                            : edgeValue(field_edges_.data(), m, i, j, gx, gy, gz);
     result.argmax = hint;

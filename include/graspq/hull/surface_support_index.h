@@ -41,11 +41,11 @@ struct SurfaceSupportIndexOptions {
   std::size_t flat_scan_points = 2048;
   /// Above flat_scan_points, while the field arrays that the flat scan reads (3 + 3 + 3 d/2 doubles
   /// a vertex for cones of opposite edges, 144 bytes at d = 8, else 3 + 3 d; every index holds
-  /// them) take at most this many bytes, the build
-  /// sends 32 fixed directions through the tree and keeps the flat scan for every query if the
-  /// tree's estimated work (points scanned plus 200 a visit) exceeds 0.9 times the point count,
-  /// the flat scan's in the same units (docs/support-index.md, "Flat or tree by probe queries" and
-  /// "Leaves in the field form"). 0: by size alone.
+  /// them) take at most this many bytes, the build sends 32 fixed directions through the tree and
+  /// keeps the flat scan for every query if the tree's estimated work (points scanned plus 200 a
+  /// visit) exceeds 0.9 times the point count, the flat scan's in the same units
+  /// (docs/support-index.md, "Flat or tree by probe queries" and "Leaves in the field form").
+  /// 0: by size alone.
   std::size_t flat_probe_bytes = std::size_t{1} << 20;
 };
 
