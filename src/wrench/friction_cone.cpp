@@ -1,10 +1,12 @@
 #include "graspq/wrench/friction_cone.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace graspq {
 
@@ -31,14 +33,18 @@ ConeConvention parseConeConvention(std::string_view name) {
 }
 
 void validateFrictionModel(const FrictionModel& model) {
-  std::ostringstream shown;
-  shown << model.friction;
+  // formatted only for a message: every evaluation validates its model
+  const auto shown = [&model] {
+    std::ostringstream os;
+    os << model.friction;
+    return os.str();
+  };
   if (model.contact == ContactModel::kFrictionless) {
     if (!(model.friction >= 0.0 && model.friction <= kMaxFriction)) {
-      throw InputError("friction coefficient must be finite and >= 0, at most 1e6, got " + shown.str());
+      throw InputError("friction coefficient must be finite and >= 0, at most 1e6, got " + shown());
     }
   } else if (!(model.friction > 0.0 && model.friction <= kMaxFriction)) {
-    throw InputError("friction coefficient must be finite and > 0, at most 1e6, got " + shown.str() +
+    throw InputError("friction coefficient must be finite and > 0, at most 1e6, got " + shown() +
                      " (0 is valid with frictionless contacts only)");
   }
   if (!std::isfinite(model.torsional_friction) || model.torsional_friction < 0.0) {
@@ -69,14 +75,34 @@ void tangentBasis(const Eigen::Vector3d& axis, Eigen::Vector3d& t1, Eigen::Vecto
   t2 = axis.cross(t1);
 }
 
+namespace {
+
+// (cos theta_j, sin theta_j), theta_j = 2 pi j / d: the same for every contact of a grasp and
+// every grasp of a run, so computed once a thread per d (the same expressions, the same bits).
+const std::vector<std::array<double, 2>>& coneAngles(int d) {
+  thread_local std::vector<std::array<double, 2>> angles;
+  const auto count = static_cast<std::size_t>(std::max(d, 0));
+  if (angles.size() != count) {
+    angles.resize(count);
+    for (int j = 0; j < d; ++j) {
+      const double theta = 2.0 * std::numbers::pi * j / d;
+      angles[static_cast<std::size_t>(j)] = {std::cos(theta), std::sin(theta)};
+    }
+  }
+  return angles;
+}
+
+}  // namespace
+
 Points3 frictionConeEdges(const Eigen::Vector3d& outward_normal, const FrictionModel& model) {
   const Eigen::Vector3d u = -outward_normal;
   Eigen::Vector3d t1, t2;
   tangentBasis(u, t1, t2);
   Points3 edges(model.cone_edges, 3);
+  const std::vector<std::array<double, 2>>& angles = coneAngles(model.cone_edges);
   for (int j = 0; j < model.cone_edges; ++j) {
-    const double theta = 2.0 * std::numbers::pi * j / model.cone_edges;
-    const Eigen::Vector3d f = u + model.friction * (std::cos(theta) * t1 + std::sin(theta) * t2);
+    const auto [cos_theta, sin_theta] = angles[static_cast<std::size_t>(j)];
+    const Eigen::Vector3d f = u + model.friction * (cos_theta * t1 + sin_theta * t2);
     edges.row(j) = (model.convention == ConeConvention::kUnitEdges ? f.normalized() : f).transpose();
   }
   return edges;
