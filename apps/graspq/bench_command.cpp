@@ -371,7 +371,7 @@ std::vector<std::vector<Contact>> sampleForceClosureGrasps(const GraspedObject& 
 /// so that machine drift hits all methods alike. cells[g * methods + j].
 std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std::vector<Contact>>& grasps,
                               const std::vector<BenchMethod>& methods, const FrictionModel& model, GwsNorm gws,
-                              std::size_t max_facets, int threads, double& wall_s) {
+                              std::size_t max_facets, int threads, int repeat, double& wall_s) {
   const std::size_t count = grasps.size(), width = methods.size();
   std::vector<EvaluationOptions> options;
   for (const BenchMethod& m : methods) {
@@ -386,13 +386,19 @@ std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, count, [&](std::size_t g) {
-      for (std::size_t k = 0; k < width; ++k) {
-        const std::size_t j = (g + k) % width;
-        SupportStats stats;
-        const SupportStatsScope scope(stats);
-        const auto t0 = Clock::now();
-        GraspQuality q = object.evaluate(grasps[g], options[j]);
-        cells[g * width + j] = {std::chrono::duration<double, std::micro>(Clock::now() - t0).count(), std::move(q), stats};
+      // Repeats go round the methods too, so that a slow spell of the machine hits them alike;
+      // each cell keeps its fastest time (the result and counters are the same every time).
+      for (int r = 0; r < repeat; ++r) {
+        for (std::size_t k = 0; k < width; ++k) {
+          const std::size_t j = (g + k) % width;
+          SupportStats stats;
+          const SupportStatsScope scope(stats);
+          const auto t0 = Clock::now();
+          GraspQuality q = object.evaluate(grasps[g], options[j]);
+          const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+          Cell& cell = cells[g * width + j];
+          if (r == 0 || us < cell.time_us) cell = {us, std::move(q), stats};
+        }
       }
       const std::size_t finished = ++done;
       std::lock_guard lock(progress_mutex);
@@ -483,6 +489,7 @@ int runBench(const BenchArguments& a) {
   if (a.grasps < 1) throw InputError("--grasps must be >= 1, got " + std::to_string(a.grasps));
   if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
   if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
+  if (a.repeat < 1) throw InputError("--repeat must be >= 1, got " + std::to_string(a.repeat));
   const std::vector<ContactModel> contact_models = parseContactModels(a.contact_model);
   FrictionModel model{a.friction, a.cone_edges};
   model.torsional_friction = a.torsional_friction;
@@ -523,6 +530,7 @@ int runBench(const BenchArguments& a) {
   }
   report["seed"] = a.seed;
   report["threads"] = a.threads;
+  report["repeat"] = a.repeat;
   report["ows_models"] = a.ows_models;
   report["gws"] = a.gws;
   report["max_facets"] = a.max_facets;
@@ -536,10 +544,12 @@ int runBench(const BenchArguments& a) {
   report["grasps"] = grasps.size();
   report["candidates"] = candidates;
   double wall_s = 0.0;
-  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, gws, a.max_facets, a.threads, wall_s);
+  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, gws, a.max_facets, a.threads, a.repeat, wall_s);
   const std::size_t count = grasps.size(), width = methods.size();
   report["wall_seconds"] = wall_s;
-  report["throughput_grasps_per_second"] = static_cast<double>(count) / wall_s;
+  // every evaluation counts, the repeats too
+  const double evaluated = static_cast<double>(count) * static_cast<double>(a.repeat);
+  report["throughput_grasps_per_second"] = evaluated / wall_s;
   const std::vector<double> worst = agreement(cells, methods, count);
   const bool disagree = std::any_of(worst.begin(), worst.end(), [](double w) { return w > 1e-9; });
 
@@ -605,7 +615,8 @@ int runBench(const BenchArguments& a) {
   std::cout << a.mesh.mesh << ": " << object.mesh().vertices.rows() << " vertices, " << report["ows_points"].get<std::size_t>()
             << " OWS points; " << count << " force-closure grasps of " << a.contacts << " contacts (" << candidates
             << " candidates), mu = " << a.friction << ", d = " << a.cone_edges << (gws == GwsNorm::kLinf ? ", GWS linf" : "") << ", " << a.threads
-            << " thread(s)\n";
+            << " thread(s)" << (a.repeat > 1 ? ", the fastest of " + std::to_string(a.repeat) + " runs a cell" : std::string())
+            << "\n";
   if (report.contains("setup")) {
     const auto& s = report["setup"];
     std::cout << "object set-up: graspq (OWS + support index) " << fixed(s["graspq_seconds"].get<double>() * 1e3, 2)
@@ -618,8 +629,9 @@ int runBench(const BenchArguments& a) {
   }
   std::cout << "time per grasp (us), facets built, and the median of grasp-by-grasp speed-ups:\n";
   printTable(rows);
-  std::cout << "throughput: " << fixed(static_cast<double>(count) * static_cast<double>(width) / wall_s, 1)
-            << " evaluations/s (" << fixed(static_cast<double>(count) / wall_s, 2) << " grasps/s with every method)\n";
+  std::cout << "throughput: " << fixed(evaluated * static_cast<double>(width) / wall_s, 1) << " evaluations/s ("
+            << fixed(evaluated / wall_s, 2) << " grasps/s with every method"
+            << (a.repeat > 1 ? ", each timed " + std::to_string(a.repeat) + " times" : std::string()) << ")\n";
   // Per partial-hull method: support queries per grasp, index nodes per query (medians), and the
   // worst grasp-by-grasp time ratio against brute over the force-closure grasps.
   for (std::size_t j = 0; j < width; ++j) {

@@ -23,6 +23,7 @@ struct BenchArguments {
   std::string gws = "l1";  // every method's GWS norm; linf: the methods that compute it (default: brute,support,qhull-q1,support-q1)
   std::uint64_t seed = 1;
   int threads = 1;
+  int repeat = 1;  // each method timed this many times on each grasp, the fastest kept
   std::string csv;
   std::string plot;
   std::string json;

@@ -57,6 +57,11 @@ int main(int argc, char** argv) {
       ->default_val(200000);
   bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")->default_val(1);
   bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);
+  bench_command
+      ->add_option("--repeat", bench.repeat,
+                   "time each method this many times on each grasp and keep the fastest (interleaved like the "
+                   "methods): a preempted run does not count")
+      ->default_val(1);
   bench_command->add_option("--csv", bench.csv, "write one row per grasp and method");
   bench_command->add_option("--plot", bench.plot, "write the Fig. 5 plot (PNG, by python3 -m graspq.plots)");
   bench_command->add_option("--json", bench.json, "write the summary as JSON");

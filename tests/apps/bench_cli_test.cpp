@@ -83,6 +83,32 @@ TEST_F(BenchCli, SameSeedSameGraspsWhateverTheThreads) {
   EXPECT_EQ(one, two);
 }
 
+TEST_F(BenchCli, RepeatsKeepEveryResultAndAreReported) {
+  // --repeat R times each cell R times and keeps the fastest run: the values, facets and statuses
+  // are those of a single run.
+  auto rows = [&](int repeat) {
+    const std::string csv = path("repeat-" + std::to_string(repeat) + ".csv");
+    const std::string json = path("repeat-" + std::to_string(repeat) + ".json");
+    const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --grasps 4 --methods support,pqh,brute --no-setup"
+                            " --seed 9 --repeat " + std::to_string(repeat) + " --csv " + csv + " --json " + json);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_EQ(readJson(json)["repeat"], repeat);
+    std::ifstream in(csv);
+    std::vector<std::string> kept;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      // grasp,method,time_us,facets_built,...: everything but the time
+      const std::size_t second = line.find(',', line.find(',') + 1), third = line.find(',', second + 1);
+      kept.push_back(line.substr(0, second) + line.substr(third));
+    }
+    return kept;
+  };
+  const auto once = rows(1), thrice = rows(3);
+  EXPECT_EQ(once.size(), 4u * 3u);
+  EXPECT_EQ(once, thrice);
+}
+
 TEST_F(BenchCli, ObjectSetUpIsComparedWithABoundedQhullRun) {
   const std::string json = path("setup.json");
   // 0.3 s is far too little for CH(OWS) of 5,136 points in 6-D: the run must be cut, and said so.
@@ -110,7 +136,7 @@ TEST_F(BenchCli, ObjectSetUpIsComparedWithABoundedQhullRun) {
 
 TEST_F(BenchCli, BadArgumentsAreOneLineErrors) {
   for (const std::string& arguments : {std::string("--methods fastest"), std::string("--grasps 0"), std::string("--contacts 0"),
-                                       std::string("--threads 0"), std::string("--cone-edges 2")}) {
+                                       std::string("--threads 0"), std::string("--repeat 0"), std::string("--cone-edges 2")}) {
     SCOPED_TRACE(arguments);
     const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --no-setup " + arguments);
     EXPECT_EQ(run.exit_code, 1);
