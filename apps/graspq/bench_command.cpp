@@ -367,11 +367,15 @@ std::vector<std::vector<Contact>> sampleForceClosureGrasps(const GraspedObject& 
   return grasps;
 }
 
-/// Phase 3: every method on every grasp, interleaved (grasp by grasp, the method order rotating)
-/// so that machine drift hits all methods alike. cells[g * methods + j].
+/// Phase 3: every method on every grasp. In grasp order (the default) the methods are
+/// interleaved grasp by grasp, the method order rotating, so that machine drift hits all methods
+/// alike; repeats go round the methods too. In method order each method runs over all the grasps
+/// in a row, as a planner calling one method does, with warm code and branch predictors; each of
+/// the `repeat` passes rotates the method order. Each cell keeps its fastest run (the result and
+/// counters are the same every time). cells[g * methods + j].
 std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std::vector<Contact>>& grasps,
                               const std::vector<BenchMethod>& methods, const FrictionModel& model, GwsNorm gws,
-                              std::size_t max_facets, int threads, int repeat, double& wall_s) {
+                              std::size_t max_facets, int threads, int repeat, bool method_order, double& wall_s) {
   const std::size_t count = grasps.size(), width = methods.size();
   std::vector<EvaluationOptions> options;
   for (const BenchMethod& m : methods) {
@@ -379,36 +383,51 @@ std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std
     object.prepare(options.back());  // object structures built before timing
   }
   std::vector<Cell> cells(count * width);
+  const auto time_cell = [&](std::size_t g, std::size_t j, int r) {
+    SupportStats stats;
+    const SupportStatsScope scope(stats);
+    const auto t0 = Clock::now();
+    GraspQuality q = object.evaluate(grasps[g], options[j]);
+    const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    Cell& cell = cells[g * width + j];
+    if (r == 0 || us < cell.time_us) cell = {us, std::move(q), stats};
+  };
+  const std::size_t runs = count * width * static_cast<std::size_t>(repeat);
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   const auto start = Clock::now();
   auto last_report = start;
+  const auto progress = [&](std::size_t finished_runs) {
+    const std::size_t finished = done += finished_runs;
+    std::lock_guard lock(progress_mutex);
+    if (secondsSince(last_report) > 5.0 || finished == runs) {
+      last_report = Clock::now();
+      const double elapsed = secondsSince(start);
+      std::cerr << "bench: " << formatValue(100.0 * static_cast<double>(finished) / static_cast<double>(runs))
+                << "% of " << runs << " timed runs, " << formatValue(elapsed) << " s, about "
+                << formatValue(elapsed / static_cast<double>(finished) * static_cast<double>(runs - finished))
+                << " s left\n";
+    }
+  };
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t g) {
-      // Repeats go round the methods too, so that a slow spell of the machine hits them alike;
-      // each cell keeps its fastest time (the result and counters are the same every time).
+    if (method_order) {
       for (int r = 0; r < repeat; ++r) {
         for (std::size_t k = 0; k < width; ++k) {
-          const std::size_t j = (g + k) % width;
-          SupportStats stats;
-          const SupportStatsScope scope(stats);
-          const auto t0 = Clock::now();
-          GraspQuality q = object.evaluate(grasps[g], options[j]);
-          const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-          Cell& cell = cells[g * width + j];
-          if (r == 0 || us < cell.time_us) cell = {us, std::move(q), stats};
+          const std::size_t j = (static_cast<std::size_t>(r) + k) % width;
+          tbb::parallel_for(std::size_t{0}, count, [&](std::size_t g) {
+            time_cell(g, j, r);
+            progress(1);
+          });
         }
       }
-      const std::size_t finished = ++done;
-      std::lock_guard lock(progress_mutex);
-      if (secondsSince(last_report) > 5.0 || finished == count) {
-        last_report = Clock::now();
-        const double elapsed = secondsSince(start);
-        std::cerr << "bench: " << finished << "/" << count << " grasps, " << formatValue(elapsed) << " s, about "
-                  << formatValue(elapsed / static_cast<double>(finished) * static_cast<double>(count - finished))
-                  << " s left\n";
+      return;
+    }
+    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t g) {
+      for (int r = 0; r < repeat; ++r) {
+        for (std::size_t k = 0; k < width; ++k) time_cell(g, (g + k) % width, r);
       }
+      progress(width * static_cast<std::size_t>(repeat));
     });
   });
   wall_s = secondsSince(start);
@@ -490,6 +509,10 @@ int runBench(const BenchArguments& a) {
   if (a.contacts < 1) throw InputError("--contacts must be >= 1, got " + std::to_string(a.contacts));
   if (a.threads < 1) throw InputError("--threads must be >= 1, got " + std::to_string(a.threads));
   if (a.repeat < 1) throw InputError("--repeat must be >= 1, got " + std::to_string(a.repeat));
+  const std::string& order = a.order;
+  if (order != "grasp" && order != "method") {
+    throw InputError("--order must be grasp or method, got '" + order + "'");
+  }
   const std::vector<ContactModel> contact_models = parseContactModels(a.contact_model);
   FrictionModel model{a.friction, a.cone_edges};
   model.torsional_friction = a.torsional_friction;
@@ -531,6 +554,7 @@ int runBench(const BenchArguments& a) {
   report["seed"] = a.seed;
   report["threads"] = a.threads;
   report["repeat"] = a.repeat;
+  report["order"] = a.order;
   report["ows_models"] = a.ows_models;
   report["gws"] = a.gws;
   report["max_facets"] = a.max_facets;
@@ -544,7 +568,8 @@ int runBench(const BenchArguments& a) {
   report["grasps"] = grasps.size();
   report["candidates"] = candidates;
   double wall_s = 0.0;
-  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, gws, a.max_facets, a.threads, a.repeat, wall_s);
+  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, gws, a.max_facets, a.threads, a.repeat,
+                                              order == "method", wall_s);
   const std::size_t count = grasps.size(), width = methods.size();
   report["wall_seconds"] = wall_s;
   // every evaluation counts, the repeats too
@@ -615,7 +640,8 @@ int runBench(const BenchArguments& a) {
   std::cout << a.mesh.mesh << ": " << object.mesh().vertices.rows() << " vertices, " << report["ows_points"].get<std::size_t>()
             << " OWS points; " << count << " force-closure grasps of " << a.contacts << " contacts (" << candidates
             << " candidates), mu = " << a.friction << ", d = " << a.cone_edges << (gws == GwsNorm::kLinf ? ", GWS linf" : "") << ", " << a.threads
-            << " thread(s)" << (a.repeat > 1 ? ", the fastest of " + std::to_string(a.repeat) + " runs a cell" : std::string())
+            << " thread(s), " << a.order << " order"
+            << (a.repeat > 1 ? ", the fastest of " + std::to_string(a.repeat) + " runs a cell" : std::string())
             << "\n";
   if (report.contains("setup")) {
     const auto& s = report["setup"];

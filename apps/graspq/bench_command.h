@@ -24,6 +24,7 @@ struct BenchArguments {
   std::uint64_t seed = 1;
   int threads = 1;
   int repeat = 1;  // each method timed this many times on each grasp, the fastest kept
+  std::string order = "grasp";  // grasp: methods interleaved grasp by grasp; method: each method over all grasps in a row
   std::string csv;
   std::string plot;
   std::string json;

@@ -62,6 +62,13 @@ int main(int argc, char** argv) {
                    "time each method this many times on each grasp and keep the fastest (interleaved like the "
                    "methods): a preempted run does not count")
       ->default_val(1);
+  bench_command
+      ->add_option("--order", bench.order,
+                   "grasp: the methods interleaved grasp by grasp (machine drift hits them alike); method: each "
+                   "method over all the grasps in a row, as a planner calling one method (warm code and branch "
+                   "predictors)")
+      ->check(CLI::IsMember({"grasp", "method"}))
+      ->default_val("grasp");
   bench_command->add_option("--csv", bench.csv, "write one row per grasp and method");
   bench_command->add_option("--plot", bench.plot, "write the Fig. 5 plot (PNG, by python3 -m graspq.plots)");
   bench_command->add_option("--json", bench.json, "write the summary as JSON");

@@ -83,16 +83,20 @@ TEST_F(BenchCli, SameSeedSameGraspsWhateverTheThreads) {
   EXPECT_EQ(one, two);
 }
 
-TEST_F(BenchCli, RepeatsKeepEveryResultAndAreReported) {
-  // --repeat R times each cell R times and keeps the fastest run: the values, facets and statuses
-  // are those of a single run.
-  auto rows = [&](int repeat) {
-    const std::string csv = path("repeat-" + std::to_string(repeat) + ".csv");
-    const std::string json = path("repeat-" + std::to_string(repeat) + ".json");
+TEST_F(BenchCli, RepeatsAndMethodOrderKeepEveryResultAndAreReported) {
+  // --repeat R times each cell R times and keeps the fastest run, --order method times each
+  // method over all grasps in a row: the values, facets and statuses are those of one run in
+  // grasp order.
+  auto rows = [&](int repeat, const std::string& order) {
+    const std::string name = "repeat-" + std::to_string(repeat) + "-" + order;
+    const std::string csv = path(name + ".csv"), json = path(name + ".json");
     const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --grasps 4 --methods support,pqh,brute --no-setup"
-                            " --seed 9 --repeat " + std::to_string(repeat) + " --csv " + csv + " --json " + json);
+                            " --seed 9 --repeat " + std::to_string(repeat) + " --order " + order + " --csv " + csv +
+                            " --json " + json);
     EXPECT_EQ(run.exit_code, 0) << run.err;
-    EXPECT_EQ(readJson(json)["repeat"], repeat);
+    const nlohmann::json report = readJson(json);
+    EXPECT_EQ(report["repeat"], repeat);
+    EXPECT_EQ(report["order"], order);
     std::ifstream in(csv);
     std::vector<std::string> kept;
     std::string line;
@@ -104,9 +108,10 @@ TEST_F(BenchCli, RepeatsKeepEveryResultAndAreReported) {
     }
     return kept;
   };
-  const auto once = rows(1), thrice = rows(3);
+  const auto once = rows(1, "grasp");
   EXPECT_EQ(once.size(), 4u * 3u);
-  EXPECT_EQ(once, thrice);
+  EXPECT_EQ(once, rows(3, "grasp"));
+  EXPECT_EQ(once, rows(2, "method"));
 }
 
 TEST_F(BenchCli, ObjectSetUpIsComparedWithABoundedQhullRun) {
