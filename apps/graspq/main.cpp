@@ -59,8 +59,9 @@ int main(int argc, char** argv) {
   bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);
   bench_command
       ->add_option("--repeat", bench.repeat,
-                   "time each method this many times on each grasp and keep the fastest (interleaved like the "
-                   "methods): a preempted run does not count")
+                   "time each method this many times on each grasp and keep the fastest run (grasp order: the "
+                   "repeats interleaved like the methods; method order: that many passes): a preempted run "
+                   "does not count")
       ->default_val(1);
   bench_command
       ->add_option("--order", bench.order,
