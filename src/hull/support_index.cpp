@@ -15,6 +15,9 @@ SupportIndex::SupportIndex(const Eigen::Ref<const WrenchPoints>& points, const S
   order_.resize(static_cast<std::size_t>(n));
   std::iota(order_.begin(), order_.end(), 0);
   points_ = points.transpose();  // original order for now; permuted after the build
+  // v . n is a sum of 6 rounded products: its rounding is far below 1e-12 (F |a| + T |b|).
+  norm_.force = points.leftCols<3>().rowwise().norm().maxCoeff();
+  norm_.torque = norm_.torque_scale = points.rightCols<3>().rowwise().norm().maxCoeff();
   nodes_.reserve(static_cast<std::size_t>(4 * n / options_.leaf_size + 4));
   build(0, n, 0);
   Eigen::Matrix<double, 6, Eigen::Dynamic> permuted(6, n);

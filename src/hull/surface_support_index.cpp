@@ -358,6 +358,28 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
       for (int j = 0; j < d_; ++j) field_edges_.block(3 * j, k, 3, 1) = points.row(v * d_ + j).head<3>().transpose();
     }
   }
+  // The norm bound of the points the scans evaluate: the field form's edges f (u +- h_j in the
+  // paired form) and torques r x f, whose values f . a + (r x f) . b are f . g(r). A scan rounds
+  // f . g(r) within a few 1e-16 of (|u| + |h_j|) (|a| + |b| |r|) <= 2 F (|a| + R |b|), R the largest
+  // |r|: NormBound's slack with torque_scale F R covers it.
+  norm_.force = norm_.torque = 0.0;
+  double arm_max = 0.0;
+  for (int k = 0; k < vertex_count; ++k) {
+    const Eigen::Vector3d r = field_arms_.col(k);
+    arm_max = std::max(arm_max, r.norm());
+    for (int j = 0; j < d_; ++j) {
+      Eigen::Vector3d f;
+      if (paired_) {
+        const Eigen::Vector3d u = field_edges_.block(0, k, 3, 1), h = field_edges_.block(3 * (1 + j % half), k, 3, 1);
+        f = j < half ? Eigen::Vector3d(u + h) : Eigen::Vector3d(u - h);
+      } else {
+        f = field_edges_.block(3 * j, k, 3, 1);
+      }
+      norm_.force = std::max(norm_.force, f.norm());
+      norm_.torque = std::max(norm_.torque, r.cross(f).norm());
+    }
+  }
+  norm_.torque_scale = std::max(norm_.torque, norm_.force * arm_max);
   const std::size_t flat_bytes =
       static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + field_edges_.rows()) * sizeof(double);
   // The probe runs on the tree alone (flat_ is still false).

@@ -208,8 +208,10 @@ double SupportKey::bound(const HullFacet& facet, int level) const {
     // Inherited from the two planes this facet was rotated from (HullFacet::support_bound),
     // plus the rounding of the normal and of that sum: both are below 1e-15 S (weights <= 2),
     // and |h(n + e) - h(n)| <= S max |e_k|.
+    // The norm bound is taken with it: on round objects the inherited bound is loose where the
+    // two planes' normals are far apart (docs/support-index.md, "Force and torque norms").
     if (SupportStats* stats = active_stats) ++stats->inherited_bounds;
-    const double h = facet.support_bound + 1e-12 * magnitude_;
+    const double h = std::min(facet.support_bound + 1e-12 * magnitude_, support_.normBound(facet.normal));
     facet.support_bound = h;
     return h > 0.0 ? facet.offset / h : kInf;
   }
@@ -217,7 +219,8 @@ double SupportKey::bound(const HullFacet& facet, int level) const {
   // At a later level the facet's bound is one this key computed (with its slack); at level 0 it
   // may be a raw inherited one, unused without a magnitude.
   double h = support_.upperBound(facet.normal, level);
-  if (level > 0) h = std::min(h, facet.support_bound);
+  if (level == 0) h = std::min(h, support_.normBound(facet.normal));
+  else h = std::min(h, facet.support_bound);
   facet.support_bound = h;
   return h > 0.0 ? facet.offset / h : kInf;
 }

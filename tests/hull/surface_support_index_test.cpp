@@ -258,6 +258,57 @@ TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
   }
 }
 
+// NormBound: above every value the index computes (and every point's value) on meshes, round and
+// degenerate sets, in the paired and the plain form; never looser than F |a| + T |b| with F and T
+// the points' largest force and torque norms; and equal to a point's value where that point has
+// both largest norms and n points along its two halves.
+TEST(SurfaceSupportIndex, NormBoundHoldsAndIsTheForceAndTorqueNorms) {
+  std::mt19937_64 random(31);
+  const auto expectNormBound = [&](const WrenchPoints& ows, const Points3& arms, int d) {
+    const double force = ows.leftCols<3>().rowwise().norm().maxCoeff();
+    const double torque = ows.rightCols<3>().rowwise().norm().maxCoeff();
+    const WrenchPoints directions = mixedDirections(150, random);
+    const Eigen::VectorXd scan = supportFunction(ows, directions);
+    for (std::size_t flat : {std::size_t{0}, std::size_t{1} << 30}) {
+      const SurfaceSupportIndex index(ows, d, arms, {.flat_scan_points = flat, .flat_probe_bytes = 0});
+      for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+        const Wrench n = directions.row(j).transpose();
+        const double bound = index.normBound(n);
+        EXPECT_GE(bound, index.query(n).upper) << "direction " << j;
+        EXPECT_GE(bound, scan(j)) << "direction " << j;
+        EXPECT_LE(bound, (force * n.head<3>().norm() + torque * n.tail<3>().norm()) * (1.0 + 1e-9)) << "direction " << j;
+      }
+    }
+  };
+  for (const char* name : {"sphere.off", "elephant.off"}) {
+    SCOPED_TRACE(name);
+    const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / name).mesh);
+    const double s = object.properties().rho;
+    for (int d : {8, 7}) {
+      const FrictionModel model{0.5, d};
+      expectNormBound(objectWrenchPoints(object.mesh(), object.properties(), model, s),
+                      objectWrenchArms(object.mesh(), object.properties(), s), d);
+    }
+  }
+  for (int kind = 0; kind < 4; ++kind) {
+    SCOPED_TRACE("kind " + std::to_string(kind));
+    const GroupedSet set = groupedSet(kind, 40, kind == 2 ? 4 : 8, random);
+    expectNormBound(set.ows, set.arms, kind == 2 ? 4 : 8);
+  }
+  // Every point equal, w = (f, t): for n = (f / |f|, t / |t|) / sqrt(2), h(n) = (|f| + |t|) / sqrt(2)
+  // = F |a| + T |b|, so the bound is h up to its slack.
+  const GroupedSet same = groupedSet(1, 9, 8, random);
+  const Eigen::Vector3d f = same.ows.row(0).head<3>().transpose(), t = same.ows.row(0).tail<3>().transpose();
+  ASSERT_GT(t.norm(), 0.1);
+  Wrench n;
+  n << f.normalized(), t.normalized();
+  n /= std::sqrt(2.0);
+  const SurfaceSupportIndex index(same.ows, 8, same.arms);
+  const double h = same.ows.row(0).dot(n.transpose());
+  EXPECT_NEAR(index.normBound(n), h, 1e-10);
+  EXPECT_GE(index.normBound(n), index.query(n).upper);
+}
+
 // A search stopped by its budget is resumed when the same direction comes back with a larger
 // budget or none (a facet's bound levels, then its exact key). Exact and the same bits as a fresh
 // search, with the bound levels of several directions interleaved (more directions than the kept

@@ -37,6 +37,22 @@ struct SupportBound {
   bool exact() const { return lower == upper; }
 };
 
+/// h(n) <= F |a| + T |b| for a direction n = (a, b), with F and T the largest norms of the force
+/// halves and of the torque halves of a point set (Cauchy-Schwarz on each half), plus a relative
+/// slack of 1e-12 for the rounding of the point values it bounds. Two 3-D norms a direction: on
+/// round objects, where every point nearly ties and a search stopped early bounds little, it is
+/// often the tightest cheap bound (docs/support-index.md, "Force and torque norms").
+struct NormBound {
+  double force = std::numeric_limits<double>::infinity();   ///< F
+  double torque = std::numeric_limits<double>::infinity();  ///< T
+  /// The |b| coefficient of the slack: the scale of the torque half's rounding, at least T.
+  double torque_scale = std::numeric_limits<double>::infinity();
+  double operator()(const Wrench& n) const {
+    const double fa = force * n.head<3>().norm(), b = n.tail<3>().norm();
+    return fa + torque * b + 1e-12 * (fa + torque_scale * b);
+  }
+};
+
 /// Exact support queries over a fixed point set, by some index (the methods only need this).
 class SupportQueries {
  public:
@@ -55,6 +71,9 @@ class SupportQueries {
   /// |v . e| <= S max_k |e_k| for every point v: the scale of the rounding slack of bounds built
   /// from other bounds (HullFacet::support_bound). +inf when the index does not know it.
   virtual double magnitude() const { return std::numeric_limits<double>::infinity(); }
+  /// An upper bound of h(n) from the points' force and torque norms (NormBound), valid for the
+  /// values query() computes; +inf when the index does not know them.
+  virtual double normBound(const Wrench& /*direction*/) const { return std::numeric_limits<double>::infinity(); }
 };
 
 /// A bounding-volume tree of 6-D boxes and balls over any fixed point set, built once
@@ -73,6 +92,7 @@ class SupportIndex final : public SupportQueries {
   std::size_t nodeCount() const { return nodes_.size(); }
   std::size_t memoryBytes() const override;
   double magnitude() const override;
+  double normBound(const Wrench& direction) const override { return norm_(direction); }
 
  private:
   struct Node {
@@ -93,6 +113,7 @@ class SupportIndex final : public SupportQueries {
   std::vector<int> position_;                         // original index -> permuted position
   std::vector<Node> nodes_;
   std::vector<int> cut_;                              // node indices of the upperBound cut
+  NormBound norm_;
 };
 
 }  // namespace graspq

@@ -67,6 +67,8 @@ class SurfaceSupportIndex final : public SupportQueries {
   std::size_t size() const override { return order_.size(); }
   std::size_t memoryBytes() const override;
   double magnitude() const override;
+  /// NormBound over the points as the scans compute them, (f, r x f) in the field form.
+  double normBound(const Wrench& direction) const override { return norm_(direction); }
   /// Whether a query with no budget or a budget above 1 node scans every point (by size or probe).
   bool scansFlat() const { return flat_; }
   /// Whether the cone edges are stored as opposite pairs (even d, f_j + f_{j+d/2} the same for every
@@ -143,6 +145,7 @@ class SurfaceSupportIndex final : public SupportQueries {
   Eigen::Matrix3Xd mean_edges_;  // during the build only
   bool flat_ = false;            // queries scan every vertex of the field arrays (see scansFlat)
   bool paired_ = false;          // field_edges_ in the paired form (even d, opposite edges)
+  NormBound norm_;               // of the field form's points
 };
 
 }  // namespace graspq

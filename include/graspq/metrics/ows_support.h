@@ -30,6 +30,7 @@ class IndexedPointSupport final : public SupportFunction {
   }
   int boundLevels() const override { return static_cast<int>(bound_budgets_.size()); }
   double magnitude() const override { return index_.magnitude(); }
+  double normBound(const Wrench& direction) const override { return index_.normBound(direction); }
   const SupportQueries& index() const { return index_; }
 
  private:

@@ -83,6 +83,9 @@ class SupportFunction {
   /// coordinates of the largest |x_k|), the scale of the rounding slack of bounds that SupportKey
   /// builds from other facets' bounds (HullFacet::support_bound). +inf: SupportKey builds none.
   virtual double magnitude() const { return std::numeric_limits<double>::infinity(); }
+  /// A second cheap upper bound H(n) >= h_K(n) (NormBound for point sets), which SupportKey takes
+  /// with the first level's bound, as the smaller of the two. +inf: none.
+  virtual double normBound(const Wrench& /*direction*/) const { return std::numeric_limits<double>::infinity(); }
 };
 
 /// K = the ball of radius r centred at the origin: h(n) = r. With r = 1, Q_K = Q1.
