@@ -268,6 +268,44 @@ FrontierEntry popFrontier(std::vector<FrontierEntry>& heap) {
   return top;
 }
 
+// The exact answers of a thread's last kRemembered queries, for SurfaceSupportIndex::query. On
+// sphere.off, 23% of the flat scans were of a direction scanned within the 16 queries before (a
+// facet's bound levels and its exact key, asked after other facets went to the top in between).
+// (Plain members, constant-initialized: a thread_local with a dynamic initializer would cost a
+// guard at every access.)
+struct RecentAnswer {
+  std::uint64_t serial = 0;  // the index's; 0: none
+  double n[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  double value = 0.0;
+  int argmax = -1;
+  bool answers(std::uint64_t index, const Wrench& d) const {
+    return n[0] == d(0) && serial == index && n[1] == d(1) && n[2] == d(2) && n[3] == d(3) && n[4] == d(4) &&
+           n[5] == d(5);
+  }
+};
+struct RecentAnswers {
+  static constexpr unsigned kRemembered = 16;
+  RecentAnswer answers[kRemembered];
+  unsigned next = 0;
+  /// The last answer, if it is the one asked for.
+  const RecentAnswer* last(std::uint64_t serial, const Wrench& n) const {
+    const RecentAnswer& a = answers[(next - 1) % kRemembered];
+    return a.answers(serial, n) ? &a : nullptr;
+  }
+  /// Any of the kRemembered, the most recent first.
+  const RecentAnswer* find(std::uint64_t serial, const Wrench& n) const {
+    for (unsigned back = 1; back <= kRemembered; ++back) {
+      const RecentAnswer& a = answers[(next - back) % kRemembered];
+      if (a.answers(serial, n)) return &a;
+    }
+    return nullptr;
+  }
+  void remember(std::uint64_t serial, const Wrench& n, double value, int argmax) {
+    answers[next % kRemembered] = {serial, {n(0), n(1), n(2), n(3), n(4), n(5)}, value, argmax};
+    ++next;
+  }
+};
+
 }  // namespace
 
 SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& points, int cone_edges,
@@ -578,18 +616,19 @@ int SurfaceSupportIndex::fold(int index) {
 
 SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  // The last exact answer on this thread: a facet whose bound came out exact asks again, with the
-  // same normal, for its next level and its exact key. (serial_ tells indexes apart: an address
-  // may be reused by a later index.)
-  thread_local struct {
-    std::uint64_t serial = 0;
-    Wrench n;
-    double value;
-    int argmax;
-  } last;
-  if (last.serial == serial_ && last.n == n) {
-    result.lower = result.upper = last.value;
-    result.argmax = last.argmax;
+  // The last exact answers on this thread: a facet whose bound came out exact asks again, with the
+  // same normal, for its next levels and its exact key, often after other facets' queries (it
+  // went back into the queue behind them). (serial_ tells indexes apart: an address may be
+  // reused by a later index.)
+  thread_local RecentAnswers recent;
+  // Only a flat index looks further back than the last answer: on the tree meshes, whose searches
+  // for a facet's next level resume their stopped searches, the longer look-up cost more
+  // instructions than it saved (+2% on bunny-70k.stl, +0.8% on elephant.off).
+  const RecentAnswer* known = recent.last(serial_, n);
+  if (known == nullptr && flat_ && node_budget != 1) known = recent.find(serial_, n);
+  if (known != nullptr) {
+    result.lower = result.upper = known->value;
+    result.argmax = known->argmax;
     return result;
   }
   // A small point set is scanned whole (see SurfaceSupportIndexOptions::flat_scan_points): one
@@ -605,7 +644,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     result.points_scanned = size();
     result.lower = result.upper = value;
     result.argmax = order_[static_cast<std::size_t>(best)];
-    last = {serial_, n, value, result.argmax};
+    recent.remember(serial_, n, value, result.argmax);
     return result;
   }
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
@@ -765,7 +804,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     }
   }
   result.upper = result.lower;
-  last = {serial_, n, result.lower, result.argmax};
+  recent.remember(serial_, n, result.lower, result.argmax);
   return result;
 }
 

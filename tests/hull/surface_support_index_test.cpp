@@ -309,6 +309,45 @@ TEST(SurfaceSupportIndex, NormBoundHoldsAndIsTheForceAndTorqueNorms) {
   EXPECT_GE(index.normBound(n), index.query(n).upper);
 }
 
+// A flat index remembers the exact answers of its thread's last 16 queries: a direction asked
+// again within them (a facet's next bound level or its exact key, after other facets' queries) is
+// answered without a scan and with the same bits, one asked 17 queries later is scanned again, and
+// another index never takes an answer that is not its own.
+TEST(SurfaceSupportIndex, FlatIndexRemembersItsRecentExactAnswers) {
+  std::mt19937_64 random(37);
+  const GroupedSet set = groupedSet(0, 60, 8, random);
+  const GroupedSet other = groupedSet(0, 60, 8, random);
+  const SurfaceSupportIndexOptions options{.flat_scan_points = std::size_t{1} << 30};
+  const SurfaceSupportIndex index(set.ows, 8, set.arms, options), other_index(other.ows, 8, other.arms, options);
+  ASSERT_TRUE(index.scansFlat());
+  const WrenchPoints directions = mixedDirections(40, random);
+  const Eigen::VectorXd scan = supportFunction(set.ows, directions);
+  const Eigen::VectorXd other_scan = supportFunction(other.ows, directions);
+  const auto direction = [&](Eigen::Index j) { return Wrench(directions.row(j).transpose()); };
+  for (Eigen::Index j = 0; j < 16; ++j) {
+    const SupportBound first = index.query(direction(j), 8);
+    ASSERT_TRUE(first.exact());
+    EXPECT_EQ(first.points_scanned, index.size());
+    EXPECT_NEAR(first.upper, scan(j), 1e-13);
+  }
+  for (Eigen::Index j = 15; j >= 0; --j) {  // every one of the 16 still remembered, in any order
+    const SupportBound again = index.query(direction(j), j % 2 == 0 ? 0 : 32);
+    EXPECT_EQ(again.points_scanned, 0u) << "direction " << j;
+    EXPECT_NEAR(again.upper, scan(j), 1e-13);
+    EXPECT_EQ(again.argmax, index.query(direction(j)).argmax);
+  }
+  // The other index, for a direction this one remembers: its own answer, by its own scan.
+  const SupportBound own = other_index.query(direction(3));
+  EXPECT_EQ(own.points_scanned, other_index.size());
+  EXPECT_NEAR(own.upper, other_scan(3), 1e-13);
+  for (Eigen::Index j = 16; j < 33; ++j) index.query(direction(j));  // 17 queries of other directions
+  const SupportBound forgotten = index.query(direction(2));
+  EXPECT_EQ(forgotten.points_scanned, index.size());
+  EXPECT_NEAR(forgotten.upper, scan(2), 1e-13);
+  // A 1-node budget (the root bound, looked up only in the last answer) is still an upper bound.
+  EXPECT_GE(index.query(direction(20), 1).upper, scan(20) - 1e-13);
+}
+
 // A search stopped by its budget is resumed when the same direction comes back with a larger
 // budget or none (a facet's bound levels, then its exact key). Exact and the same bits as a fresh
 // search, with the bound levels of several directions interleaved (more directions than the kept
