@@ -292,9 +292,9 @@ struct RecentAnswers {
     const RecentAnswer& a = answers[(next - 1) % kRemembered];
     return a.answers(serial, n) ? &a : nullptr;
   }
-  /// Any of the kRemembered, the most recent first.
-  const RecentAnswer* find(std::uint64_t serial, const Wrench& n) const {
-    for (unsigned back = 1; back <= kRemembered; ++back) {
+  /// Any of the kRemembered but the last (last() looked at it), the most recent first.
+  const RecentAnswer* findEarlier(std::uint64_t serial, const Wrench& n) const {
+    for (unsigned back = 2; back <= kRemembered; ++back) {
       const RecentAnswer& a = answers[(next - back) % kRemembered];
       if (a.answers(serial, n)) return &a;
     }
@@ -625,7 +625,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   // for a facet's next level resume their stopped searches, the longer look-up cost more
   // instructions than it saved (+2% on bunny-70k.stl, +0.8% on elephant.off).
   const RecentAnswer* known = recent.last(serial_, n);
-  if (known == nullptr && flat_ && node_budget != 1) known = recent.find(serial_, n);
+  if (known == nullptr && flat_ && node_budget != 1) known = recent.findEarlier(serial_, n);
   if (known != nullptr) {
     result.lower = result.upper = known->value;
     result.argmax = known->argmax;

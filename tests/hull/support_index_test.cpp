@@ -28,6 +28,8 @@ TEST(SupportIndex, ExactAgainstScan) {
   for (const WrenchPoints* points : std::initializer_list<const WrenchPoints*>{&ows, &gaussian, &duplicated}) {
     for (int leaf : {1, 4, 16, 64}) {
       const SupportIndex index(*points, {.leaf_size = leaf});
+      const double force = points->leftCols<3>().rowwise().norm().maxCoeff();
+      const double torque = points->rightCols<3>().rowwise().norm().maxCoeff();
       WrenchPoints directions(50, 6);
       for (Eigen::Index j = 0; j < directions.rows(); ++j) directions.row(j) = randomDirection(random).transpose();
       const Eigen::VectorXd scan = supportFunction(*points, directions);
@@ -41,8 +43,7 @@ TEST(SupportIndex, ExactAgainstScan) {
         EXPECT_LE(partial.lower, scan(j) + 1e-14);
         EXPECT_GE(partial.upper, scan(j) - 1e-14);
         EXPECT_GE(index.upperBound(n), scan(j) - 1e-14);
-        const double norms = points->leftCols<3>().rowwise().norm().maxCoeff() * n.head<3>().norm() +
-                             points->rightCols<3>().rowwise().norm().maxCoeff() * n.tail<3>().norm();
+        const double norms = force * n.head<3>().norm() + torque * n.tail<3>().norm();
         EXPECT_GE(index.normBound(n), scan(j)) << "F |a| + T |b| bounds every point's value";
         EXPECT_LE(index.normBound(n), norms * (1.0 + 1e-9)) << "and no more loosely";
         EXPECT_NEAR(index.query(n, 0, static_cast<int>(j) % static_cast<int>(points->rows())).upper, scan(j), 1e-14) << "hint";
