@@ -1,6 +1,7 @@
 file(GLOB_RECURSE GRASPQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(graspq STATIC ${GRASPQ_SOURCES})
 add_library(graspq::graspq ALIAS graspq)
+graspq_unity_build(graspq)
 target_include_directories(graspq PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

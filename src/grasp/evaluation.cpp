@@ -13,18 +13,12 @@
 
 #include "graspq/grasp/jaw.h"
 #include "graspq/grasp/quality_record.h"
+#include "../common.h"
 
 namespace graspq {
-namespace {
 
-/// %.6g
-std::string formatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
-
-}  // namespace
+using detail::formatNumber;
+using detail::vectorText;
 
 std::vector<std::string> objectWarnings(const GraspedObject& object, const std::string& source) {
   std::vector<std::string> warnings;
@@ -132,12 +126,6 @@ ResolvedCheck resolveCheck(const GraspedObject& object, const ContactCheckOption
   const double tolerance = defaultDistanceTolerance(object);
   return {options.enabled, options.normal_tolerance_deg, options.distance_tolerance.value_or(tolerance),
           1e-7 * tolerance};
-}
-
-std::string vectorText(const Eigen::Vector3d& v) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g, %.6g)", v.x(), v.y(), v.z());
-  return buffer;
 }
 
 std::string angleText(double degrees) {

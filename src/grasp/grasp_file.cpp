@@ -13,8 +13,12 @@
 
 #include "graspq/input_file.h"
 #include "graspq/mesh/closest_point.h"
+#include "../common.h"
 
 namespace graspq {
+
+using detail::vectorText;
+
 namespace {
 
 // Bounds on the numbers of a grasp line (docs/inputs.md): beyond them the wrench arithmetic loses
@@ -147,13 +151,6 @@ ContactModel readContactModel(const nlohmann::json& value, const std::string& wh
   } catch (const InputError& e) {
     throw InputError(printable(where + ": " + e.what()));
   }
-}
-
-/// "(x, y, z)" with 6 significant digits.
-std::string vectorText(const Eigen::Vector3d& v) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g, %.6g)", v.x(), v.y(), v.z());
-  return buffer;
 }
 
 JawSpec readJaw(const nlohmann::json& value, const std::string& at, const std::string& where,

@@ -5,15 +5,13 @@
 #include <vector>
 
 #include "graspq/mesh/closest_point.h"
+#include "../common.h"
 
 namespace graspq {
-namespace {
 
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
+using detail::formatNumber;
+
+namespace {
 
 enum class JawOutcome { kTouches, kMisses, kStartsInside };
 
@@ -88,16 +86,16 @@ JawClosure closeJaws(const SurfaceLocator& locator, const JawSpec& jaw) {
     if (jaws[k].outcome != JawOutcome::kStartsInside) continue;
     closure.status = QualityStatus::kJawsCannotClose;
     closure.message = "jaw " + std::to_string(k) + " starts inside the object (the first surface crossing ahead of it, " +
-                      number(jaws[k].first_distance) +
+                      formatNumber(jaws[k].first_distance) +
                       " along its closing direction, leaves the object): the object is wider than the jaw width " +
-                      number(jaw.width) + " there";
+                      formatNumber(jaw.width) + " there";
     return closure;
   }
   for (int k = 0; k < 2; ++k) {
     if (jaws[k].outcome != JawOutcome::kMisses) continue;
     closure.status = QualityStatus::kJawsMiss;
     closure.message = "the jaws miss the object: jaw " + std::to_string(k) + " meets no surface within the width " +
-                      number(jaw.width);
+                      formatNumber(jaw.width);
     return closure;
   }
   for (int k = 0; k < 2; ++k) {

@@ -12,17 +12,16 @@
 #include <cstdio>
 #include <limits>
 
+#include "../common.h"
+
 namespace graspq {
+
+using detail::formatNumber;
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegreesToRadians = kPi / 180.0;
-
-std::string formatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
 
 void checkSigma(double sigma, const char* name, double most) {
   if (!(std::isfinite(sigma) && sigma >= 0.0)) {

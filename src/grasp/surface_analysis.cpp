@@ -7,7 +7,12 @@
 #include <chrono>
 #include <cmath>
 
+#include "../common.h"
+
 namespace graspq {
+
+using detail::formatNumber;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -31,12 +36,6 @@ nlohmann::ordered_json extreme(const DisturbanceSurface& surface, int direction,
           {"vertex", cones.meshVertex(r.vertex)},
           {"position", toJson(cones.positions().row(r.vertex).transpose())},
           {"admitting_vertices", r.admitting}};
-}
-
-std::string formatValue(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
 }
 
 }  // namespace
@@ -98,12 +97,12 @@ SurfaceAnalysis analyzeDisturbanceSurface(const GraspedObject& object, GraspSpec
   a.check_holds = below && above;
   const double own_vs_support = std::abs(a.check.qows - a.quality.qows) / std::max(a.check.qows, a.quality.qows);
   if (a.quality.status == QualityStatus::kOk && own_vs_support > 1e-9) {
-    a.warnings.push_back("Q_OWS from the full hull (" + formatValue(a.check.qows) + ") and from the support method (" +
-                         formatValue(a.quality.qows) + ") differ by " + formatValue(own_vs_support) + " relative");
+    a.warnings.push_back("Q_OWS from the full hull (" + formatNumber(a.check.qows) + ") and from the support method (" +
+                         formatNumber(a.quality.qows) + ") differ by " + formatNumber(own_vs_support) + " relative");
   }
   if (!a.check_holds) {
-    a.warnings.push_back("the Q_OWS check at the OWS edge directions failed: min I " + formatValue(a.check.min_intensity) +
-                         ", Q_OWS " + formatValue(a.check.qows));
+    a.warnings.push_back("the Q_OWS check at the OWS edge directions failed: min I " + formatNumber(a.check.min_intensity) +
+                         ", Q_OWS " + formatNumber(a.check.qows));
   }
   return a;
 }

@@ -11,14 +11,9 @@
 #include <utility>
 
 #include "graspq/hull/hull_core.h"
+#include "../common.h"
 
 namespace graspq {
-namespace hull_core_detail {
-
-constexpr int kDim = 6;
-
-}  // namespace hull_core_detail
-
 template <class Derived>
 PartialHullStatus HullCore<Derived>::fail(PartialHullStatus status, std::string message) {
   status_ = status;
@@ -201,7 +196,7 @@ bool HullCore<Derived>::rotatePlane(HullFacet& facet, const HullFacet& visible, 
     n /= norm;
     std::array<double, 6> dots{};
     double offset = 0.0;
-    for (int k = 0; k < hull_core_detail::kDim; ++k) {
+    for (int k = 0; k < detail::kDim; ++k) {
       dots[static_cast<std::size_t>(k)] = n.dot(points_[static_cast<std::size_t>(facet.vertices[static_cast<std::size_t>(k)])]);
       offset += dots[static_cast<std::size_t>(k)];
     }
@@ -228,7 +223,7 @@ bool HullCore<Derived>::rotatePlane(HullFacet& facet, const HullFacet& visible, 
 
 template <class Derived>
 bool HullCore<Derived>::buildSimplex(const std::array<std::int32_t, 7>& simplex, const std::array<Wrench, 6>& basis) {
-  constexpr int kDim = hull_core_detail::kDim;
+  constexpr int kDim = detail::kDim;
   // The simplex's edge vectors x_{k+1} - x_0 in the orthonormal basis: lower triangular (x_{k+1}
   // has no component along later basis vectors), with the Gram-Schmidt lengths on the diagonal.
   Eigen::Matrix<double, 6, 6> edge_coordinates = Eigen::Matrix<double, 6, 6>::Zero();
@@ -335,7 +330,7 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
 
 template <class Derived>
 PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
-  constexpr int kDim = hull_core_detail::kDim;
+  constexpr int kDim = detail::kDim;
   const Wrench& p = points_[static_cast<std::size_t>(apex)];
 
   // 1. Visible facets: search from `start` over facets that p sees by more than eps.
@@ -667,7 +662,7 @@ PartialHullStatus HullCore<Derived>::containOrigin(double tolerance) {
 
 template <class Derived>
 std::string HullCore<Derived>::validateHull(double slack) const {
-  constexpr int kDim = hull_core_detail::kDim;
+  constexpr int kDim = detail::kDim;
   std::ostringstream os;
   const double tol = slack * eps_;
   std::size_t alive = 0;

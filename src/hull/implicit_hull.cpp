@@ -16,7 +16,7 @@
 namespace graspq {
 namespace {
 
-constexpr int kDim = 6;
+using detail::kDim;
 
 }  // namespace
 

@@ -14,7 +14,7 @@
 namespace graspq {
 namespace {
 
-constexpr std::int32_t kDim = 6;
+using detail::kDim;
 
 constexpr std::array<NamedValue<PartialHullStatus>, 8> kStatusNames{{
     {PartialHullStatus::kOk, "ok"},

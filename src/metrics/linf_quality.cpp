@@ -13,12 +13,13 @@
 
 #include "graspq/hull/convex_hull.h"
 #include "graspq/metrics/force_closure.h"
+#include "../common.h"
 #include "keyed_minimum.h"
 
 namespace graspq {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using detail::kInf;
 
 constexpr std::array<NamedValue<GwsNorm>, 2> kGwsNormNames{{
     {GwsNorm::kL1, "l1"},

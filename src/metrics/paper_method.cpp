@@ -6,11 +6,12 @@
 #include "graspq/hull/convex_hull.h"
 #include "graspq/metrics/brute_force.h"
 #include "graspq/metrics/force_closure.h"
+#include "../common.h"
 
 namespace graspq {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using detail::kInf;
 
 /// The exit scale of the ray t v through the plane n . x = o, or +inf if the ray never meets it.
 inline double exitScale(const HullFacet& facet, const Wrench& v) {

@@ -10,12 +10,13 @@
 
 #include "graspq/hull/convex_hull.h"
 #include "graspq/metrics/force_closure.h"
+#include "../common.h"
 #include "keyed_minimum.h"
 
 namespace graspq {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using detail::kInf;
 
 // Q_K = min over facets with h(n_j) > 0 of o_j / h(n_j) on a full hull (+inf if there is none).
 double inflationOnFullHull(const ConvexHull& hull, const SupportFunction& disturbance) {

@@ -11,12 +11,13 @@
 #include <utility>
 
 #include "graspq/hull/convex_hull.h"
+#include "../common.h"
 
 namespace graspq {
 
 namespace {
 
-constexpr int kDim = 6;
+using detail::kDim;
 constexpr double kDimD = 6.0;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 /// Rows per block of the passes over all points (keeps the transposed copy in L1/L2).

@@ -28,7 +28,7 @@ std::filesystem::path temporary(const std::string& what) {
   return directory / (std::to_string(++calls) + "-" + what);
 }
 
-std::string cylinder() { return " --mesh " + (testing::dataDir() / "meshes" / "closed-cylinder.off").string(); }
+std::string cylinderMeshOption() { return " --mesh " + (testing::dataDir() / "meshes" / "closed-cylinder.off").string(); }
 
 // Two fingers on opposite sides of the cylinder (radius 0.03, axis z), through its axis.
 constexpr const char* kPinch =
@@ -46,7 +46,7 @@ std::string writeGrasps(const std::string& lines, const std::string& name) {
 
 TEST_F(ContactModelCli, SoftAntipodalPinchOfTheClosedCylinderIsForceClosure) {
   const std::string grasps = " --grasps " + writeGrasps(std::string(kPinch) + "\n", "pinch.jsonl");
-  const CliRun hard = graspq("eval" + cylinder() + grasps);
+  const CliRun hard = graspq("eval" + cylinderMeshOption() + grasps);
   ASSERT_EQ(hard.exit_code, 0) << hard.err;
   const nlohmann::json h = jsonLines(hard.out).at(0);
   EXPECT_FALSE(h["force_closure"].get<bool>());
@@ -56,7 +56,7 @@ TEST_F(ContactModelCli, SoftAntipodalPinchOfTheClosedCylinderIsForceClosure) {
   for (const std::string method : {"support", "brute", "pqh"}) {
     SCOPED_TRACE(method);
     const CliRun soft =
-        graspq("eval" + cylinder() + grasps + " --method " + method + " --contact-model soft --torsional-friction 0.005");
+        graspq("eval" + cylinderMeshOption() + grasps + " --method " + method + " --contact-model soft --torsional-friction 0.005");
     ASSERT_EQ(soft.exit_code, 0) << soft.err;
     const nlohmann::json s = jsonLines(soft.out).at(0);
     EXPECT_TRUE(s["force_closure"].get<bool>()) << soft.out;
@@ -70,22 +70,22 @@ TEST_F(ContactModelCli, SoftAntipodalPinchOfTheClosedCylinderIsForceClosure) {
       R"({"id": "pinch", "contact_model": "soft", "torsional_friction": 0.005, "contacts": [{"position": [0.03, 0, 0], "normal": [1, 0, 0]}, {"position": [-0.03, 0, 0], "normal": [-1, 0, 0]}]})"
       "\n",
       "own.jsonl");
-  const CliRun by_line = graspq("eval" + cylinder() + " --grasps " + own);
-  const CliRun by_flag = graspq("eval" + cylinder() + grasps + " --contact-model soft --torsional-friction 0.005");
+  const CliRun by_line = graspq("eval" + cylinderMeshOption() + " --grasps " + own);
+  const CliRun by_flag = graspq("eval" + cylinderMeshOption() + grasps + " --contact-model soft --torsional-friction 0.005");
   ASSERT_EQ(by_line.exit_code, 0) << by_line.err;
   EXPECT_EQ(jsonLines(by_line.out).at(0)["q1"], jsonLines(by_flag.out).at(0)["q1"]);
   EXPECT_EQ(jsonLines(by_line.out).at(0)["qows"], jsonLines(by_flag.out).at(0)["qows"]);
   // Torsion is what closes it: gamma = 0 leaves the two hard contacts.
-  const CliRun none = graspq("eval" + cylinder() + grasps + " --contact-model soft --torsional-friction 0");
+  const CliRun none = graspq("eval" + cylinderMeshOption() + grasps + " --contact-model soft --torsional-friction 0");
   EXPECT_FALSE(jsonLines(none.out).at(0)["force_closure"].get<bool>());
 }
 
 TEST_F(ContactModelCli, SurfaceAndCompareTakeTheContactModel) {
   const std::string one = writeGrasps(std::string(kPinch) + "\n", "surface.jsonl");
   const std::string ply = temporary("pinch.ply").string();
-  const CliRun hard = graspq("surface" + cylinder() + " --grasp " + one + " --directions 162 --ply " + ply);
+  const CliRun hard = graspq("surface" + cylinderMeshOption() + " --grasp " + one + " --directions 162 --ply " + ply);
   EXPECT_EQ(hard.exit_code, 2) << "a hard pinch is not force closure: no surface";
-  const CliRun soft = graspq("surface" + cylinder() + " --grasp " + one +
+  const CliRun soft = graspq("surface" + cylinderMeshOption() + " --grasp " + one +
                              " --directions 162 --contact-model soft --torsional-friction 0.005 --ply " + ply);
   ASSERT_EQ(soft.exit_code, 0) << soft.err;
   const nlohmann::json report = nlohmann::json::parse(soft.out);
@@ -94,16 +94,16 @@ TEST_F(ContactModelCli, SurfaceAndCompareTakeTheContactModel) {
   EXPECT_TRUE(std::filesystem::exists(ply));
   // Its Q_OWS is eval's (the disturbance cones are keyed by the contact model too).
   const CliRun eval =
-      graspq("eval" + cylinder() + " --grasps " + one + " --contact-model soft --torsional-friction 0.005");
+      graspq("eval" + cylinderMeshOption() + " --grasps " + one + " --contact-model soft --torsional-friction 0.005");
   const double qows = jsonLines(eval.out).at(0)["qows"].get<double>();
   EXPECT_NEAR(report["q_ows"].get<double>(), qows, 1e-9 * qows);
 
   const std::string two = writeGrasps(std::string(kPinch) + "\n" + kPinchY + "\n", "compare.jsonl");
-  const CliRun compare_hard = graspq("compare" + cylinder() + " --grasps " + two);
+  const CliRun compare_hard = graspq("compare" + cylinderMeshOption() + " --grasps " + two);
   ASSERT_EQ(compare_hard.exit_code, 0) << compare_hard.err;
   EXPECT_EQ(nlohmann::json::parse(compare_hard.out)["force_closure"], 0);
   const CliRun compare_soft =
-      graspq("compare" + cylinder() + " --grasps " + two + " --contact-model soft --torsional-friction 0.005");
+      graspq("compare" + cylinderMeshOption() + " --grasps " + two + " --contact-model soft --torsional-friction 0.005");
   ASSERT_EQ(compare_soft.exit_code, 0) << compare_soft.err;
   const nlohmann::json c = nlohmann::json::parse(compare_soft.out);
   EXPECT_EQ(c["force_closure"], 2);
@@ -113,7 +113,7 @@ TEST_F(ContactModelCli, SurfaceAndCompareTakeTheContactModel) {
 
 TEST_F(ContactModelCli, PlanRanksSoftPinchesAndItsRecordsReadBack) {
   const std::string plan =
-      "plan" + cylinder() + " --contacts 2 --sampler antipodal --samples 40 --top 3 --threads 1 --metric q1";
+      "plan" + cylinderMeshOption() + " --contacts 2 --sampler antipodal --samples 40 --top 3 --threads 1 --metric q1";
   const CliRun hard = graspq(plan);
   ASSERT_EQ(hard.exit_code, 0) << hard.err;
   EXPECT_TRUE(jsonLines(hard.out).empty()) << "two hard contacts are never force closure";
@@ -131,7 +131,7 @@ TEST_F(ContactModelCli, PlanRanksSoftPinchesAndItsRecordsReadBack) {
     lines += r.dump() + "\n";
   }
   // A ranked line fed back to eval (default flags: hard) is evaluated as it was planned.
-  const CliRun again = graspq("eval" + cylinder() + " --grasps " + writeGrasps(lines, "ranked.jsonl"));
+  const CliRun again = graspq("eval" + cylinderMeshOption() + " --grasps " + writeGrasps(lines, "ranked.jsonl"));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const std::vector<nlohmann::json> records = jsonLines(again.out);
   ASSERT_EQ(records.size(), ranking.size());
@@ -142,7 +142,7 @@ TEST_F(ContactModelCli, PlanRanksSoftPinchesAndItsRecordsReadBack) {
 }
 
 TEST_F(ContactModelCli, PlanRanksByThePeersMetrics) {
-  const std::string plan = "plan" + cylinder() + " --contacts 4 --samples 30 --top 5 --threads 1 --seed 3";
+  const std::string plan = "plan" + cylinderMeshOption() + " --contacts 4 --samples 30 --top 5 --threads 1 --seed 3";
   for (const std::string metric : {"msv", "isotropy", "volume"}) {
     SCOPED_TRACE(metric);
     const CliRun run = graspq(plan + " --metric " + metric);
@@ -159,7 +159,7 @@ TEST_F(ContactModelCli, PlanRanksByThePeersMetrics) {
       lines += ranking[r].dump() + "\n";
     }
     // eval reproduces the ranked value.
-    const CliRun again = graspq("eval" + cylinder() + " --metric q1,qows," + metric + " --grasps " +
+    const CliRun again = graspq("eval" + cylinderMeshOption() + " --metric q1,qows," + metric + " --grasps " +
                                 writeGrasps(lines, "ranked-" + metric + ".jsonl"));
     ASSERT_EQ(again.exit_code, 0) << again.err;
     const std::vector<nlohmann::json> records = jsonLines(again.out);
@@ -172,7 +172,7 @@ TEST_F(ContactModelCli, PlanRanksByThePeersMetrics) {
 
 TEST_F(ContactModelCli, BenchTimesEachContactModelOnTheSameGrasps) {
   const auto json = temporary("bench.json");
-  const CliRun run = graspq("bench" + cylinder() +
+  const CliRun run = graspq("bench" + cylinderMeshOption() +
                             " --grasps 4 --contacts 3 --methods support,pqh,brute --no-setup --contact-model hard,soft "
                             "--torsional-friction 0.005 --json " + json.string());
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
@@ -185,7 +185,7 @@ TEST_F(ContactModelCli, BenchTimesEachContactModelOnTheSameGrasps) {
   EXPECT_GT(report["methods"]["support/soft"]["median_time_ratio_to_hard"].get<double>(), 0.0);
   EXPECT_EQ(report["methods"]["support/hard"]["median_time_ratio_to_hard"].get<double>(), 1.0);
   EXPECT_NE(run.out.find("t_over_hard"), std::string::npos) << run.out;
-  const CliRun bad = graspq("bench" + cylinder() + " --grasps 1 --no-setup --contact-model hard,sticky");
+  const CliRun bad = graspq("bench" + cylinderMeshOption() + " --grasps 1 --no-setup --contact-model hard,sticky");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("unknown contact model 'sticky'"), std::string::npos) << bad.err;
 }
@@ -205,10 +205,10 @@ TEST_F(ContactModelCli, TheFlagsReadTheSameInEverySubcommand) {
                                              "surface --ply x.ply --grasp " + pinch};
   for (const std::string& command : commands) {
     SCOPED_TRACE(command);
-    const CliRun run = graspq(command + cylinder() + " --contact-model sticky");
+    const CliRun run = graspq(command + cylinderMeshOption() + " --contact-model sticky");
     EXPECT_NE(run.exit_code, 0);
     EXPECT_NE(run.err.find("sticky"), std::string::npos) << run.err;
-    const CliRun negative = graspq(command + cylinder() + " --contact-model soft --torsional-friction -1");
+    const CliRun negative = graspq(command + cylinderMeshOption() + " --contact-model soft --torsional-friction -1");
     EXPECT_EQ(negative.exit_code, 1) << negative.err;
     EXPECT_NE(negative.err.find("torsional friction must be finite and >= 0"), std::string::npos) << negative.err;
   }
@@ -217,7 +217,7 @@ TEST_F(ContactModelCli, TheFlagsReadTheSameInEverySubcommand) {
 TEST_F(ContactModelCli, ViewShowsEachGraspsContactModel) {
   const std::string grasps = writeGrasps(std::string(kPinch) + "\n", "view.jsonl");
   const auto page = temporary("view.html");
-  const CliRun run = graspq("view" + cylinder() + " --grasps " + grasps + " --contact-model frictionless --friction 0 --out " +
+  const CliRun run = graspq("view" + cylinderMeshOption() + " --grasps " + grasps + " --contact-model frictionless --friction 0 --out " +
                             page.string());
   if (run.exit_code == 1 && run.err.find("viewer") != std::string::npos) GTEST_SKIP() << run.err;
   ASSERT_EQ(run.exit_code, 0) << run.err;

@@ -17,7 +17,7 @@ using testing::graspq;
 
 class JawCli : public testing::CliTest {};
 
-std::string cylinder() { return (testing::dataDir() / "meshes" / "closed-cylinder.off").string(); }
+std::string cylinderPath() { return (testing::dataDir() / "meshes" / "closed-cylinder.off").string(); }
 
 std::string writeLines(const std::string& name, const std::string& text) {
   const auto path = testing::scratchDirectory("jaw-cli") / name;
@@ -26,7 +26,7 @@ std::string writeLines(const std::string& name, const std::string& text) {
 }
 
 TEST_F(JawCli, PlannedJawGraspsEvaluateBackToTheSameValues) {
-  const CliRun plan = graspq("plan --mesh " + cylinder() + " --gripper jaw --max-width 0.1 --samples 40 --top 6 --threads 2");
+  const CliRun plan = graspq("plan --mesh " + cylinderPath() + " --gripper jaw --max-width 0.1 --samples 40 --top 6 --threads 2");
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   EXPECT_EQ(plan.err.find("never give force closure"), std::string::npos) << plan.err;
   EXPECT_NE(plan.err.find("candidates of jaws (antipodal)"), std::string::npos) << plan.err;
@@ -46,7 +46,7 @@ TEST_F(JawCli, PlannedJawGraspsEvaluateBackToTheSameValues) {
   }
   const std::string file = writeLines("planned.jsonl", plan.out);
   // eval with no contact-model flag: the jaw lines name theirs.
-  const CliRun eval = graspq("eval --mesh " + cylinder() + " --grasps " + file);
+  const CliRun eval = graspq("eval --mesh " + cylinderPath() + " --grasps " + file);
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.err.find("warning"), std::string::npos) << eval.err;  // the records read back silently
   const std::vector<nlohmann::json> records = testing::jsonLines(eval.out);
@@ -60,7 +60,7 @@ TEST_F(JawCli, PlannedJawGraspsEvaluateBackToTheSameValues) {
     EXPECT_EQ(records[i]["contact_model"], "soft");
   }
   // The same ranking for any thread count, and from the same seed.
-  const CliRun one = graspq("plan --mesh " + cylinder() + " --gripper jaw --max-width 0.1 --samples 40 --top 6 --threads 1");
+  const CliRun one = graspq("plan --mesh " + cylinderPath() + " --gripper jaw --max-width 0.1 --samples 40 --top 6 --threads 1");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const std::vector<nlohmann::json> again = testing::jsonLines(one.out);
   ASSERT_EQ(again.size(), planned.size());
@@ -78,7 +78,7 @@ TEST_F(JawCli, EvalReportsJawsThatDoNotCloseAndTheContactModelFlagOverridesTheSo
       "\n"
       R"({"id": "both", "jaw": {"center": [0, 0, 0], "axis": [1, 0, 0], "width": 0.05, "approach": [0, 0, 1]}, "contacts": []})"
       "\n");
-  const CliRun run = graspq("eval --mesh " + cylinder() + " --grasps " + file);
+  const CliRun run = graspq("eval --mesh " + cylinderPath() + " --grasps " + file);
   EXPECT_EQ(run.exit_code, 2) << run.err;  // the malformed line
   const std::vector<nlohmann::json> r = testing::jsonLines(run.out);
   ASSERT_EQ(r.size(), 4u);
@@ -89,10 +89,10 @@ TEST_F(JawCli, EvalReportsJawsThatDoNotCloseAndTheContactModelFlagOverridesTheSo
   EXPECT_EQ(r[2]["q1"], 0.0);
   EXPECT_EQ(r[3]["status"], "error");
   EXPECT_NE(r[3]["message"].get<std::string>().find("not both"), std::string::npos);
-  const CliRun table = graspq("eval --mesh " + cylinder() + " --grasps " + file + " --format table");
+  const CliRun table = graspq("eval --mesh " + cylinderPath() + " --grasps " + file + " --format table");
   EXPECT_NE(table.out.find("jaws_cannot_close"), std::string::npos) << table.out;
   // A named model applies to jaw grasps too.
-  const CliRun hard = graspq("eval --mesh " + cylinder() + " --grasps " + file + " --contact-model hard");
+  const CliRun hard = graspq("eval --mesh " + cylinderPath() + " --grasps " + file + " --contact-model hard");
   const std::vector<nlohmann::json> h = testing::jsonLines(hard.out);
   ASSERT_EQ(h.size(), 4u);
   EXPECT_EQ(h[0]["status"], "not_force_closure");
@@ -106,12 +106,12 @@ TEST_F(JawCli, SurfaceAnalysesAJawGraspAtTheContactsItsJawsCloseOn) {
       "\n"
       R"({"id": "miss", "jaw": {"center": [0, 0.2, 0], "axis": [1, 0, 0], "width": 0.08, "approach": [0, 0, 1]}})"
       "\n");
-  const CliRun eval = graspq("eval --mesh " + cylinder() + " --grasps " + file);
+  const CliRun eval = graspq("eval --mesh " + cylinderPath() + " --grasps " + file);
   const std::vector<nlohmann::json> records = testing::jsonLines(eval.out);
   ASSERT_EQ(records.size(), 2u) << eval.err;
   const std::string ply = (testing::scratchDirectory("jaw-cli") / "pinch.ply").string();
   const CliRun run =
-      graspq("surface --mesh " + cylinder() + " --grasp " + file + " --id pinch --directions 162 --ply " + ply);
+      graspq("surface --mesh " + cylinderPath() + " --grasp " + file + " --id pinch --directions 162 --ply " + ply);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
   EXPECT_EQ(out["status"], "ok");
@@ -119,7 +119,7 @@ TEST_F(JawCli, SurfaceAnalysesAJawGraspAtTheContactsItsJawsCloseOn) {
   EXPECT_EQ(out["q_ows"], records[0]["qows"]);  // the grasp eval evaluates
   // A named model applies to the jaws too, as in eval (a hard pinch is not force closure), and
   // compare reads the flag the same way.
-  const CliRun hard = graspq("surface --mesh " + cylinder() + " --grasp " + file +
+  const CliRun hard = graspq("surface --mesh " + cylinderPath() + " --grasp " + file +
                              " --id pinch --directions 162 --contact-model hard --ply " + ply);
   EXPECT_EQ(hard.exit_code, 2) << hard.err;
   EXPECT_EQ(nlohmann::json::parse(hard.out)["status"], "not_force_closure") << hard.out;
@@ -129,19 +129,19 @@ TEST_F(JawCli, SurfaceAnalysesAJawGraspAtTheContactsItsJawsCloseOn) {
       "\n"
       R"({"id": "b", "jaw": {"center": [0, 0, 0], "axis": [-0.06540312923014306, 0.9978589232386035, 0], "width": 0.08, "approach": [0, 0, 1]}})"
       "\n");
-  const nlohmann::json soft = nlohmann::json::parse(graspq("compare --mesh " + cylinder() + " --grasps " + pinches).out);
+  const nlohmann::json soft = nlohmann::json::parse(graspq("compare --mesh " + cylinderPath() + " --grasps " + pinches).out);
   const nlohmann::json named =
-      nlohmann::json::parse(graspq("compare --mesh " + cylinder() + " --grasps " + pinches + " --contact-model hard").out);
+      nlohmann::json::parse(graspq("compare --mesh " + cylinderPath() + " --grasps " + pinches + " --contact-model hard").out);
   EXPECT_EQ(soft["force_closure"], 2) << soft.dump(2);
   EXPECT_EQ(named["force_closure"], 0) << named.dump(2);
   const CliRun miss =
-      graspq("surface --mesh " + cylinder() + " --grasp " + file + " --id miss --directions 162 --ply " + ply);
+      graspq("surface --mesh " + cylinderPath() + " --grasp " + file + " --id miss --directions 162 --ply " + ply);
   EXPECT_EQ(miss.exit_code, 1);
   EXPECT_NE(miss.err.find("grasp miss: jaws_miss"), std::string::npos) << miss.err;
 }
 
 TEST_F(JawCli, BadJawPlanArgumentsGiveOneLineErrors) {
-  const std::string mesh = " --mesh " + cylinder();
+  const std::string mesh = " --mesh " + cylinderPath();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--gripper jaw", "--gripper jaw needs --max-width"},
       {"--gripper jaw --max-width -1", "--gripper jaw needs --max-width"},

@@ -31,13 +31,13 @@ using testing::example;
 using testing::graspq;
 
 /// A directory of its own for this process's files (CTest runs tests in parallel processes).
-const std::filesystem::path& scratch() {
+const std::filesystem::path& surfaceScratch() {
   static const std::filesystem::path directory = testing::scratchDirectory("surface-cli");
   return directory;
 }
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  const auto path = scratch() / name;
+  const auto path = surfaceScratch() / name;
   std::ofstream(path) << text;
   return path.string();
 }
@@ -94,7 +94,7 @@ Ply readPly(const std::string& path) {
 class SurfaceCli : public testing::CliTest {};
 
 TEST_F(SurfaceCli, WritesAPlyThatAgreesWithTheJson) {
-  const std::string ply_path = (scratch() / "tripod.ply").string();
+  const std::string ply_path = (surfaceScratch() / "tripod.ply").string();
   const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --grasp " +
                             example("ellipsoid.grasps.jsonl") + " --id tripod --directions 642 --ply " + ply_path);
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -187,7 +187,7 @@ TEST_F(SurfaceCli, WritesAPlyThatAgreesWithTheJson) {
 TEST_F(SurfaceCli, CountsUnadmittedDirectionsAndLeavesThemOut) {
   // A box: its 26 vertex normal directions leave gaps between cones of half-angle atan(0.3).
   const TriangleMesh mesh = testing::box(0.05, 0.03, 0.02, 4);
-  const std::string mesh_path = (scratch() / "box.off").string();
+  const std::string mesh_path = (surfaceScratch() / "box.off").string();
   testing::writeOff(mesh, mesh_path);
   const std::string grasp = writeFile("box-grasp.json", R"({
   "id": "box6", "friction": 0.3,
@@ -200,7 +200,7 @@ TEST_F(SurfaceCli, CountsUnadmittedDirectionsAndLeavesThemOut) {
     {"position": [-0.01, -0.003, -0.02], "normal": [0, 0, -1]}]
 })");
   for (const char* cone : {"polyhedral", "circular"}) {
-    const std::string ply_path = (scratch() / "box.ply").string();
+    const std::string ply_path = (surfaceScratch() / "box.ply").string();
     const CliRun run = graspq("surface --mesh " + mesh_path + " --grasp " + grasp + " --directions 2562 --cone " +
                               cone + " --ply " + ply_path);
     ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -230,7 +230,7 @@ TEST_F(SurfaceCli, CountsUnadmittedDirectionsAndLeavesThemOut) {
 }
 
 TEST_F(SurfaceCli, NotForceClosureWritesNoSurface) {
-  const std::string ply_path = (scratch() / "pinch.ply").string();
+  const std::string ply_path = (surfaceScratch() / "pinch.ply").string();
   std::filesystem::remove(ply_path);
   const CliRun run = graspq("surface --mesh " + example("ellipsoid.off") + " --grasp " +
                             example("ellipsoid.grasps.jsonl") + " --id pinch --directions 162 --ply " + ply_path);
@@ -255,7 +255,7 @@ TEST_F(SurfaceCli, ReadsOneGraspObjectsArraysAndTheFirstJsonLine) {
   const std::string array =
       writeFile("array.json", nlohmann::json::array({nlohmann::json::parse(first), tripod}).dump());
   const std::string lines = writeFile("tripod-first.jsonl", second + "\n" + first + "\n");
-  const std::string ply = (scratch() / "read.ply").string();
+  const std::string ply = (surfaceScratch() / "read.ply").string();
   std::vector<double> volumes;
   for (const std::string& arguments : {"--grasp " + single, "--grasp " + array + " --id tripod", "--grasp " + lines,
                                        "--grasp " + example("ellipsoid.grasps.jsonl") + " --id tripod"}) {
@@ -283,7 +283,7 @@ TEST_F(SurfaceCli, ReadsOneGraspObjectsArraysAndTheFirstJsonLine) {
 
 TEST_F(SurfaceCli, BadInputsAreOneLineErrors) {
   const std::string mesh = example("ellipsoid.off");
-  const std::string ply = (scratch() / "bad.ply").string();
+  const std::string ply = (surfaceScratch() / "bad.ply").string();
   struct Case {
     std::string arguments;
     std::string message;
@@ -294,7 +294,7 @@ TEST_F(SurfaceCli, BadInputsAreOneLineErrors) {
       {"--grasp " + writeFile("badnormal.json", R"({"contacts": [{"position": [0,0,0], "normal": [0,0]}]})"),
        "\"normal\" must be an array of 3 numbers"},
       {"--grasp " + writeFile("empty.json", ""), "holds no grasp"},
-      {"--grasp " + (scratch() / "missing.json").string(), "cannot open grasp file"},
+      {"--grasp " + (surfaceScratch() / "missing.json").string(), "cannot open grasp file"},
       {"--grasp " + example("ellipsoid.grasps.jsonl") + " --id nosuch", "no grasp with id 'nosuch'"},
       {"--grasp " + example("ellipsoid.grasps.jsonl") + " --directions 100", "12, 42, 162, 642, 2562, 10242"},
       {"--grasp " + example("ellipsoid.grasps.jsonl") + " --friction -1",

@@ -27,7 +27,7 @@ using testing::runCli;
 using testing::readFile;
 
 /// A directory of its own for this process's files.
-const std::filesystem::path& scratch() {
+const std::filesystem::path& viewScratch() {
   static const std::filesystem::path directory = testing::scratchDirectory("view-cli");
   return directory;
 }
@@ -91,16 +91,16 @@ const std::filesystem::path kEllipsoid = testing::sourceDir() / "examples" / "el
 const std::filesystem::path kEllipsoidGrasps = testing::sourceDir() / "examples" / "ellipsoid.grasps.jsonl";
 
 TEST(ViewCli, PageEmbedsTheMeshGraspsResultsAndSurface) {
-  const auto results = scratch() / "ellipsoid.results.jsonl";
+  const auto results = viewScratch() / "ellipsoid.results.jsonl";
   const testing::CliRun eval = runCli("eval --mesh " + kEllipsoid.string() + " --grasps " + kEllipsoidGrasps.string());
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   writeFile(results, eval.out);
-  const auto ply = scratch() / "tripod.ply";
+  const auto ply = viewScratch() / "tripod.ply";
   const testing::CliRun surface = runCli("surface --mesh " + kEllipsoid.string() + " --grasp " + kEllipsoidGrasps.string() +
                                          " --id tripod --directions 162 --ply " + ply.string());
   ASSERT_EQ(surface.exit_code, 0) << surface.err;
 
-  const auto page_path = scratch() / "ellipsoid.html";
+  const auto page_path = viewScratch() / "ellipsoid.html";
   const testing::CliRun run = view("--mesh " + kEllipsoid.string() + " --grasps " + kEllipsoidGrasps.string() +
                                    " --results " + results.string() + " --surface " + ply.string() + " --out " +
                                    page_path.string());
@@ -213,7 +213,7 @@ TEST(ViewCli, PageEmbedsTheMeshGraspsResultsAndSurface) {
 }
 
 TEST(ViewCli, WithoutResultsTheGraspsHaveNoRecord) {
-  const auto page_path = scratch() / "bare.html";
+  const auto page_path = viewScratch() / "bare.html";
   const testing::CliRun run = view("--mesh " + kEllipsoid.string() + " --grasps " + kEllipsoidGrasps.string() +
                                    " --out " + page_path.string());
   SKIP_WITHOUT_VIEWER(run);
@@ -227,7 +227,7 @@ TEST(ViewCli, WithoutResultsTheGraspsHaveNoRecord) {
 }
 
 TEST(ViewCli, MalformedLinesAreSkippedAndUnmatchedRecordsCounted) {
-  const auto grasps = scratch() / "mixed.jsonl";
+  const auto grasps = viewScratch() / "mixed.jsonl";
   // Line 2 is malformed; line 3 has a contact without a normal (snapped to the surface); line 4's
   // id holds markup that must not end the page's script.
   writeFile(grasps,
@@ -235,12 +235,12 @@ TEST(ViewCli, MalformedLinesAreSkippedAndUnmatchedRecordsCounted) {
             "{\"id\": \"broken\", \"contacts\": [{\"position\": [0.06, 0]}]}\n"
             "{\"id\": \"b\", \"contacts\": [{\"position\": [0.07, 0.001, 0]}], \"friction\": 0.8}\n"
             "{\"id\": \"</script><b>x\", \"contacts\": [{\"position\": [0, 0.04, 0], \"normal\": [0, 1, 0]}]}\n");
-  const auto results = scratch() / "mixed.results.jsonl";
+  const auto results = viewScratch() / "mixed.results.jsonl";
   writeFile(results,
             "{\"id\": \"a\", \"q1\": 0.25, \"status\": \"ok\"}\n"
             "not json\n"
             "{\"id\": \"nobody\", \"q1\": 0.5}\n");
-  const auto page_path = scratch() / "mixed.html";
+  const auto page_path = viewScratch() / "mixed.html";
   const testing::CliRun run = view("--mesh " + kEllipsoid.string() + " --grasps " + grasps.string() + " --results " +
                                    results.string() + " --out " + page_path.string());
   SKIP_WITHOUT_VIEWER(run);
@@ -269,7 +269,7 @@ TEST(ViewCli, MalformedLinesAreSkippedAndUnmatchedRecordsCounted) {
 TEST(ViewCli, BadInputsGiveOneLineErrors) {
   const std::string mesh = " --mesh " + kEllipsoid.string();
   const std::string grasps = " --grasps " + kEllipsoidGrasps.string();
-  const std::string out = " --out " + (scratch() / "bad.html").string();
+  const std::string out = " --out " + (viewScratch() / "bad.html").string();
   const testing::CliRun probe = view(mesh + grasps + out);
   SKIP_WITHOUT_VIEWER(probe);
   ASSERT_EQ(probe.exit_code, 0) << probe.err;
@@ -277,28 +277,28 @@ TEST(ViewCli, BadInputsGiveOneLineErrors) {
   struct Case {
     std::string arguments, message;
   };
-  const auto truncated = scratch() / "truncated.ply";
+  const auto truncated = viewScratch() / "truncated.ply";
   writeFile(truncated, "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
                        "property double intensity\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n");
-  const auto binary = scratch() / "binary.ply";
+  const auto binary = viewScratch() / "binary.ply";
   writeFile(binary, "ply\nformat binary_little_endian 1.0\nelement vertex 0\nelement face 0\nend_header\n");
-  const auto bad_index = scratch() / "bad_index.ply";
+  const auto bad_index = viewScratch() / "bad_index.ply";
   writeFile(bad_index, "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
                        "property double intensity\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                        "0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 7\n");
-  const auto colourless = scratch() / "colourless.ply";
+  const auto colourless = viewScratch() / "colourless.ply";
   writeFile(colourless, "ply\nformat ascii 1.0\nelement vertex 0\nproperty double x\nproperty double y\nproperty double z\n"
                         "element face 0\nproperty list uchar int vertex_indices\nend_header\n");
   const std::vector<Case> cases = {
-      {" --mesh " + (scratch() / "missing.off").string() + grasps + out, "missing.off"},
-      {mesh + " --grasps " + (scratch() / "missing.jsonl").string() + out, "missing.jsonl"},
-      {mesh + grasps + " --results " + (scratch() / "missing.results").string() + out, "missing.results: cannot open"},
-      {mesh + grasps + " --surface " + (scratch() / "missing.ply").string() + out, "missing.ply: cannot open"},
+      {" --mesh " + (viewScratch() / "missing.off").string() + grasps + out, "missing.off"},
+      {mesh + " --grasps " + (viewScratch() / "missing.jsonl").string() + out, "missing.jsonl"},
+      {mesh + grasps + " --results " + (viewScratch() / "missing.results").string() + out, "missing.results: cannot open"},
+      {mesh + grasps + " --surface " + (viewScratch() / "missing.ply").string() + out, "missing.ply: cannot open"},
       {mesh + grasps + " --surface " + truncated.string() + out, "truncated.ply: ends after 2 of 3 vertices"},
       {mesh + grasps + " --surface " + binary.string() + out, "binary.ply: only ASCII PLY"},
       {mesh + grasps + " --surface " + colourless.string() + out, "colourless.ply: the vertices have neither intensity"},
       {mesh + grasps + " --surface " + bad_index.string() + out, "bad_index.ply: face 0: bad vertex index"},
-      {mesh + grasps + " --out " + (scratch() / "no-such-dir" / "x.html").string(), "cannot write the page"},
+      {mesh + grasps + " --out " + (viewScratch() / "no-such-dir" / "x.html").string(), "cannot write the page"},
       {mesh + grasps + " --friction -1" + out, "friction"},
   };
   for (const Case& c : cases) {

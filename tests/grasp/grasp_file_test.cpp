@@ -5,17 +5,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "support/files.h"
+
 namespace graspq {
 namespace {
 
-std::filesystem::path writeTemp(const std::string& name, const std::string& content) {
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << content;
-  return path;
-}
+using testing::writeTempFile;
 
 TEST(GraspFile, ReadsGraspsOverridesAndIds) {
-  const auto path = writeTemp("graspq-grasps-ok.jsonl",
+  const auto path = writeTempFile("graspq-grasps-ok.jsonl",
                               R"({"id": "g0", "contacts": [{"position": [1, 0, 0], "normal": [1, 0, 0]}], "friction": 0.3, "cone_edges": 6})"
                               "\n\n"
                               R"({"contacts": [{"position": [0, 1, 0], "normal": [0, 2, 0]}]})"
@@ -66,7 +64,7 @@ TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
   std::string content;
   for (const auto& [line, expected] : cases) content += line + "\n";
   content += R"({"id": "good", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}]})";
-  const auto path = writeTemp("graspq-grasps-bad.jsonl", content);
+  const auto path = writeTempFile("graspq-grasps-bad.jsonl", content);
   const std::vector<GraspLine> lines = readGraspFile(path);
   ASSERT_EQ(lines.size(), cases.size() + 1);
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -83,7 +81,7 @@ TEST(GraspFile, MalformedLinesAreErrorsWithFileAndLineAndTheRestIsRead) {
 // ids of every line can be written as JSON records; the lines after it are still read.
 TEST(GraspFile, InvalidUtf8IsThatLinesErrorAndRecordsStayValidJson) {
   const std::string good = R"({"id": "caf\u00e9", "contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}]})";
-  const auto path = writeTemp("graspq-grasps-utf8.jsonl", "{\"id\": \"\xff\xfe\", \"contacts\": []}\n"
+  const auto path = writeTempFile("graspq-grasps-utf8.jsonl", "{\"id\": \"\xff\xfe\", \"contacts\": []}\n"
                                                           "{\"id\": \"a\", \xc3\x28 \"contacts\": []}\n"
                                                           "\xed\xa0\x80\n" + good + "\n");
   const std::vector<GraspLine> lines = readGraspFile(path);

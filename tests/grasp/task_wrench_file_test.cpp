@@ -4,14 +4,12 @@
 
 #include <fstream>
 
+#include "support/files.h"
+
 namespace graspq {
 namespace {
 
-std::filesystem::path writeTemp(const std::string& name, const std::string& content) {
-  const auto path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path, std::ios::binary) << content;
-  return path;
-}
+using testing::writeTempFile;
 
 std::string errorOf(const std::filesystem::path& path) {
   try {
@@ -23,7 +21,7 @@ std::string errorOf(const std::filesystem::path& path) {
 }
 
 TEST(TaskWrenchFile, ReadsWrenchesWithCommentsCommasAndTabs) {
-  const auto path = writeTemp("graspq-tws-ok.tws", "# fx fy fz tx ty tz\n1 0 0 0 0 0\n\n0, -1, 0, 0, 0, 0 # comment\n"
+  const auto path = writeTempFile("graspq-tws-ok.tws", "# fx fy fz tx ty tz\n1 0 0 0 0 0\n\n0, -1, 0, 0, 0, 0 # comment\n"
                                                    "0\t0\t+1\t0\t0\t-0.5e-3\r\n");
   const WrenchPoints points = readTaskWrenchFile(path);
   ASSERT_EQ(points.rows(), 3);
@@ -43,7 +41,7 @@ TEST(TaskWrenchFile, ErrorsNameFileLineWrenchAndValue) {
       {"# nothing\n\n", "task wrench file holds no wrench"},
   };
   for (const auto& [content, expected] : cases) {
-    const std::string message = errorOf(writeTemp("bad.tws", content));
+    const std::string message = errorOf(writeTempFile("bad.tws", content));
     EXPECT_NE(message.find(expected), std::string::npos) << "got: " << message << "\nexpected: " << expected;
   }
   EXPECT_NE(errorOf("/nonexistent/graspq.tws").find("cannot open"), std::string::npos);

@@ -20,7 +20,7 @@ namespace {
 EvaluationOptions bothMetrics() { return EvaluationOptions{}; }
 
 /// Relative difference, with an absolute floor for values that are 0.
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using testing::relativeDifference;
 
 /// Six contacts at the face centres of the cube [-1,1]^3, d = 4: with the tangent basis of
 /// docs/design.md section 1 the cone edges are aligned with the axes (see the test below).

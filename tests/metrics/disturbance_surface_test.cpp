@@ -25,7 +25,7 @@
 namespace graspq {
 namespace {
 
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using testing::relativeDifference;
 
 EvaluationOptions bruteOptions() {
   EvaluationOptions options;

@@ -27,11 +27,12 @@
 #include "support/grasp_sweep.h"
 #include "support/lp_ray.h"
 #include "support/paths.h"
+#include "support/evaluation.h"
 
 namespace graspq {
 namespace {
 
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using testing::relativeDifference;
 
 EvaluationOptions linfOptions(Method method, const FrictionModel& model, const MetricSelection& metrics) {
   EvaluationOptions o;

@@ -43,7 +43,7 @@ constexpr double kCertificateGap = 1e-12;
 /// exactly on the boundary (offsets of +-1e-17 after rounding).
 constexpr double kForceClosureBand = 1e-8;
 
-double relativeDifference(double value, double reference) {
+double relativeError(double value, double reference) {
   return std::abs(value - reference) / std::max(std::abs(reference), 1e-300);
 }
 
@@ -252,27 +252,27 @@ TEST(LpCrossCheck, QowsIsTheMinimumRayExitOverAllOwsPoints) {
       const RayExit exit = lp.exit(v);
       const double r = exit.scale;
       // The dual certificate: a plane through t = r that no GWS point is beyond.
-      worst_gap = std::max(worst_gap, relativeDifference(exit.upper_bound, r));
-      ASSERT_LE(relativeDifference(exit.upper_bound, r), kCertificateGap) << "OWS point " << i;
+      worst_gap = std::max(worst_gap, relativeError(exit.upper_bound, r));
+      ASSERT_LE(relativeError(exit.upper_bound, r), kCertificateGap) << "OWS point " << i;
       ASSERT_GE(r, qows * (1.0 - kRelativeTolerance)) << "OWS point " << i << " leaves the GWS before Q_OWS";
       // Point by point, the LP agrees with the ray exit through qhull's facets.
       const double from_hull = hullRayExit(hull, v);
-      worst_point = std::max(worst_point, relativeDifference(r, from_hull));
-      ASSERT_LE(relativeDifference(r, from_hull), kRelativeTolerance) << "OWS point " << i << ": LP " << r
+      worst_point = std::max(worst_point, relativeError(r, from_hull));
+      ASSERT_LE(relativeError(r, from_hull), kRelativeTolerance) << "OWS point " << i << ": LP " << r
                                                                       << ", qhull facets " << from_hull;
       min_exit = std::min(min_exit, r);
       ++points_checked;
     }
-    worst_min = std::max(worst_min, relativeDifference(min_exit, qows));
-    EXPECT_LE(relativeDifference(min_exit, qows), kRelativeTolerance)
+    worst_min = std::max(worst_min, relativeError(min_exit, qows));
+    EXPECT_LE(relativeError(min_exit, qows), kRelativeTolerance)
         << "min over OWS points of the LP ray exit " << min_exit << " vs brute Q_OWS " << qows;
 
     // Q1: r along the nearest facet's normal is its offset, and the axis margin brackets Q1.
     Eigen::Index nearest = 0;
     hull.offsets.minCoeff(&nearest);
     const double q1_ray = lp.exitScale(hull.normals.row(nearest).transpose());
-    worst_q1 = std::max(worst_q1, relativeDifference(q1_ray, c.brute.q1));
-    EXPECT_LE(relativeDifference(q1_ray, c.brute.q1), kRelativeTolerance) << "LP " << q1_ray << ", Q1 " << c.brute.q1;
+    worst_q1 = std::max(worst_q1, relativeError(q1_ray, c.brute.q1));
+    EXPECT_LE(relativeError(q1_ray, c.brute.q1), kRelativeTolerance) << "LP " << q1_ray << ", Q1 " << c.brute.q1;
     const double margin = axisRayMarginLP(c.gws);
     EXPECT_GE(margin, c.brute.q1 * (1.0 - kRelativeTolerance));
     EXPECT_LE(margin, std::sqrt(6.0) * c.brute.q1 * (1.0 + kRelativeTolerance));
@@ -385,8 +385,8 @@ TEST(LpCrossCheck, RefinementsAgreeWithinTheirAccuracy) {
     for (Eigen::Index i = 0; i < c.ows->rows(); i += 3, ++points) {
       const Wrench v = c.ows->row(i).transpose();
       const double r = verified.exitScale(v);
-      worst_none = std::max(worst_none, relativeDifference(plain.exitScale(v), r));
-      worst_exact = std::max(worst_exact, relativeDifference(exact.exitScale(v), r));
+      worst_none = std::max(worst_none, relativeError(plain.exitScale(v), r));
+      worst_exact = std::max(worst_exact, relativeError(exact.exitScale(v), r));
     }
   }
   ASSERT_EQ(grasps, 4);
@@ -440,19 +440,19 @@ void checkRealMesh(const std::string& name, std::uint64_t seed) {
 
     RayExitLP lp(gws);
     const double at_best = lp.exitScale(ows.row(best_point).transpose());
-    worst = std::max(worst, relativeDifference(at_best, brute.qows));
-    EXPECT_LE(relativeDifference(at_best, brute.qows), kRelativeTolerance)
+    worst = std::max(worst, relativeError(at_best, brute.qows));
+    EXPECT_LE(relativeError(at_best, brute.qows), kRelativeTolerance)
         << "LP ray exit of the minimizing OWS point " << best_point << ": " << at_best << ", brute Q_OWS " << brute.qows;
     for (int k = 0; k < kSampledPoints; ++k) {
       const Eigen::Index i = pick(random);
       const Wrench v = ows.row(i).transpose();
       const RayExit exit = lp.exit(v);
       const double r = exit.scale;
-      EXPECT_LE(relativeDifference(exit.upper_bound, r), kCertificateGap) << "OWS point " << i;
+      EXPECT_LE(relativeError(exit.upper_bound, r), kCertificateGap) << "OWS point " << i;
       EXPECT_GE(r, brute.qows * (1.0 - kRelativeTolerance)) << "OWS point " << i;
       const double from_hull = hullRayExit(hull, v);
-      worst = std::max(worst, relativeDifference(r, from_hull));
-      EXPECT_LE(relativeDifference(r, from_hull), kRelativeTolerance) << "OWS point " << i;
+      worst = std::max(worst, relativeError(r, from_hull));
+      EXPECT_LE(relativeError(r, from_hull), kRelativeTolerance) << "OWS point " << i;
     }
   }
   EXPECT_EQ(grasps, kWantedGrasps) << "force-closure grasps found in " << attempts << " attempts";

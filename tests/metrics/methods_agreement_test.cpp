@@ -16,7 +16,7 @@
 namespace graspq {
 namespace {
 
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using testing::relativeDifference;
 
 struct Sweep {
   int grasps = 0, force_closure = 0;

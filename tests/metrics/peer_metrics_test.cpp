@@ -22,6 +22,7 @@
 #include "support/lp_ray.h"
 #include "support/grasp_sweep.h"
 #include "support/paths.h"
+#include "support/evaluation.h"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>  // last: its macros
@@ -30,7 +31,7 @@ extern "C" {
 namespace graspq {
 namespace {
 
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using testing::relativeDifference;
 
 /// G built column by column from its definition, independently of graspWrenchPoints.
 Eigen::MatrixXd explicitGraspMatrix(const std::vector<Contact>& contacts, const Eigen::Vector3d& c,

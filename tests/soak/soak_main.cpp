@@ -24,7 +24,7 @@ using namespace graspq;
 
 namespace {
 
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using graspq::testing::relativeDifference;
 
 struct MethodStats {
   std::size_t grasps = 0, force_closure = 0, fc_disagreements = 0, value_disagreements = 0, failures = 0;

@@ -1,6 +1,8 @@
 // Test helpers around the evaluation options.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <utility>
 #include <vector>
@@ -9,6 +11,9 @@
 #include "support/shapes.h"
 
 namespace graspq::testing {
+
+/// |a - b| relative to the larger of |a| and |b|: how the methods' values are compared.
+inline double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
 
 /// `options` with the friction model `model`.
 inline EvaluationOptions withModel(EvaluationOptions options, const FrictionModel& model) {

@@ -18,6 +18,13 @@ inline std::filesystem::path scratchDirectory(const std::string& name) {
   return directory;
 }
 
+/// Writes `content` byte for byte to the file `name` in the temporary directory; returns its path.
+inline std::filesystem::path writeTempFile(const std::string& name, const std::string& content) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path, std::ios::binary) << content;
+  return path;
+}
+
 /// The whole file, byte for byte.
 inline std::string readFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

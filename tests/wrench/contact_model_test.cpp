@@ -27,11 +27,12 @@
 #include "support/lp_ray.h"
 #include "support/grasp_sweep.h"
 #include "support/paths.h"
+#include "support/evaluation.h"
 
 namespace graspq {
 namespace {
 
-double relativeDifference(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+using testing::relativeDifference;
 
 /// A closed cylinder of radius r about the z axis, z in [-h, h], `segments` sides.
 TriangleMesh cylinder(double r, double h, int segments) {
