@@ -9,6 +9,16 @@ option(GRASPQ_BUILD_APPS "Build the graspq command-line tool" ON)
 option(GRASPQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRASPQ_INSTALL "Generate the install rules and the CMake package graspq::" ON)
 option(GRASPQ_PRECOMPILE_HEADERS "Precompile the common headers of the tests, the command line and the Python module (a faster build)" ON)
+# A unity build: each target's sources compiled in batches of 8 files, so that the headers and the
+# templates they share (Eigen, GoogleTest, CLI11, pybind11) are parsed and instantiated once a
+# batch instead of once a file. A fresh build takes about 3/5 of the CPU time (README.md,
+# "Development"); OFF recompiles only the edited file, which suits editing one file at a time.
+option(GRASPQ_UNITY_BUILD "Compile each target's sources in batches of 8 files (a faster fresh build)" ON)
+function(graspq_unity_build target)
+  if(GRASPQ_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
 # For builds of the Python module alone (setup.py, tests/packaging/pip_install_test.sh): link the
 # libgraspq of an installed CMake package (CMAKE_PREFIX_PATH) instead of compiling src/ again.
 option(GRASPQ_USE_INSTALLED_LIBRARY "Use an installed graspq package instead of building src/" OFF)

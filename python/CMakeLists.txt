@@ -16,6 +16,7 @@ set(GRASPQ_PYTHON_OUTPUT_DIR ${GRASPQ_PYTHON_DIR}/graspq CACHE PATH "Where grasp
 file(GLOB GRASPQ_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # NO_EXTRAS: no LTO and no stripping (the cores are shared; the module links the static library).
 pybind11_add_module(graspq_python MODULE NO_EXTRAS ${GRASPQ_PYTHON_SOURCES})
+graspq_unity_build(graspq_python)
 set_target_properties(graspq_python PROPERTIES OUTPUT_NAME _graspq LIBRARY_OUTPUT_DIRECTORY ${GRASPQ_PYTHON_OUTPUT_DIR})
 target_link_libraries(graspq_python PRIVATE graspq::graspq TBB::tbb nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:graspq_build_flags>)

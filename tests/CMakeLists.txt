@@ -15,6 +15,7 @@ else()
 endif()
 
 add_executable(graspq_tests ${GRASPQ_TEST_SOURCES} ${GRASPQ_TEST_SUPPORT})
+graspq_unity_build(graspq_tests)
 target_include_directories(graspq_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspq_tests PRIVATE graspq::graspq Qhull::qhullcpp Qhull::qhull_r
   ${GLPK_TARGET} GTest::gtest GTest::gtest_main $<BUILD_INTERFACE:graspq_build_flags>)
