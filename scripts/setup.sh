@@ -20,7 +20,7 @@ if [ -z "$build_dir" ]; then
 fi
 
 packages=(cmake g++ make pkg-config libeigen3-dev libqhull-dev libassimp-dev libcli11-dev
-          nlohmann-json3-dev libtbb-dev libgtest-dev libglpk-dev libcgal-dev
+          nlohmann-json3-dev libsimdjson-dev libtbb-dev libgtest-dev libglpk-dev libcgal-dev
           python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest python3-mypy
           python3-venv python3-pip python3-setuptools python3-wheel python3-build
           python3-dask python3-distributed python3-h5py  # graspq.dataset (docs/dataset.md)

@@ -9,9 +9,12 @@ target_include_directories(graspq PUBLIC
 target_compile_features(graspq PUBLIC cxx_std_20)
 # CGAL (AABB tree for closest points and ray casts) is included by mesh/closest_point.cpp only.
 find_package(CGAL REQUIRED)
+# simdjson parses the lines of grasp files (src/grasp/grasp_file.cpp; nlohmann-json stays the
+# reference and gives the error messages).
+find_package(simdjson REQUIRED)
 target_link_libraries(graspq
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads CGAL::CGAL
+  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads CGAL::CGAL simdjson::simdjson
           $<BUILD_INTERFACE:graspq_build_flags>)
 set_target_properties(graspq PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Debian's libqhullcpp 2020.2 headers use template-ids on constructors, which C++20 rejects; the

@@ -5,11 +5,13 @@
 #include <array>
 #include <limits>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <simdjson.h>
 
 #include "graspq/input_file.h"
 #include "graspq/mesh/closest_point.h"
@@ -327,9 +329,60 @@ GraspLine readGraspValue(const std::function<nlohmann::json()>& parse, std::size
 
 bool blank(const std::string& text) { return text.find_first_not_of(" \t\r\n") == std::string::npos; }
 
+/// `element` as the value nlohmann-json's own parser makes of its text: the same types (an integer
+/// without a minus sign is unsigned), keys (of repeated keys the last one stays) and bits. Only the
+/// integer "-0" differs (nlohmann-json's signed 0): parseJsonLineFast looks for it in the text.
+nlohmann::json fromSimdjson(simdjson::dom::element element) {
+  using Type = simdjson::dom::element_type;
+  switch (element.type()) {
+    case Type::OBJECT: {
+      nlohmann::json object = nlohmann::json::object();
+      const simdjson::dom::object fields = element.get_object().value_unsafe();  // a copy: the result is a temporary
+      for (const simdjson::dom::key_value_pair field : fields) object[std::string(field.key)] = fromSimdjson(field.value);
+      return object;
+    }
+    case Type::ARRAY: {
+      nlohmann::json array = nlohmann::json::array();
+      const simdjson::dom::array items = element.get_array().value_unsafe();
+      for (const simdjson::dom::element item : items) array.push_back(fromSimdjson(item));
+      return array;
+    }
+    case Type::STRING: return std::string(element.get_string().value_unsafe());
+    case Type::INT64: {
+      const std::int64_t value = element.get_int64().value_unsafe();
+      if (value >= 0) return static_cast<std::uint64_t>(value);
+      return value;
+    }
+    case Type::UINT64: return element.get_uint64().value_unsafe();
+    case Type::DOUBLE: return element.get_double().value_unsafe();
+    case Type::BOOL: return element.get_bool().value_unsafe();
+    case Type::NULL_VALUE: return nullptr;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
-std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name) {
+std::optional<nlohmann::json> parseJsonLineFast(const std::string& line) {
+  // The integer "-0" is nlohmann-json's signed 0 and simdjson's int64 0, which fromSimdjson makes
+  // unsigned as it does every non-negative integer: a line with one is left to nlohmann-json. A
+  // number starts a line or follows ':', ',' or '[' (and blanks); "-0" followed by a digit, '.',
+  // 'e' or 'E' is another number. (Such a "-0" inside a string only costs the fast path.)
+  for (std::size_t at = line.find("-0"); at != std::string::npos; at = line.find("-0", at + 2)) {
+    const char next = at + 2 < line.size() ? line[at + 2] : ' ';
+    if (next == '.' || next == 'e' || next == 'E' || (next >= '0' && next <= '9')) continue;
+    const std::size_t before = line.find_last_not_of(" \t\r", at == 0 ? std::string::npos : at - 1);
+    if (at == 0 || before == std::string::npos || line[before] == ':' || line[before] == ',' || line[before] == '[') {
+      return std::nullopt;
+    }
+  }
+  thread_local simdjson::dom::parser parser;  // keeps its buffers from line to line
+  simdjson::dom::element element;
+  if (parser.parse(line).get(element)) return std::nullopt;
+  return fromSimdjson(element);
+}
+
+std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name, JsonLineParser json_parser) {
   std::vector<GraspLine> lines;
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return lines;
@@ -356,11 +409,18 @@ std::vector<GraspLine> readGraspText(const std::string& text, const std::string&
       return lines;
     }
   }
+  const bool fast = json_parser == JsonLineParser::kFast;
+  const auto parse = [fast](const std::string& line) {
+    if (fast) {
+      if (std::optional<nlohmann::json> value = parseJsonLineFast(line)) return std::move(*value);
+    }
+    return nlohmann::json::parse(line);  // nlohmann-json's error message, or its reading of a negative zero
+  };
   std::istringstream in(text);
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
     if (blank(line)) continue;
-    lines.push_back(readGraspValue([&] { return nlohmann::json::parse(line); }, number, name + ":" + std::to_string(number)));
+    lines.push_back(readGraspValue([&] { return parse(line); }, number, name + ":" + std::to_string(number)));
   }
   return lines;
 }

@@ -14,9 +14,10 @@ file(GLOB_RECURSE fuzz_library_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/s
 add_library(graspq_fuzz_library STATIC ${fuzz_library_sources})
 target_include_directories(graspq_fuzz_library PUBLIC ${PROJECT_SOURCE_DIR}/include)
 find_package(CGAL REQUIRED)
+find_package(simdjson REQUIRED)
 target_link_libraries(graspq_fuzz_library
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads CGAL::CGAL)
+  PRIVATE Qhull::qhullcpp Qhull::qhull_r assimp::assimp TBB::tbb Threads::Threads CGAL::CGAL simdjson::simdjson)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/hull/convex_hull.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 
 foreach(harness off stl obj ply grasp_line task_wrench evaluate)

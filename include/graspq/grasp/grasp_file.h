@@ -95,8 +95,21 @@ struct GraspLine {
 /// JSON (one message, not one per line).
 std::vector<GraspLine> readGraspFile(const std::filesystem::path& path);
 
+/// How readGraspText() parses the lines of JSON Lines. kFast: parseJsonLineFast, and nlohmann-json
+/// where it gives nothing (so that errors keep nlohmann-json's messages). kNlohmann: nlohmann-json
+/// alone, the reference kFast is tested against: both give the same lines, grasps (to the bit),
+/// warnings and errors.
+enum class JsonLineParser { kFast, kNlohmann };
+
+/// One line of JSON Lines read by simdjson (several times faster than nlohmann-json's parser on
+/// grasp lines: docs/inputs.md), as the value nlohmann-json makes of it (the same types, keys and
+/// bits); nothing where simdjson finds an error or the line has the integer "-0" (nlohmann-json's
+/// signed 0), which readGraspText then leaves to nlohmann-json.
+std::optional<nlohmann::json> parseJsonLineFast(const std::string& line);
+
 /// readGraspFile() of a file's text; `name` names it in messages.
-std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name);
+std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name,
+                                     JsonLineParser parser = JsonLineParser::kFast);
 
 /// The JSON form of a grasp (the input format), so that outputs can be fed back to `eval`.
 /// A contact of contacts_without_normal is written without "normal"; a jaw grasp is written with
