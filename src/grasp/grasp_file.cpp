@@ -365,21 +365,22 @@ nlohmann::json fromSimdjson(simdjson::dom::element element) {
 
 std::optional<nlohmann::json> parseJsonLineFast(const std::string& line) {
   // The integer "-0" is nlohmann-json's signed 0 and simdjson's int64 0, which fromSimdjson makes
-  // unsigned as it does every non-negative integer: a line with one is left to nlohmann-json. A
-  // number starts a line or follows ':', ',' or '[' (and blanks); "-0" followed by a digit, '.',
-  // 'e' or 'E' is another number. (Such a "-0" inside a string only costs the fast path.)
+  // unsigned as it does every non-negative integer: a line with one is left to nlohmann-json. In
+  // valid JSON a number never follows a letter or a digit, and "-0" followed by a digit, '.', 'e'
+  // or 'E' is another number; any other "-0" (in a string: "x -0") only costs the fast path.
+  const auto alphanumeric = [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
   for (std::size_t at = line.find("-0"); at != std::string::npos; at = line.find("-0", at + 2)) {
     const char next = at + 2 < line.size() ? line[at + 2] : ' ';
     if (next == '.' || next == 'e' || next == 'E' || (next >= '0' && next <= '9')) continue;
-    const std::size_t before = line.find_last_not_of(" \t\r", at == 0 ? std::string::npos : at - 1);
-    if (at == 0 || before == std::string::npos || line[before] == ':' || line[before] == ',' || line[before] == '[') {
-      return std::nullopt;
-    }
+    if (at == 0 || !alphanumeric(line[at - 1])) return std::nullopt;
   }
   thread_local simdjson::dom::parser parser;  // keeps its buffers from line to line
   simdjson::dom::element element;
-  if (parser.parse(line).get(element)) return std::nullopt;
-  return fromSimdjson(element);
+  std::optional<nlohmann::json> value;
+  if (!parser.parse(line).get(element)) value = fromSimdjson(element);
+  // A huge line would otherwise keep its buffers for the thread's lifetime.
+  if (parser.capacity() > (std::size_t{1} << 24)) parser = simdjson::dom::parser{};
+  return value;
 }
 
 std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name, JsonLineParser json_parser) {

@@ -114,14 +114,21 @@ TEST(GraspFileParser, SimdjsonReadsEveryValidLineAsNlohmannJsonDoes) {
   }
   for (const char* line : {R"({"cone_edges": 8, "friction": 0.5, "id": -3, "big": 18446744073709551615})",
                            R"({"a": [-0.0, -0e0, 0, 1.5e-320, -9223372036854775808, "-0.", "x-0.5", true, null, {}]})",
-                           R"({"a": 1, "a": 2, "b": [], "\u00e9": "\ud83d\ude00"})", R"({"id": "grasp-0", "b": "-0"})"}) {
+                           R"({"a": 1, "a": 2, "b": [], "\u00e9": "\ud83d\ude00"})", R"({"id": "grasp-0", "b": "2-0"})"}) {
     const std::optional<nlohmann::json> fast = parseJsonLineFast(line);
     ASSERT_TRUE(fast.has_value()) << line;
     EXPECT_TRUE(identical(*fast, nlohmann::json::parse(line))) << line << "\n" << fast->dump();
   }
   EXPECT_TRUE(parseJsonLineFast(R"({"cone_edges": 8})")->at("cone_edges").is_number_unsigned());
+  // A 20 MiB line reads, and the next one after it (its buffers are not kept).
+  const std::string huge = R"({"id": "x-0", "huge": ")" + std::string(std::size_t{20} << 20, 'x') + "\"}";
+  const std::optional<nlohmann::json> read = parseJsonLineFast(huge);
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->at("huge").get_ref<const std::string&>().size(), std::size_t{20} << 20);
+  EXPECT_TRUE(identical(*parseJsonLineFast(R"({"a": [1, 2.5]})"), nlohmann::json::parse(R"({"a": [1, 2.5]})")));
   // Left to nlohmann-json: errors, and the integer "-0" (its signed 0).
-  for (const char* line : {R"({"a": -0})", R"([1,-0])", R"([ -0 ])", "-0", R"({"a":	-0, "b": 1})", R"({"a": 1,})", "{\"a\": \"\xff\"}",
+  for (const char* line : {R"({"a": -0})", R"([1,-0])", R"([ -0 ])", "-0", "{\"a\":\t-0, \"b\": 1}", "\xef\xbb\xbf-0",
+                           R"({"a": "x", "b":-0})", R"({"id": "x -0"})", R"({"a": 1,})", "{\"a\": \"\xff\"}",
                            R"({"a": 1e400})", R"({"a": 18446744073709551616})", "{\"a\": 1} {}", "{\"a\": \"\x01\"}"}) {
     EXPECT_FALSE(parseJsonLineFast(line).has_value()) << line;
   }

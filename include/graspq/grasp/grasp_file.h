@@ -103,8 +103,9 @@ enum class JsonLineParser { kFast, kNlohmann };
 
 /// One line of JSON Lines read by simdjson (several times faster than nlohmann-json's parser on
 /// grasp lines: docs/inputs.md), as the value nlohmann-json makes of it (the same types, keys and
-/// bits); nothing where simdjson finds an error or the line has the integer "-0" (nlohmann-json's
-/// signed 0), which readGraspText then leaves to nlohmann-json.
+/// bits); nothing where simdjson finds an error or the line may have the integer "-0"
+/// (nlohmann-json's signed 0: any "-0" not after a letter or a digit nor before a digit, '.', 'e'
+/// or 'E'), which readGraspText then leaves to nlohmann-json.
 std::optional<nlohmann::json> parseJsonLineFast(const std::string& line);
 
 /// readGraspFile() of a file's text; `name` names it in messages.
