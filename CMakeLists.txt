@@ -11,7 +11,7 @@ option(GRASPQ_INSTALL "Generate the install rules and the CMake package graspq::
 option(GRASPQ_PRECOMPILE_HEADERS "Precompile the common headers of the tests, the command line and the Python module (a faster build)" ON)
 # A unity build: each target's sources compiled in batches of 8 files, so that the headers and the
 # templates they share (Eigen, GoogleTest, CLI11, pybind11) are parsed and instantiated once a
-# batch instead of once a file. A fresh build takes about 3/5 of the CPU time (README.md,
+# batch instead of once a file. A fresh build takes about half the CPU time (README.md,
 # "Development"); OFF recompiles only the edited file, which suits editing one file at a time.
 option(GRASPQ_UNITY_BUILD "Compile each target's sources in batches of 8 files (a faster fresh build)" ON)
 function(graspq_unity_build target)
