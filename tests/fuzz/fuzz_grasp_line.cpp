@@ -8,35 +8,16 @@
 #include <string>
 
 #include "fuzz_file.h"
+#include "grasp_reading.h"
 #include "graspq/grasp/grasp_file.h"
-
-namespace {
-
-/// What readGraspText reads of `text` with `parser`, as text (graspToJson prints every double in
-/// its shortest round-trip form: equal text is equal bits).
-std::string reading(const std::string& text, graspq::JsonLineParser parser) {
-  std::string out;
-  try {
-    for (const graspq::GraspLine& line : graspq::readGraspText(text, "fuzz.jsonl", parser)) {
-      out += std::to_string(line.line) + "|" + line.id + "|" + line.error + "|";
-      if (line.grasp) {
-        out += graspq::graspToJson(*line.grasp).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-        for (const std::string& warning : line.grasp->warnings) out += "|" + warning;
-      }
-      out += "\n";
-    }
-  } catch (const graspq::InputError& e) {
-    out += std::string("InputError: ") + e.what();
-  }
-  return out;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path path = fuzzInputFile(".jsonl", data, size);
   const std::string text(reinterpret_cast<const char*>(data), size);
-  if (reading(text, graspq::JsonLineParser::kFast) != reading(text, graspq::JsonLineParser::kNlohmann)) __builtin_trap();
+  if (graspq::testing::describeReading(text, graspq::JsonLineParser::kFast) !=
+      graspq::testing::describeReading(text, graspq::JsonLineParser::kNlohmann)) {
+    __builtin_trap();
+  }
   try {
     for (const graspq::GraspLine& line : graspq::readGraspFile(path)) {
       if (line.grasp.has_value() == !line.error.empty()) __builtin_trap();  // exactly one of them

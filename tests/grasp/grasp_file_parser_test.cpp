@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/grasp_reading.h"
 #include "graspq/grasp/grasp_file.h"
 #include "support/files.h"
 #include "support/paths.h"
@@ -20,37 +21,11 @@
 namespace graspq {
 namespace {
 
-/// Everything a GraspLine says, as text: graspToJson prints each double in its shortest
-/// round-trip form, so equal text is equal bits (-0.0 included).
-std::string describe(const GraspLine& line) {
-  std::string text = std::to_string(line.line) + " | " + line.id + " | " + line.error;
-  if (line.grasp) {
-    text += " | " + graspToJson(*line.grasp).dump();
-    for (const std::string& warning : line.grasp->warnings) text += " | " + warning;
-  }
-  return text;
-}
-
-/// readGraspText's lines, or the message of the InputError it threw (a text that starts as a JSON
-/// array but is not valid JSON: one error for the whole file).
-std::vector<std::string> reading(const std::string& text, JsonLineParser parser, int& grasps) {
-  std::vector<std::string> described;
-  try {
-    for (const GraspLine& line : readGraspText(text, "file.jsonl", parser)) {
-      described.push_back(describe(line));
-      grasps += line.grasp.has_value();
-    }
-  } catch (const InputError& e) {
-    described.push_back(std::string("InputError: ") + e.what());
-  }
-  return described;
-}
-
 /// Reads `text` both ways and expects the same; returns how many lines were grasps.
 int expectSameReading(const std::string& text, const std::string& what) {
-  int grasps = 0, reference_grasps = 0;
-  const std::vector<std::string> fast = reading(text, JsonLineParser::kFast, grasps);
-  const std::vector<std::string> reference = reading(text, JsonLineParser::kNlohmann, reference_grasps);
+  int grasps = 0;
+  const std::vector<std::string> fast = testing::describeReading(text, JsonLineParser::kFast, &grasps);
+  const std::vector<std::string> reference = testing::describeReading(text, JsonLineParser::kNlohmann);
   EXPECT_EQ(fast.size(), reference.size()) << what;
   for (std::size_t i = 0; i < std::min(fast.size(), reference.size()); ++i) {
     EXPECT_EQ(fast[i], reference[i]) << what << ", line " << i + 1;
