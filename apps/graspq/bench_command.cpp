@@ -539,6 +539,7 @@ int runBench(const BenchArguments& a) {
   }
   const auto owned = loadObject(a.mesh);
   const GraspedObject& object = *owned;
+  model = withTorsionalFriction(model, object.properties().rho);  // the object's default when not given
   nlohmann::ordered_json report;
   report["mesh"] = a.mesh.mesh;
   report["vertices"] = object.mesh().vertices.rows();
@@ -549,7 +550,7 @@ int runBench(const BenchArguments& a) {
   report["cone_edges"] = a.cone_edges;
   report["contact_model"] = a.contact_model;
   if (std::find(contact_models.begin(), contact_models.end(), ContactModel::kSoft) != contact_models.end()) {
-    report["torsional_friction"] = a.torsional_friction;
+    report["torsional_friction"] = *model.torsional_friction;
   }
   report["seed"] = a.seed;
   report["threads"] = a.threads;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -17,7 +18,7 @@ struct BenchArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string contact_model = "hard";
-  double torsional_friction = 0.01;
+  std::optional<double> torsional_friction;  // not given: the object's default
   std::string methods = "brute,ellipsoid-qhull,ellipsoid-partial,paper,support,qhull-q1,pqh";
   std::string ows_models = "vertex";  // comma-separated: each OWS method once per model
   std::string gws = "l1";  // every method's GWS norm; linf: the methods that compute it (default: brute,support,qhull-q1,support-q1)

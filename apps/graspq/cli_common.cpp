@@ -75,7 +75,7 @@ void ContactModelArguments::applyTo(EvaluationOptions& options) const {
   if (!contact_model.empty()) options.jaw_contact_model = options.friction.contact;
 }
 
-void addContactModelOptions(CLI::App* command, std::string& contact_model, double& torsional_friction, bool per_grasp,
+void addContactModelOptions(CLI::App* command, std::string& contact_model, std::optional<double>& torsional_friction, bool per_grasp,
                             bool several) {
   const std::string overrides = per_grasp ? "; a grasp's or contact's \"contact_model\" overrides" : "";
   CLI::Option* model = command->add_option(
@@ -89,9 +89,8 @@ void addContactModelOptions(CLI::App* command, std::string& contact_model, doubl
   command
       ->add_option("--torsional-friction", torsional_friction,
                    std::string("soft contacts: gamma >= 0, a length in the mesh's unit: |torsion| <= gamma times the "
-                               "normal force") +
-                       (per_grasp ? " (a grasp's \"torsional_friction\" overrides)" : ""))
-      ->default_val(FrictionModel::kDefaultTorsionalFriction);
+                               "normal force (default: 1% of the object's rho, whatever the mesh's unit)") +
+                       (per_grasp ? " (a grasp's \"torsional_friction\" overrides)" : ""));
 }
 
 void addEvalOptions(CLI::App* command, EvalArguments& eval) {

@@ -54,7 +54,7 @@ void addGwsOption(CLI::App* command, std::string& gws);
 struct ContactModelArguments {
   /// Empty when --contact-model is not given: hard contacts, and soft ones for jaw grasps.
   std::string contact_model;
-  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  std::optional<double> torsional_friction;  // not given: the object's default
   /// `model` with this contact model (hard when none is named) and gamma (validated with the rest by
   /// validateFrictionModel).
   void applyTo(FrictionModel& model) const;
@@ -67,7 +67,7 @@ struct ContactModelArguments {
 /// "Contact models"), one definition for every subcommand. `per_grasp`: the help says that a
 /// grasp line's (or contact's) own "contact_model" and "torsional_friction" override them.
 /// `several`: --contact-model takes a comma-separated list (bench: each method once per model).
-void addContactModelOptions(CLI::App* command, std::string& contact_model, double& torsional_friction,
+void addContactModelOptions(CLI::App* command, std::string& contact_model, std::optional<double>& torsional_friction,
                             bool per_grasp = true, bool several = false);
 inline void addContactModelOptions(CLI::App* command, ContactModelArguments& arguments, bool per_grasp = true) {
   addContactModelOptions(command, arguments.contact_model, arguments.torsional_friction, per_grasp);

@@ -48,7 +48,7 @@ struct EvalArguments {
   std::vector<double> wrench;   // fx,fy,fz,tx,ty,tz for metric resistance
   std::vector<double> gravity;  // gx,gy,gz (with mass): the object's weight at its centre of mass
   std::optional<double> mass;
-  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  std::optional<double> torsional_friction;  // not given: the object's default
   std::string format = "jsonl";
   int threads = 1;
   ContactCheckArguments contact_check;

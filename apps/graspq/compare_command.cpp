@@ -98,6 +98,7 @@ int runCompare(const CompareArguments& arguments) {
   if (!arguments.grasps.empty()) lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
+  options.friction = withTorsionalFriction(options.friction, object.properties().rho);  // as eval's records
 
   std::vector<GraspSpec> specs;
   std::size_t malformed = 0;
@@ -259,7 +260,7 @@ int runCompare(const CompareArguments& arguments) {
     out["ows_model"] = std::string(toString(options.ows_model));
     out["gws"] = std::string(toString(options.gws));
     out["contact_model"] = std::string(toString(options.friction.contact));
-    if (options.friction.contact == ContactModel::kSoft) out["torsional_friction"] = options.friction.torsional_friction;
+    if (options.friction.contact == ContactModel::kSoft) out["torsional_friction"] = *options.friction.torsional_friction;
     out["grasps"] = total;
     out["force_closure"] = closure.size();
     out["not_force_closure"] = not_closure;

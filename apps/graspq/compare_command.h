@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -26,7 +27,7 @@ struct CompareArguments {
   std::string ows_model = "vertex";
   std::string gws = "l1";  // --gws: the GWS of Q1, Q_OWS and the limiting disturbances
   std::string contact_model;  // empty: hard, soft for jaw grasps; a grasp's or contact's own overrides
-  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  std::optional<double> torsional_friction;  // not given: the object's default
   ContactCheckArguments contact_check;  // grasps of a file only (sampled ones are on the surface)
   std::size_t top_pairs = 5;
   std::string format = "json";

@@ -297,6 +297,8 @@ int runPlan(const PlanArguments& arguments) {
   const InterruptStopsPlanning interrupt_stops;
   const auto owned = loadObject(arguments.mesh);
   const GraspedObject& object = *owned;
+  // gamma in every record, so that eval evaluates a line as it was planned.
+  options.friction = withTorsionalFriction(options.friction, object.properties().rho);
   // Too few wrenches for rank 6: hard contacts give d each but span at most 5 dimensions with 2
   // contacts; frictionless ones give one wrench each and need 7 (6 points are never around the origin).
   const ContactModel contact = candidateFriction(options).contact;

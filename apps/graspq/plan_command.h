@@ -32,7 +32,7 @@ struct PlanArguments {
   std::string gripper = "contacts";
   double max_width = 0.0;  // --gripper jaw
   std::string contact_model;  // --contact-model (cli_common's addContactModelOptions; empty: hard, soft for jaws)
-  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  std::optional<double> torsional_friction;  // not given: the object's default
   double progress_interval_s = 5.0;  // between plain progress lines when stderr is not a terminal
   // --robust-samples S > 0: rank by the robust mean of --metric (docs/robust.md, "plan")
   long long robust_samples = 0;

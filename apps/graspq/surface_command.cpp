@@ -203,7 +203,7 @@ int runSurface(const SurfaceArguments& arguments) {
       object, analysis.contacts, analysis.model, ows_model, analysis.gws);
   if (analysis.model.contact != ContactModel::kHard) {
     out["contact_model"] = std::string(toString(analysis.model.contact));
-    if (analysis.model.contact == ContactModel::kSoft) out["torsional_friction"] = analysis.model.torsional_friction;
+    if (analysis.model.contact == ContactModel::kSoft) out["torsional_friction"] = *analysis.model.torsional_friction;
   }
   if (!analysis.forceClosure()) {
     std::cout << out.dump(2) << "\n";

@@ -27,7 +27,7 @@ struct SurfaceArguments {
   std::string ows_model = "vertex";  // of "q_ows"; the surface is of the vertex cones either way
   std::string gws = "l1";            // --gws: the GWS norm of the surface, its check, q1 and q_ows
   std::string contact_model;  // empty: hard, soft for jaw grasps; the grasp's or a contact's own overrides
-  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  std::optional<double> torsional_friction;  // not given: the object's default
   ContactCheckArguments contact_check;
   std::string ply;
 };

@@ -46,7 +46,8 @@ int runView(const ViewArguments& arguments) {
   input.mesh_name = std::filesystem::path(arguments.mesh.mesh).filename().string();
   input.title = arguments.title.empty() ? input.mesh_name : arguments.title;
   input.grasps = view::readViewGrasps(arguments.grasps, *owned, arguments.friction, arguments.cone_edges, input.warnings);
-  view::applyContactModel(input.grasps, contact_model, model.torsional_friction);  // the page shows them
+  // The page shows them, gamma as eval evaluates it (the object's default when not given).
+  view::applyContactModel(input.grasps, contact_model, torsionalFriction(model, owned->properties().rho));
   const std::size_t skipped_grasps = input.warnings.size();
   std::size_t skipped_results = 0;
   if (!arguments.results.empty()) {

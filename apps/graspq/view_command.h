@@ -3,6 +3,7 @@
 // and a disturbance-force surface (docs/viewer.md).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -22,7 +23,7 @@ struct ViewArguments {
   double friction = 0.5;
   int cone_edges = 8;
   std::string contact_model;  // of grasps without their own "contact_model" (empty: hard, soft for jaw grasps; frictionless: no cone drawn)
-  double torsional_friction = FrictionModel::kDefaultTorsionalFriction;
+  std::optional<double> torsional_friction;  // not given: the object's default
   std::string out;
 };
 

@@ -308,7 +308,7 @@ class GraspedObject:
                  torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                  task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                  memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: Optional[float] = None,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                  normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, id: str = "") -> Quality: ...
@@ -320,7 +320,7 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: Optional[float] = None,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> BatchQuality: ...
@@ -331,7 +331,7 @@ class GraspedObject:
                        cone_convention: ConeConventionArg = "unit-edges",
                        task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                        memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: Optional[float] = None,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                        normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None) -> List[Quality]: ...
@@ -341,7 +341,7 @@ class GraspedObject:
                          torque_scale: Optional[float] = None, cone_convention: ConeConventionArg = "unit-edges",
                          task_wrenches: Union[None, ArrayN6, PathLike] = None, ows_vertices: OwsVerticesArg = "all",
                          memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1", max_points: int = 65535, max_facets: int = 200000,
-                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
+                 time_limit_ms: float = 0.0, contact_model: Optional[ContactModelArg] = None, torsional_friction: Optional[float] = None,
                  wrench: Optional[Sequence[float]] = None, gravity: Optional[Sequence[float]] = None,
                  mass: Optional[float] = None,
                          normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None, threads: Optional[int] = None) -> List[Quality]: ...
@@ -355,7 +355,7 @@ class GraspedObject:
                memory_budget_mib: int = 8192, ows_model: OwsModelArg = "vertex", gws: GwsNormArg = "l1",
                max_points: int = 65535, max_facets: int = 200000, time_limit_ms: float = 0.0,
                contact_model: Optional[ContactModelArg] = None,
-               torsional_friction: float = 0.01, wrench: Optional[Sequence[float]] = None,
+               torsional_friction: Optional[float] = None, wrench: Optional[Sequence[float]] = None,
                gravity: Optional[Sequence[float]] = None, mass: Optional[float] = None,
                normal_tolerance_deg: float = 30.0, distance_tolerance: Optional[float] = None,
                threads: Optional[int] = None) -> Dict[str, Any]: ...
@@ -369,16 +369,16 @@ class GraspedObject:
              threads: Optional[int] = None, min_separation: float = 0.0, sampler: SamplerArg = "uniform",
              friction: float = 0.5, cone_edges: int = 8, ows_model: OwsModelArg = "vertex",
              gripper: Literal["contacts", "jaw"] = "contacts", max_width: Optional[float] = None,
-             contact_model: Optional[ContactModelArg] = None, torsional_friction: float = 0.01,
+             contact_model: Optional[ContactModelArg] = None, torsional_friction: Optional[float] = None,
              gws: GwsNormArg = "l1") -> PlanResult: ...
     def disturbance_surface(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
                             directions: int = 2562, friction: float = 0.5, cone_edges: int = 8,
                             cone: AdmissibleConeArg = "polyhedral", angular_tolerance: float = 1e-9,
                             ows_model: OwsModelArg = "vertex", contact_model: Optional[ContactModelArg] = None,
-                            torsional_friction: float = 0.01, gws: GwsNormArg = "l1") -> DisturbanceSurface: ...
+                            torsional_friction: Optional[float] = None, gws: GwsNormArg = "l1") -> DisturbanceSurface: ...
     def limiting_disturbance(self, grasp: Union[Grasp, ArrayN3], normals: Optional[ArrayN3] = None, *,
                              friction: float = 0.5, cone_edges: int = 8, contact_model: Optional[ContactModelArg] = None,
-                             torsional_friction: float = 0.01,
+                             torsional_friction: Optional[float] = None,
                              gws: GwsNormArg = "l1") -> Optional[LimitingDisturbance]: ...
 
 
@@ -443,6 +443,6 @@ def icosphere_directions(count: int = 2562) -> Tuple[np.ndarray, np.ndarray]: ..
 def _view_page(object: GraspedObject, grasp_lines: Sequence[str], grasp_file: str = "",
                result_lines: Sequence[str] = ..., results_name: str = "", surface: str = "", title: str = "",
                friction: float = 0.5, cone_edges: int = 8, contact_model: Optional[str] = None,
-               torsional_friction: float = 0.01) -> Tuple[bytes, List[str]]: ...
+               torsional_friction: Optional[float] = None) -> Tuple[bytes, List[str]]: ...
 def _viewer_available() -> bool: ...
 def _three_version() -> str: ...

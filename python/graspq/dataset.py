@@ -61,7 +61,7 @@ DEFAULTS: Dict[str, Any] = {
     "ows_model": "vertex",
     "gws": "l1",               # or linf: GraspIt!'s L-infinity grasp wrench space (methods support and brute)
     "contact_model": "hard",
-    "torsional_friction": 0.01,  # soft contacts' gamma, in the mesh's length unit
+    "torsional_friction": None,  # soft contacts' gamma, in the mesh's length unit (None: 1% of the object's rho)
     "task_wrenches": None,     # a task wrench file (graspq eval's --tws) for metric qtws; every worker reads it
     "lenient_stl": False,
 }
@@ -103,7 +103,8 @@ def normalise_settings(settings: Dict[str, Any]) -> Dict[str, Any]:
     if out["contacts"] < 1 or out["grasps"] < 1 or out["seed"] < 0:
         raise ValueError("contacts and grasps must be >= 1 and seed >= 0")
     out["friction"] = float(out["friction"])
-    out["torsional_friction"] = float(out["torsional_friction"])
+    if out["torsional_friction"] is not None:
+        out["torsional_friction"] = float(out["torsional_friction"])
     if out["torque_scale"] is not None:
         out["torque_scale"] = float(out["torque_scale"])
     out["lenient_stl"] = bool(out["lenient_stl"])
@@ -730,7 +731,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--ows-model", help="vertex or face (vertex)")
     p.add_argument("--gws", help="l1 or linf, the grasp wrench space's norm (l1)")
     p.add_argument("--contact-model", help="hard, soft or frictionless (hard)")
-    p.add_argument("--torsional-friction", type=float, help="soft contacts' torsional friction, a length (0.01)")
+    p.add_argument("--torsional-friction", type=float, help="soft contacts' torsional friction, a length (default: 1%% of each object's rho)")
     p.add_argument("--lenient-stl", action="store_true", default=None, help="accept STL files with minor defects")
     p.add_argument("--workers", type=int, help="LocalCluster processes (default: the cores)")
     p.add_argument("--threads", type=int, help="threads per worker (1)")

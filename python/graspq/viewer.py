@@ -58,7 +58,7 @@ def _record_json(value: Any, record_type: type, what: str) -> str:
 def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: Union[PathLike, Iterable[Any]],
          results: Union[None, PathLike, Iterable[Any]] = None, surface: Optional[PathLike] = None,
          path: Optional[PathLike] = None, *, title: str = "", friction: float = 0.5, cone_edges: int = 8,
-         contact_model: Optional[str] = None, torsional_friction: float = 0.01) -> View:
+         contact_model: Optional[str] = None, torsional_friction: Optional[float] = None) -> View:
     """The page of ``graspq view``: one self-contained HTML file (three.js bundled in, no network)
     with the mesh, each grasp's contacts, normals and friction cones, a sortable table of the
     grasps and their metrics (click a row to show that grasp), the disturbance-force surface with
@@ -75,8 +75,8 @@ def view(obj: Union[PathLike, "_graspq.GraspedObject", "_graspq.Mesh"], grasps: 
       friction, cone_edges: the cones drawn for grasps that do not give their own.
       contact_model, torsional_friction: the contact model of grasps that do not give their own, as
           ``graspq view --contact-model`` and Grasp(): 'hard', 'soft' (a torsional moment, gamma =
-          torsional_friction >= 0) or 'frictionless' (no cone drawn); None: hard, and soft for jaw
-          grasps. The page shows each grasp's and contact's model. The page computes no quality
+          torsional_friction >= 0; None: 1% of the object's rho) or 'frictionless' (no cone
+          drawn); None: hard, and soft for jaw grasps. The page shows each grasp's and contact's model. The page computes no quality
           (results come from evaluate() or graspq eval), so it takes no gws.
 
     Returns a View (``.html``, ``.path``, ``.warnings``) that Jupyter shows inline. Raises

@@ -132,7 +132,7 @@ struct PySurface {
 PySurface computeSurface(const PyGraspedObject& o, GraspSpec grasp, std::size_t direction_count, double friction,
                          int cone_edges, const std::string& cone, double angular_tolerance,
                          const std::string& ows_model, const std::optional<std::string>& contact_model,
-                         double torsional_friction, const std::string& gws) {
+                         std::optional<double> torsional_friction, const std::string& gws) {
   SurfaceAnalysisOptions options;
   options.gws = parseGwsNorm(gws);
   options.directions = direction_count;
@@ -409,7 +409,7 @@ void bindAnalysis(py::module_& m) {
          std::uint64_t seed, std::optional<int> threads, double min_separation, const std::string& sampler,
          double friction, int cone_edges, const std::string& ows_model, const std::string& gripper,
          std::optional<double> max_width, const std::optional<std::string>& contact_model,
-         double torsional_friction, const std::string& gws) {
+         std::optional<double> torsional_friction, const std::string& gws) {
         PlanOptions options;
         options.gripper = parseGripper(gripper);
         options.contacts = contacts;
@@ -429,7 +429,9 @@ void bindAnalysis(py::module_& m) {
         options.friction.cone_edges = cone_edges;
         options.friction.contact = parseContactModel(contact_model.value_or("hard"));
         if (contact_model) options.jaw_contact_model = options.friction.contact;  // named: jaws too
+        // gamma in every record and PlannedGrasp, as `graspq plan` writes it.
         options.friction.torsional_friction = torsional_friction;
+        options.friction = withTorsionalFriction(options.friction, o.object().properties().rho);
         options.ows_model = parseOwsModel(ows_model);
         options.gws = parseGwsNorm(gws);
         validatePlanOptions(options);
@@ -439,11 +441,11 @@ void bindAnalysis(py::module_& m) {
       py::arg("seed") = 1, py::arg("threads") = py::none(), py::arg("min_separation") = 0.0,
       py::arg("sampler") = "uniform", py::arg("friction") = 0.5, py::arg("cone_edges") = 8,
       py::arg("ows_model") = "vertex", py::arg("gripper") = "contacts", py::arg("max_width") = py::none(),
-      py::arg("contact_model") = py::none(), py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
+      py::arg("contact_model") = py::none(), py::arg("torsional_friction") = py::none(),
       py::arg("gws") = "l1",
       "plan(contacts, *, samples=1000, top=10, metric='qows', seed=1, threads=None, min_separation=0.0, "
       "sampler='uniform', friction=0.5, cone_edges=8, ows_model='vertex', gripper='contacts', max_width=None, "
-      "contact_model=None, torsional_friction=0.01, gws='l1') -> PlanResult\n\n"
+      "contact_model=None, torsional_friction=None, gws='l1') -> PlanResult\n\n"
       "`graspq plan`: draws `samples` candidate grasps of `contacts` contacts (sampler 'uniform' by area, or "
       "'antipodal' for 2 or 3 contacts), evaluates them in parallel with the support method (GIL released; "
       "threads None: every core), and keeps the best `top` force-closure grasps by 'qows', 'q1', 'msv', 'isotropy' or 'volume'. Candidate i "
@@ -458,7 +460,7 @@ void bindAnalysis(py::module_& m) {
       "disturbance_surface",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, std::size_t directions,
          double friction, int cone_edges, const std::string& cone, double angular_tolerance,
-         const std::string& ows_model, const std::optional<std::string>& contact_model, double torsional_friction,
+         const std::string& ows_model, const std::optional<std::string>& contact_model, std::optional<double> torsional_friction,
          const std::string& gws) {
         GraspSpec spec = graspArgument(grasp, normals, "");
         if (spec.id.empty()) spec.id = "grasp";
@@ -470,9 +472,9 @@ void bindAnalysis(py::module_& m) {
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("directions") = 2562,
       py::arg("friction") = 0.5, py::arg("cone_edges") = 8, py::arg("cone") = "polyhedral",
       py::arg("angular_tolerance") = 1e-9, py::arg("ows_model") = "vertex", py::arg("contact_model") = py::none(),
-      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, py::arg("gws") = "l1",
+      py::arg("torsional_friction") = py::none(), py::arg("gws") = "l1",
       "disturbance_surface(grasp, normals=None, *, directions=2562, friction=0.5, cone_edges=8, cone='polyhedral', "
-      "angular_tolerance=1e-9, ows_model='vertex', contact_model=None, torsional_friction=0.01, gws='l1') -> "
+      "angular_tolerance=1e-9, ows_model='vertex', contact_model=None, torsional_friction=None, gws='l1') -> "
       "DisturbanceSurface\n\n"
       "`graspq surface`: for every force direction u of an icosphere, I(u) = the largest intensity t such that "
       "the force t u, applied at any mesh vertex whose friction cone ('polyhedral': its d edges; 'circular': the "
@@ -486,7 +488,7 @@ void bindAnalysis(py::module_& m) {
   cls.def(
       "limiting_disturbance",
       [](const PyGraspedObject& o, const py::handle& grasp, const py::handle& normals, double friction,
-         int cone_edges, const std::optional<std::string>& contact_model, double torsional_friction,
+         int cone_edges, const std::optional<std::string>& contact_model, std::optional<double> torsional_friction,
          const std::string& gws) -> py::object {
         const GwsNorm norm = parseGwsNorm(gws);
         GraspSpec spec = graspArgument(grasp, normals, "");
@@ -499,7 +501,7 @@ void bindAnalysis(py::module_& m) {
           defaults.jaw_contact_model = defaults.friction.contact;
         }
         defaults.friction.torsional_friction = torsional_friction;
-        const FrictionModel model = resolveGraspOptions(spec, defaults).friction;
+        const FrictionModel model = resolveGraspOptions(spec, defaults, o.object()).friction;
         validateFrictionModel(model);
         nlohmann::ordered_json out;
         {
@@ -513,9 +515,9 @@ void bindAnalysis(py::module_& m) {
       },
       py::arg("grasp"), py::arg("normals") = py::none(), py::kw_only(), py::arg("friction") = 0.5,
       py::arg("cone_edges") = 8, py::arg("contact_model") = py::none(),
-      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, py::arg("gws") = "l1",
+      py::arg("torsional_friction") = py::none(), py::arg("gws") = "l1",
       "limiting_disturbance(grasp, normals=None, *, friction=0.5, cone_edges=8, contact_model=None, "
-      "torsional_friction=0.01, gws='l1') -> dict | None\n\n"
+      "torsional_friction=None, gws='l1') -> dict | None\n\n"
       "The disturbance that limits Q_OWS (Fig. 6 of Liu and Carpin's OWS paper, CASE 2015), as `graspq compare` reports it: every unit "
       "disturbance force (any vertex, any cone edge) is resisted up to intensity Q_OWS, and this one, at "
       "'position' along 'direction', reaches the GWS boundary exactly there: {'intensity', 'vertex', 'position', "

@@ -42,7 +42,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
                                         const std::string& ows_model, const std::optional<std::string>& contact_model = std::nullopt,
-                                        double torsional_friction = FrictionModel::kDefaultTorsionalFriction,
+                                        std::optional<double> torsional_friction = std::nullopt,
                                         const py::handle& wrench = py::none(), const py::handle& gravity = py::none(),
                                         std::optional<double> mass = std::nullopt, const std::string& gws = "l1");
 

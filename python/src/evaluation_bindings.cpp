@@ -98,7 +98,7 @@ Points3 contactColumn(const GraspSpec& grasp, bool normals) {
       py::arg("task_wrenches") = py::none(), py::arg("ows_vertices") = "all", py::arg("memory_budget_mib") = 8192, \
       py::arg("ows_model") = "vertex", py::arg("gws") = "l1", py::arg("max_points") = kDefaultMaxPoints,        \
       py::arg("max_facets") = kDefaultMaxFacets, py::arg("time_limit_ms") = 0.0,                              \
-      py::arg("contact_model") = py::none(), py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction, \
+      py::arg("contact_model") = py::none(), py::arg("torsional_friction") = py::none(), \
       py::arg("wrench") = py::none(), py::arg("gravity") = py::none(), py::arg("mass") = py::none()
 
 /// The per-grasp work limits of the keyword arguments, validated with the rest.
@@ -138,7 +138,8 @@ constexpr const char* kEvalArgsDoc =
     "      the normal, |tau| <= torsional_friction * f_n) or 'frictionless' (normal force only;\n"
     "      friction may then be 0). None (the default): hard, and soft for a jaw grasp's contacts. A\n"
     "      Grasp's or contact's own contact_model overrides it.\n"
-    "  torsional_friction: gamma >= 0 of soft contacts, a length in the mesh's unit (0.01).\n"
+    "  torsional_friction: gamma >= 0 of soft contacts, a length in the mesh's unit (None: 1% of\n"
+    "      the object's rho, whatever the mesh's unit).\n"
     "  wrench: [fx, fy, fz, tx, ty, tz] to resist (metric resistance; torque about the centre of mass),\n"
     "      or gravity=[gx, gy, gz] with mass=m: the object's weight at its centre of mass.\n"
     "  metrics msv, isotropy: singular values of the grasp matrix (every method, every grasp).\n";
@@ -232,7 +233,7 @@ EvaluationOptions makeEvaluationOptions(const std::string& method, const py::han
                                         const std::string& cone_convention, const py::handle& task_wrenches,
                                         const std::string& ows_vertices, std::size_t memory_budget_mib,
                                         const std::string& ows_model, const std::optional<std::string>& contact_model,
-                                        double torsional_friction, const py::handle& wrench,
+                                        std::optional<double> torsional_friction, const py::handle& wrench,
                                         const py::handle& gravity, std::optional<double> mass, const std::string& gws) {
   EvaluationOptions options;
   if (!wrench.is_none()) {
@@ -626,7 +627,7 @@ void bindEvaluation(py::module_& m) {
              const std::string& cone_convention, const py::handle& task_wrenches, const std::string& ows_vertices,
              std::size_t memory_budget_mib, const std::string& ows_model, const std::string& gws, std::size_t max_points,
              std::size_t max_facets, double time_limit_ms, const std::optional<std::string>& contact_model,
-             double torsional_friction, const py::handle& wrench, const py::handle& gravity,
+             std::optional<double> torsional_friction, const py::handle& wrench, const py::handle& gravity,
              std::optional<double> mass, double normal_tolerance_deg, std::optional<double> distance_tolerance,
              const std::string& id) {
             const EvaluationOptions options = withWorkLimits(
@@ -646,7 +647,7 @@ void bindEvaluation(py::module_& m) {
           (std::string("evaluate(positions, normals, *, method='support', metrics=None, friction=0.5, cone_edges=8, "
                        "torque_scale=None, cone_convention='unit-edges', task_wrenches=None, ows_vertices='all', "
                        "memory_budget_mib=8192, ows_model='vertex', gws='l1', max_points=65535, max_facets=200000, "
-                       "time_limit_ms=0.0, contact_model=None, torsional_friction=0.01, wrench=None, gravity=None, "
+                       "time_limit_ms=0.0, contact_model=None, torsional_friction=None, wrench=None, gravity=None, "
                        "mass=None, normal_tolerance_deg=30.0, distance_tolerance=None, id='') -> Quality\n\n"
                        "Quality of one grasp: positions and outward unit normals of the contacts, N x 3 each (or a "
                        "Grasp as the only positional argument). normals=None: every contact is moved to the closest "
@@ -664,7 +665,7 @@ void bindEvaluation(py::module_& m) {
              const py::handle& task_wrenches, const std::string& ows_vertices, std::size_t memory_budget_mib,
              const std::string& ows_model, const std::string& gws, std::size_t max_points, std::size_t max_facets,
              double time_limit_ms,
-             const std::optional<std::string>& contact_model, double torsional_friction, const py::handle& wrench,
+             const std::optional<std::string>& contact_model, std::optional<double> torsional_friction, const py::handle& wrench,
              const py::handle& gravity, std::optional<double> mass, double normal_tolerance_deg,
              std::optional<double> distance_tolerance, std::optional<int> threads) {
             const EvaluationOptions options = withWorkLimits(
@@ -716,7 +717,7 @@ void bindEvaluation(py::module_& m) {
              const std::string& ows_vertices, std::size_t memory_budget_mib, const std::string& ows_model,
              const std::string& gws, std::size_t max_points, std::size_t max_facets, double time_limit_ms,
              const std::optional<std::string>& contact_model,
-             double torsional_friction, const py::handle& wrench, const py::handle& gravity,
+             std::optional<double> torsional_friction, const py::handle& wrench, const py::handle& gravity,
              std::optional<double> mass, double normal_tolerance_deg, std::optional<double> distance_tolerance,
              std::optional<int> threads) {
             const EvaluationOptions options = withWorkLimits(

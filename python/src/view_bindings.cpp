@@ -12,7 +12,7 @@ void bindView(py::module_& m) {
       [](const PyGraspedObject& object, const std::vector<std::string>& grasp_lines, const std::string& grasp_file,
          const std::vector<std::string>& result_lines, const std::string& results_name, const std::string& surface,
          const std::string& title, double friction, int cone_edges, const std::optional<std::string>& contact_model,
-         double torsional_friction) {
+         std::optional<double> torsional_friction) {
         view::requireViewer();
         FrictionModel model;  // checked as Grasp() and `graspq view` check theirs
         model.friction = friction;
@@ -37,7 +37,8 @@ void bindView(py::module_& m) {
           input.grasps.push_back(view::makeViewGrasp(parseGrasp(json, where, "grasp " + std::to_string(k)),
                                                      object.object(), friction, cone_edges));
         }
-        view::applyContactModel(input.grasps, named, torsional_friction);  // the page shows each grasp's
+        // The page shows each grasp's, gamma as evaluate() resolves it (the object's default when None).
+        view::applyContactModel(input.grasps, named, torsionalFriction(model, object.object().properties().rho));
         if (!results_name.empty()) {
           std::vector<nlohmann::json> results;
           for (std::size_t k = 0; k < result_lines.size(); ++k) {
@@ -57,7 +58,7 @@ void bindView(py::module_& m) {
       py::arg("object"), py::arg("grasp_lines"), py::arg("grasp_file") = "", py::arg("result_lines") = std::vector<std::string>{},
       py::arg("results_name") = "", py::arg("surface") = "", py::arg("title") = "", py::arg("friction") = 0.5,
       py::arg("cone_edges") = 8, py::arg("contact_model") = py::none(),
-      py::arg("torsional_friction") = FrictionModel::kDefaultTorsionalFriction,
+      py::arg("torsional_friction") = py::none(),
       "The HTML page of graspq view and its warnings (use graspq.view). grasp_lines: grasps as JSON; grasp_file: a "
       "grasp file read as graspq view reads it; result_lines: graspq eval records as JSON, matched by id.");
   m.def("_viewer_available", &view::viewerAvailable, "Whether graspq was built with the viewer's page script.");

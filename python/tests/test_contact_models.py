@@ -140,3 +140,31 @@ def test_plan_and_surfaces_take_the_contact_model(closed_cylinder):
     assert closed_cylinder.limiting_disturbance(positions, normals) is None
     limit = closed_cylinder.limiting_disturbance(positions, normals, contact_model="soft", torsional_friction=0.005)
     assert limit is not None and limit["intensity"] == pytest.approx(q.qows, rel=1e-9)
+
+
+def test_without_torsional_friction_gamma_is_one_percent_of_rho(closed_cylinder, cli, tmp_path):
+    """Not given, gamma is 1% of the object's rho (any mesh unit gives the same qualities); given,
+    it is a length in the mesh's unit. Python resolves it as the command line does."""
+    positions, normals = CYLINDER_PINCH
+    gamma = 0.01 * closed_cylinder.properties.rho
+    soft = closed_cylinder.evaluate(positions, normals, contact_model="soft")
+    assert soft.force_closure and soft.to_dict()["torsional_friction"] == gamma
+    given = closed_cylinder.evaluate(positions, normals, contact_model="soft", torsional_friction=gamma)
+    assert given.q1 == soft.q1 and given.qows == soft.qows
+    path = tmp_path / "pinch.jsonl"
+    path.write_text(graspq.Grasp(positions, normals, id="pinch").to_json() + "\n")
+    line = json.loads(cli("eval", "--mesh", closed_cylinder.source, "--grasps", str(path), "--contact-model",
+                          "soft").stdout)
+    assert line["torsional_friction"] == gamma and line["q1"] == soft.q1 and line["qows"] == soft.qows
+    # Planned grasps carry it, so that they evaluate back to the same values.
+    plan = closed_cylinder.plan(2, samples=40, top=2, seed=1, threads=1, sampler="antipodal", metric="q1",
+                                contact_model="soft")
+    assert len(plan.ranking) == 2
+    for planned in plan.ranking:
+        assert planned.grasp.torsional_friction == gamma and planned.to_dict()["torsional_friction"] == gamma
+    # The same grasp on the mesh in millimetres: the same qualities by default.
+    mesh = graspq.load_mesh(closed_cylinder.source).mesh
+    millimetres = graspq.GraspedObject(graspq.Mesh(np.asarray(mesh.vertices) * 1000.0, np.asarray(mesh.triangles)))
+    in_mm = millimetres.evaluate(positions * 1000.0, normals, contact_model="soft")
+    assert in_mm.q1 == pytest.approx(soft.q1, rel=1e-9) and in_mm.qows == pytest.approx(soft.qows, rel=1e-9)
+    assert in_mm.to_dict()["torsional_friction"] == pytest.approx(1000.0 * gamma, rel=1e-12)

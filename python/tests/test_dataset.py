@@ -181,6 +181,8 @@ def test_statuses_and_metrics_are_graspqs(reference):
     assert set(dataset.ALL_METRICS) == {m.value for m in graspq.Metric} - {"resistance"}
     soft = dataset.normalise_settings({"contact_model": "soft", "contacts": 2, "metrics": "q1,msv"})
     assert soft["contact_model"] == "soft" and soft["metrics"] == ["q1", "msv"]
+    assert soft["torsional_friction"] is None  # each object's default, 1% of its rho, as evaluate()'s
+    assert dataset.normalise_settings({"torsional_friction": "0.002"})["torsional_friction"] == 0.002
 
 
 def test_command_line_with_a_toml_config(clusters, meshes, reference, tmp_path):

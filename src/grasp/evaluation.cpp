@@ -60,6 +60,13 @@ EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOp
   return options;
 }
 
+EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOptions& defaults,
+                                      const GraspedObject& object) {
+  EvaluationOptions options = resolveGraspOptions(grasp, defaults);
+  options.friction = withTorsionalFriction(options.friction, object.properties().rho);
+  return options;
+}
+
 std::vector<SnapRecord> snapGrasp(GraspSpec& grasp, const GraspedObject& object) {
   std::vector<SnapRecord> out;
   if (grasp.contacts_without_normal.empty()) return out;
@@ -188,7 +195,7 @@ GraspEvaluation evaluateChecked(const GraspedObject& object, const GraspSpec& gr
   GraspEvaluation out;
   out.id = grasp.id;
   out.warnings = grasp.warnings;
-  const EvaluationOptions options = resolveGraspOptions(grasp, defaults);
+  const EvaluationOptions options = resolveGraspOptions(grasp, defaults, object);
   out.model = options.friction;
   out.ows_model = options.ows_model;
   out.gws = options.gws;
@@ -285,7 +292,7 @@ std::vector<GraspEvaluation> evaluateGrasps(const GraspedObject& object, std::sp
                             results[i] = GraspEvaluation{};
                             results[i].id = grasps[i].id;
                             results[i].warnings = grasps[i].warnings;
-                            results[i].model = resolveGraspOptions(grasps[i], defaults).friction;
+                            results[i].model = resolveGraspOptions(grasps[i], defaults, object).friction;
                             results[i].error = "grasp " + grasps[i].id + ": " + e.what();
                           }
                         }
@@ -383,7 +390,7 @@ nlohmann::ordered_json evaluationRecord(const GraspEvaluation& evaluation, const
     for (const Contact& c : evaluation.contacts) models.push_back(std::string(toString(contactModelOf(c, evaluation.model))));
     record["contact_models"] = models;
   }
-  if (soft) record["torsional_friction"] = evaluation.model.torsional_friction;
+  if (soft && evaluation.model.torsional_friction) record["torsional_friction"] = *evaluation.model.torsional_friction;
   if (evaluation.ows_model != OwsModel::kVertex && (metrics.qows || metrics.qellipsoid)) {
     record["ows_model"] = std::string(toString(evaluation.ows_model));
   }

@@ -184,7 +184,7 @@ const ObjectWrenchSpace& GraspedObject::objectWrenchSpace(const FrictionModel& m
 const DisturbanceCones& GraspedObject::disturbanceCones(const FrictionModel& model,
                                                         const DisturbanceOptions& options) const {
   const ConesKey key{model.friction, model.cone_edges, static_cast<int>(model.convention),
-                     static_cast<int>(model.contact), model.torsional_friction, static_cast<int>(options.cone),
+                     static_cast<int>(model.contact), torsionalFriction(model, properties_.rho), static_cast<int>(options.cone),
                      options.angular_tolerance};
   std::lock_guard lock(cones_mutex_);
   auto& slot = cones_[key];
@@ -232,7 +232,7 @@ GraspQuality GraspedObject::evaluate(std::span<const Contact> contacts, const Ev
   validateEvaluationOptions(options);  // a metric the method cannot compute, qtws without a TWS, ...
   if (contacts.empty()) throw InputError("a grasp needs at least 1 contact");
   for (std::size_t i = 0; i < contacts.size(); ++i) validateContact(contacts[i], "contact " + std::to_string(i));
-  const FrictionModel& model = options.friction;
+  const FrictionModel model = withTorsionalFriction(options.friction, properties_.rho);
   const auto start = std::chrono::steady_clock::now();
   const Deadline deadline =
       options.time_limit_ms > 0.0

@@ -196,7 +196,7 @@ std::vector<RobustEvaluation> evaluateRobust(const GraspedObject& object, std::s
     base.contacts = nominal[g].contacts;
     base.contacts_without_normal.clear();
     base.warnings.clear();
-    options[g] = resolveGraspOptions(grasps[g], defaults);
+    options[g] = resolveGraspOptions(grasps[g], defaults, object);
     options[g].ows_friction = options[g].friction.friction;
   }
   std::vector<SampleResult> results(grasps.size() * S);

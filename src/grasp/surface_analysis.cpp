@@ -55,7 +55,7 @@ SurfaceAnalysis analyzeDisturbanceSurface(const GraspedObject& object, GraspSpec
   evaluation.gws = options.gws;
   evaluation.jaw_contact_model = options.jaw_contact_model;
   a.gws = options.gws;
-  evaluation = resolveGraspOptions(grasp, evaluation);
+  evaluation = resolveGraspOptions(grasp, evaluation, object);
   validateFrictionModel(evaluation.friction);
   a.model = evaluation.friction;
   a.snapped = snapGrasp(grasp, object);

@@ -139,7 +139,7 @@ DirectionBuckets::DirectionBuckets(const Eigen::Ref<const Points3>& directions, 
 
 DisturbanceCones::DisturbanceCones(const TriangleMesh& mesh, const MeshProperties& properties,
                                    const FrictionModel& model, const DisturbanceOptions& options)
-    : model_(model), options_(options) {
+    : model_(withTorsionalFriction(model, properties.rho)), options_(options) {
   validateFrictionModel(model);
   validateDisturbanceOptions(options);
   if (model.convention != ConeConvention::kUnitEdges) {

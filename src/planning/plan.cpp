@@ -357,7 +357,7 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   spec.cone_edges = options.friction.cone_edges;
   const FrictionModel friction = candidateFriction(options);
   if (friction.contact != ContactModel::kHard) spec.contact_model = friction.contact;
-  if (friction.contact == ContactModel::kSoft) spec.torsional_friction = friction.torsional_friction;
+  if (friction.contact == ContactModel::kSoft) spec.torsional_friction = friction.torsional_friction;  // set: planGrasps
   const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model, options.metric, options.gws);
   nlohmann::ordered_json record = qualityRecord(spec.id, grasp.quality, evaluation.metrics, friction, grasp.time_us);
   if (options.ows_model != OwsModel::kVertex) record["ows_model"] = std::string(toString(options.ows_model));
@@ -369,7 +369,7 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   record["candidate"] = grasp.candidate;
   if (grasp.jaw) {
     record["contact_model"] = std::string(toString(friction.contact));
-    if (friction.contact == ContactModel::kSoft) record["torsional_friction"] = friction.torsional_friction;
+    if (spec.torsional_friction) record["torsional_friction"] = *spec.torsional_friction;
     const JawSpec& jaw = *grasp.jaw;
     record["jaw"] = {{"center", toJson(jaw.center)}, {"axis", toJson(jaw.axis)}, {"width", jaw.width},
                      {"approach", toJson(jaw.approach)}};

@@ -47,8 +47,8 @@ void validateFrictionModel(const FrictionModel& model) {
     throw InputError("friction coefficient must be finite and > 0, at most 1e6, got " + shown() +
                      " (0 is valid with frictionless contacts only)");
   }
-  if (!std::isfinite(model.torsional_friction) || model.torsional_friction < 0.0) {
-    throw InputError("torsional friction must be finite and >= 0, got " + std::to_string(model.torsional_friction));
+  if (const std::optional<double> gamma = model.torsional_friction; gamma && !(std::isfinite(*gamma) && *gamma >= 0.0)) {
+    throw InputError("torsional friction must be finite and >= 0, got " + std::to_string(*gamma));
   }
   if (model.cone_edges < kMinConeEdges) {
     throw InputError("a friction cone needs at least 3 edges, got " + std::to_string(model.cone_edges));

@@ -34,6 +34,11 @@ WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::V
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const ContactModel contact_model = contactModelOf(contacts[i], model);
     validateContactFriction(model, contact_model, "contact " + std::to_string(i));
+    if (contact_model == ContactModel::kSoft && !model.torsional_friction) {
+      throw InputError("contact " + std::to_string(i) +
+                       " is soft and the torsional friction is not set (the object's default, 1% of its rho, is "
+                       "set by GraspedObject; withTorsionalFriction() sets it)");
+    }
     rows += contactWrenchCount(contact_model, d);
   }
   WrenchPoints points(rows, 6);
@@ -53,10 +58,11 @@ WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::V
         // {(f, tau u) : f in the linearised cone, |tau| <= gamma (f . u)} (docs/design.md).
         const Eigen::Vector3d u = -n;
         const Points3 edges = frictionConeEdges(n, model);
+        const double gamma = *model.torsional_friction;  // set: checked above
         for (int j = 0; j < d; ++j) {
           const Eigen::Vector3d f = edges.row(j).transpose();
           const Wrench w = wrenchOf(f, contact.position, center, torque_scale);
-          const Eigen::Vector3d torsion = model.torsional_friction * f.dot(u) * u / torque_scale;
+          const Eigen::Vector3d torsion = gamma * f.dot(u) * u / torque_scale;
           points.row(row).head<3>() = w.head<3>().transpose();
           points.row(row++).tail<3>() = (w.tail<3>() + torsion).transpose();
           points.row(row).head<3>() = w.head<3>().transpose();

@@ -6,9 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "graspq/grasp/grasped_object.h"
+#include "graspq/mesh/load_mesh.h"
 #include "support/cli.h"
 #include "support/files.h"
 #include "support/paths.h"
@@ -139,6 +142,37 @@ TEST_F(ContactModelCli, PlanRanksSoftPinchesAndItsRecordsReadBack) {
     EXPECT_EQ(records[i]["q1"], ranking[i]["q1"]);
     EXPECT_EQ(records[i]["qows"], ranking[i]["qows"]);
   }
+}
+
+TEST_F(ContactModelCli, WithoutTorsionalFrictionGammaIsOnePercentOfRhoInEverySubcommand) {
+  const double gamma = 0.01 * GraspedObject(loadMesh(testing::dataDir() / "meshes" / "closed-cylinder.off").mesh).properties().rho;
+  const std::string grasps = " --grasps " + writeGrasps(std::string(kPinch) + "\n", "pinch-default.jsonl");
+  const CliRun eval = graspq("eval" + cylinderMeshOption() + grasps + " --contact-model soft");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const nlohmann::json record = jsonLines(eval.out).at(0);
+  EXPECT_EQ(record["torsional_friction"].get<double>(), gamma);
+  EXPECT_TRUE(record["force_closure"].get<bool>());
+  // The same as giving it.
+  std::ostringstream given;
+  given.precision(17);
+  given << gamma;
+  const CliRun by_flag = graspq("eval" + cylinderMeshOption() + grasps + " --contact-model soft --torsional-friction " + given.str());
+  EXPECT_EQ(jsonLines(by_flag.out).at(0)["q1"], record["q1"]);
+  EXPECT_EQ(jsonLines(by_flag.out).at(0)["qows"], record["qows"]);
+  const CliRun compare = graspq("compare" + cylinderMeshOption() + grasps + " --contact-model soft");
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_EQ(nlohmann::json::parse(compare.out)["torsional_friction"].get<double>(), gamma) << compare.out;
+  const CliRun surface = graspq("surface" + cylinderMeshOption() + " --grasp " + writeGrasps(std::string(kPinch) + "\n", "pinch-surface.jsonl") +
+                                " --directions 42 --contact-model soft --ply " + temporary("default.ply").string());
+  ASSERT_EQ(surface.exit_code, 0) << surface.err;
+  const nlohmann::json s = nlohmann::json::parse(surface.out);
+  EXPECT_EQ(s["torsional_friction"].get<double>(), gamma);
+  EXPECT_NEAR(s["q_ows"].get<double>(), record["qows"].get<double>(), 1e-9 * record["qows"].get<double>());
+  const auto json = temporary("bench-default.json");
+  const CliRun bench = graspq("bench" + cylinderMeshOption() +
+                              " --grasps 2 --contacts 3 --methods support --no-setup --contact-model soft --json " + json.string());
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  EXPECT_EQ(nlohmann::json::parse(testing::readFile(json))["torsional_friction"].get<double>(), gamma);
 }
 
 TEST_F(ContactModelCli, PlanRanksByThePeersMetrics) {

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "graspq/grasp/grasped_object.h"
+#include "graspq/mesh/load_mesh.h"
 #include "support/cli.h"
 #include "support/files.h"
 #include "support/paths.h"
@@ -32,7 +34,10 @@ TEST_F(JawCli, PlannedJawGraspsEvaluateBackToTheSameValues) {
   EXPECT_NE(plan.err.find("candidates of jaws (antipodal)"), std::string::npos) << plan.err;
   const std::vector<nlohmann::json> planned = testing::jsonLines(plan.out);
   ASSERT_EQ(planned.size(), 6u) << plan.err;  // soft jaw pinches are force closure
+  // No --torsional-friction: 1% of the object's rho, written in every line.
+  const double gamma = 0.01 * GraspedObject(loadMesh(cylinderPath()).mesh).properties().rho;
   for (const nlohmann::json& r : planned) {
+    EXPECT_EQ(r["torsional_friction"].get<double>(), gamma) << r.dump();
     ASSERT_TRUE(r.contains("jaw")) << r.dump();
     EXPECT_FALSE(r.contains("contacts")) << r.dump();
     EXPECT_EQ(r["contact_model"], "soft");
@@ -58,6 +63,7 @@ TEST_F(JawCli, PlannedJawGraspsEvaluateBackToTheSameValues) {
     EXPECT_EQ(records[i]["jaw"], planned[i]["jaw"]);
     EXPECT_EQ(records[i]["jaw_contacts"], planned[i]["jaw_contacts"]);
     EXPECT_EQ(records[i]["contact_model"], "soft");
+    EXPECT_EQ(records[i]["torsional_friction"].get<double>(), gamma);
   }
   // The same ranking for any thread count, and from the same seed.
   const CliRun one = graspq("plan --mesh " + cylinderPath() + " --gripper jaw --max-width 0.1 --samples 40 --top 6 --threads 1");

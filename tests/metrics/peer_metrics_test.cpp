@@ -52,7 +52,7 @@ Eigen::MatrixXd explicitGraspMatrix(const std::vector<Contact>& contacts, const 
       const Eigen::Vector3d f = edges.row(j).transpose();
       for (double sign : m == ContactModel::kSoft ? std::vector<double>{1.0, -1.0} : std::vector<double>{0.0}) {
         Eigen::Matrix<double, 6, 1> w;
-        w << f, (r.cross(f) + sign * model.torsional_friction * f.dot(u) * u) / s;
+        w << f, (r.cross(f) + sign * *model.torsional_friction * f.dot(u) * u) / s;
         columns.push_back(w);
       }
     }

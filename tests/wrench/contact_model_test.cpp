@@ -168,7 +168,7 @@ TEST(ContactModel, WrenchPointsOfEachModel) {
         const Wrench s = points.row(6 + 2 * j + sign).transpose();
         EXPECT_EQ(s.head<3>(), w.head<3>());
         const Eigen::Vector3d torsion = (s.tail<3>() - w.tail<3>()) * scale;  // unscaled
-        EXPECT_LT((torsion - (sign == 0 ? 1.0 : -1.0) * model.torsional_friction * fn * u).norm(), 1e-14);
+        EXPECT_LT((torsion - (sign == 0 ? 1.0 : -1.0) * *model.torsional_friction * fn * u).norm(), 1e-14);
       }
     }
     const Wrench f = wrenchOf(u, hard.position, center, scale);
@@ -221,6 +221,75 @@ TEST(ContactModel, SoftAntipodalPinchOfACylinderIsForceClosure) {
   per_contact[1].model = ContactModel::kHard;  // one soft finger is not enough: no moment about the axis from the other
   EXPECT_TRUE(object.evaluate(per_contact, options(Method::kSupport, model)).force_closure ==
               object.evaluate(per_contact, options(Method::kBrute, model)).force_closure);
+}
+
+// Not given, gamma is 1% of the object's rho: soft qualities then do not depend on the mesh's
+// unit, as hard ones do not (torques divided by rho). A given gamma is a length in that unit.
+TEST(ContactModel, TheDefaultTorsionalFrictionIsOnePercentOfRhoInAnyUnit) {
+  const TriangleMesh metres = loadMesh(testing::dataDir() / "meshes" / "closed-cylinder.off").mesh;
+  TriangleMesh millimetres = metres;
+  millimetres.vertices *= 1000.0;
+  const GraspedObject m(metres), mm(millimetres);
+  ASSERT_LT(relativeDifference(mm.properties().rho, 1000.0 * m.properties().rho), 1e-14);
+  // A soft pinch through the axis and a soft tripod, on the surface (radius 0.03, z in [-0.05, 0.05]).
+  const double third = 2.0 * std::numbers::pi / 3.0;
+  std::vector<std::vector<Contact>> grasps = {
+      {{Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d(1, 0, 0)}, {Eigen::Vector3d(-0.03, 0, 0), Eigen::Vector3d(-1, 0, 0)}}};
+  grasps.emplace_back();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d n(std::cos(k * third), std::sin(k * third), 0.0);
+    grasps.back().push_back({0.03 * n + Eigen::Vector3d(0, 0, 0.01 * k), n});
+  }
+  FrictionModel model{0.5, 8};
+  model.contact = ContactModel::kSoft;
+  ASSERT_FALSE(model.torsional_friction.has_value()) << "not set unless given";
+  for (Method method : {Method::kBrute, Method::kSupport, Method::kPqh}) {
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      SCOPED_TRACE(std::string(toString(method)) + ", grasp " + std::to_string(g));
+      std::vector<Contact> scaled = grasps[g];
+      for (Contact& c : scaled) c.position *= 1000.0;
+      const GraspQuality in_m = m.evaluate(grasps[g], options(method, model));
+      const GraspQuality in_mm = mm.evaluate(scaled, options(method, model));
+      ASSERT_TRUE(in_m.force_closure) << in_m.message;
+      ASSERT_TRUE(in_mm.force_closure) << in_mm.message;
+      EXPECT_LT(relativeDifference(in_m.q1, in_mm.q1), 1e-9);
+      if (method != Method::kPqh) {
+        EXPECT_LT(relativeDifference(in_m.qows, in_mm.qows), 1e-9);
+      }
+      // The default is exactly the explicit 0.01 rho, to the bit.
+      FrictionModel given = model;
+      given.torsional_friction = 0.01 * m.properties().rho;
+      const GraspQuality explicit_gamma = m.evaluate(grasps[g], options(method, given));
+      EXPECT_EQ(explicit_gamma.q1, in_m.q1);
+      EXPECT_EQ(explicit_gamma.qows, in_m.qows);
+      // A given gamma is a length: the same number in millimetres is a thousand times less torsion.
+      given.torsional_friction = 0.005;
+      const GraspQuality given_m = m.evaluate(grasps[g], options(method, given));
+      const GraspQuality given_mm = mm.evaluate(scaled, options(method, given));
+      EXPECT_GT(relativeDifference(given_m.q1, given_mm.q1), 1e-3);
+    }
+  }
+  // What evaluateGrasp() says it used, as its record writes it.
+  GraspSpec spec;
+  spec.id = "pinch";
+  spec.contacts = grasps[0];
+  EvaluationOptions defaults = options(Method::kSupport, model);
+  const GraspEvaluation e = evaluateGrasp(m, spec, defaults);
+  ASSERT_TRUE(e.model.torsional_friction.has_value());
+  EXPECT_EQ(*e.model.torsional_friction, FrictionModel::kDefaultTorsionalFrictionOfRho * m.properties().rho);
+  EXPECT_EQ(evaluationRecord(e, defaults.metrics)["torsional_friction"].get<double>(), *e.model.torsional_friction);
+  // graspWrenchPoints has no object: a soft contact needs gamma set.
+  try {
+    graspWrenchPoints(grasps[0], m.properties().center_of_mass, model, m.properties().rho);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("contact 0 is soft and the torsional friction is not set"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(graspWrenchPoints(grasps[0], m.properties().center_of_mass, withTorsionalFriction(model, m.properties().rho),
+                              m.properties().rho)
+                .rows(),
+            32);
 }
 
 TEST(ContactModel, FrictionlessKnownCases) {
@@ -343,7 +412,7 @@ TEST(ContactModelSweep, EveryExactMethodAgreesWithBruteAndTheLp) {
         ++qhull_failures;
         std::printf("qhull failed on %s grasp %zu (kind %d, n=%d, d=%d, mu=%g, gamma=%g): %s; joggled input (QJ) "
                     "used\n",
-                    names[m].c_str(), g, kind, n, model.cone_edges, model.friction, model.torsional_friction,
+                    names[m].c_str(), g, kind, n, model.cone_edges, model.friction, model.torsional_friction.value_or(-1.0),
                     reference.message.c_str());
         reference = bruteOnJoggledInput(object, contacts, model);
         ASSERT_NE(reference.status, QualityStatus::kNumericalFailure) << "QJ failed too: " << reference.message;

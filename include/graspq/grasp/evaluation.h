@@ -47,8 +47,14 @@ LoadedObject loadObject(const std::filesystem::path& path, const MeshLoadOptions
 /// The evaluation options of one grasp: `defaults` with the grasp's own "friction",
 /// "cone_edges", "contact_model" and "torsional_friction". The contact model of a jaw grasp is
 /// its own "contact_model", else defaults.jaw_contact_model (soft unless the user named a model);
-/// a contact's own model still overrides either.
+/// a contact's own model still overrides either. The torsional friction stays unset when neither
+/// the grasp nor `defaults` sets it; the overload with the object then sets the object's default.
 EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOptions& defaults);
+/// resolveGraspOptions() with the torsional friction set: the grasp's, the defaults', else the
+/// object's default (FrictionModel::kDefaultTorsionalFrictionOfRho times its rho), so that a
+/// record says the gamma its grasp was evaluated with.
+EvaluationOptions resolveGraspOptions(const GraspSpec& grasp, const EvaluationOptions& defaults,
+                                      const GraspedObject& object);
 
 /// A contact given without a normal and moved onto the surface (snapContactsWithoutNormal()).
 struct SnapRecord {

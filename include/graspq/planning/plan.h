@@ -194,7 +194,9 @@ PlanResult planGrasps(const GraspedObject& object, const PlanOptions& options, c
 /// The `graspq eval` record of a planned grasp, plus its rank, candidate index and the grasp itself
 /// in the grasp file format (id "candidate-<index>"), so that the line can be fed back to eval: a
 /// jaw grasp as its "jaw" (with its "contact_model" and, soft, "torsional_friction", so that eval
-/// closes the same jaws with the same model) and the "jaw_contacts" found.
+/// closes the same jaws with the same model) and the "jaw_contacts" found. "torsional_friction"
+/// is written when options.friction sets it (withTorsionalFriction(): `graspq plan` and Python's
+/// plan() set the object's default; without it, eval gives a line the same default again).
 nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, const PlanOptions& options);
 
 }  // namespace graspq

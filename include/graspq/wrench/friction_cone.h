@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -60,11 +61,26 @@ struct FrictionModel {
   /// The contact model of every contact that does not set its own. Only the grasp wrench space
   /// depends on it: the object wrench space (disturbances) is built from mu, d and the convention.
   ContactModel contact = ContactModel::kHard;
-  /// gamma >= 0 of soft contacts, in the mesh's length unit: |tau_n| <= gamma f_n. Its torque is
-  /// divided by the torque scale like every other torque.
-  double torsional_friction = kDefaultTorsionalFriction;
-  static constexpr double kDefaultTorsionalFriction = 0.01;
+  /// gamma >= 0 of soft contacts, a length in the mesh's unit: |tau_n| <= gamma f_n. Its torque
+  /// is divided by the torque scale like every other torque. Not set: the object's default,
+  /// kDefaultTorsionalFrictionOfRho times its rho (torsionalFriction()), which GraspedObject
+  /// resolves before it builds a grasp wrench space; the default is thus independent of the mesh's
+  /// unit, as every other default is.
+  std::optional<double> torsional_friction = std::nullopt;
+  /// gamma / rho when torsional_friction is not set.
+  static constexpr double kDefaultTorsionalFrictionOfRho = 0.01;
 };
+
+/// gamma of `model` for an object of radius `rho`: its own, or kDefaultTorsionalFrictionOfRho rho.
+inline double torsionalFriction(const FrictionModel& model, double rho) {
+  return model.torsional_friction.value_or(FrictionModel::kDefaultTorsionalFrictionOfRho * rho);
+}
+
+/// `model` with its torsional friction set (torsionalFriction(model, rho)).
+inline FrictionModel withTorsionalFriction(FrictionModel model, double rho) {
+  model.torsional_friction = torsionalFriction(model, rho);
+  return model;
+}
 
 /// @throws InputError unless d is in [kMinConeEdges, kMaxConeEdges], gamma is finite and >= 0,
 /// and mu is in (0, kMaxFriction] (or [0, kMaxFriction] when `contact` is frictionless: mu is

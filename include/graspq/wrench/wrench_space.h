@@ -50,7 +50,8 @@ inline Wrench wrenchOf(const Eigen::Vector3d& force, const Eigen::Vector3d& poin
 /// for a frictionless one the single wrench of the unit normal force u = -n. With every contact
 /// hard: n*d rows, edge j of contact i in row i*d + j. Normals are normalized here.
 /// Torques are divided by `torque_scale` (rho for Q1; any value for Q_OWS, which is invariant).
-/// @throws InputError for a hard or soft contact when mu = 0 (validateContactFriction).
+/// @throws InputError for a hard or soft contact when mu = 0 (validateContactFriction), and for
+/// a soft one when `model` has no torsional friction (withTorsionalFriction() sets the default).
 WrenchPoints graspWrenchPoints(std::span<const Contact> contacts, const Eigen::Vector3d& center,
                                const FrictionModel& model, double torque_scale);
 
