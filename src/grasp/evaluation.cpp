@@ -154,36 +154,44 @@ std::vector<std::string> checkContacts(const GraspedObject& object, const GraspS
     }
     if (locator == nullptr) locator = &object.surfaceLocator();
     const Contact& c = grasp.contacts[i];
-    const std::string at = "contact " + std::to_string(i);
+    // The messages are built only when there is something to say.
+    const auto at = [i] { return "contact " + std::to_string(i); };
     const ClosestPoint closest = locator->closest(c.position);
     const double length = c.normal.norm();
-    if (!(length > 0.0) || !c.normal.allFinite()) throw InputError(at + ": contact normal has zero length");
+    if (!(length > 0.0) || !c.normal.allFinite()) throw InputError(at() + ": contact normal has zero length");
     const Eigen::Vector3d n = c.normal / length;
-    std::vector<SurfacePoint> faces = locator->trianglesNear(closest.point.position, check.radius);
-    if (faces.empty()) faces.push_back(closest.point);
-    double angle = 180.0;
+    // The angle checked is the smallest to the faces meeting at the closest point and to the arcs
+    // between their normals. Its own face is among them (at distance 0), so within the tolerance
+    // of that face the contact passes whatever the others are, and they need not be found: the
+    // common case, and a third of the check's cost.
+    double angle = angleDeg(n, closest.point.normal);
     Eigen::Vector3d nearest = closest.point.normal;
-    for (std::size_t a = 0; a < faces.size(); ++a) {
-      const double to_face = angleDeg(n, faces[a].normal);
-      if (to_face < angle) {
-        angle = to_face;
-        nearest = faces[a].normal;
-      }
-      for (std::size_t b = a + 1; b < faces.size(); ++b) angle = std::min(angle, angleToArcDeg(n, faces[a].normal, faces[b].normal));
-    }
-    if (angle > 90.0) {
-      throw InputError(at + ": normal " + vectorText(c.normal) + " points into the object: " + angleText(angle) +
-                       " degrees from the outward surface normal " + vectorText(nearest) +
-                       " at the closest surface point " + vectorText(closest.point.position) + " (more than 90)");
-    }
-    const std::string where = "grasp " + grasp.id + ": " + at + ": ";
     if (angle > check.normal_tolerance_deg) {
-      warnings.push_back(where + "normal is " + angleText(angle) + " degrees from the surface normal " +
+      std::vector<SurfacePoint> faces = locator->trianglesNear(closest.point.position, check.radius);
+      if (faces.empty()) faces.push_back(closest.point);
+      angle = 180.0;
+      for (std::size_t a = 0; a < faces.size(); ++a) {
+        const double to_face = angleDeg(n, faces[a].normal);
+        if (to_face < angle) {
+          angle = to_face;
+          nearest = faces[a].normal;
+        }
+        for (std::size_t b = a + 1; b < faces.size(); ++b) angle = std::min(angle, angleToArcDeg(n, faces[a].normal, faces[b].normal));
+      }
+      if (angle > 90.0) {
+        throw InputError(at() + ": normal " + vectorText(c.normal) + " points into the object: " + angleText(angle) +
+                         " degrees from the outward surface normal " + vectorText(nearest) +
+                         " at the closest surface point " + vectorText(closest.point.position) + " (more than 90)");
+      }
+    }
+    const auto where = [&] { return "grasp " + grasp.id + ": " + at() + ": "; };
+    if (angle > check.normal_tolerance_deg) {
+      warnings.push_back(where() + "normal is " + angleText(angle) + " degrees from the surface normal " +
                          vectorText(nearest) + " at the closest surface point (normal tolerance " +
                          formatNumber(check.normal_tolerance_deg) + " degrees)");
     }
     if (closest.distance > check.distance_tolerance) {
-      warnings.push_back(where + "position is " + formatNumber(closest.distance) +
+      warnings.push_back(where() + "position is " + formatNumber(closest.distance) +
                          " from the surface (distance tolerance " + formatNumber(check.distance_tolerance) + ")");
     }
   }

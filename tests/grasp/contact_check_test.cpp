@@ -208,6 +208,49 @@ TEST(ContactCheck, AngleOfRandomInteriorContactsIsTheTiltGiven) {
   }
 }
 
+TEST(ContactCheck, TheClosestFacesShortcutDecidesAsTheFullCheck) {
+  // Within the tolerance of the closest point's own face, the faces meeting there are not looked
+  // up. With tolerance 0 they always are, and the warning gives the full angle A: at any other
+  // tolerance t, a contact is warned exactly when A > t. Contacts at vertices, on edges and inside
+  // faces of the box and of an ellipsoid, normals tilted from a face normal by 0 to 89 degrees.
+  const GraspedObject ellipsoid(testing::ellipsoid(2, 0.03, 0.02, 0.015));
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> degrees(0.0, 89.0), unit(0.0, 1.0);
+  const std::regex angle(R"(normal is ([0-9.]+) degrees)");
+  int skipped_lookups = 0, full_lookups = 0;
+  for (const GraspedObject* object : {&boxObject(), &ellipsoid}) {
+    const TriangleMesh& mesh = object->mesh();
+    for (int trial = 0; trial < 150; ++trial) {
+      const Eigen::Index t = static_cast<Eigen::Index>(unit(random) * static_cast<double>(mesh.triangles.rows() - 1));
+      const Eigen::Vector3d a = mesh.vertices.row(object->properties().oriented_triangles(t, 0));
+      const Eigen::Vector3d b = mesh.vertices.row(object->properties().oriented_triangles(t, 1));
+      const Eigen::Vector3d c = mesh.vertices.row(object->properties().oriented_triangles(t, 2));
+      const Eigen::Vector3d face = (b - a).cross(c - a).normalized();
+      const int where = trial % 3;  // a vertex, the middle of an edge, inside the face
+      const Eigen::Vector3d p = where == 0 ? a : where == 1 ? Eigen::Vector3d((a + b) / 2) : Eigen::Vector3d((a + b + c) / 3);
+      const double tilt = degrees(random) * kPi / 180.0;
+      const Eigen::Vector3d side = Eigen::AngleAxisd(2 * kPi * unit(random), face) * face.unitOrthogonal();
+      GraspSpec grasp;
+      grasp.id = std::to_string(trial);
+      grasp.contacts = {{p, std::cos(tilt) * face + std::sin(tilt) * side}};
+      const std::vector<std::string> full = checkGivenContacts(*object, grasp, normalTolerance(0.0));
+      std::smatch match;
+      const double all_faces = !full.empty() && std::regex_search(full[0], match, angle) ? std::stod(match[1]) : 0.0;
+      for (double tolerance : {5.0, 30.0, 60.0}) {
+        if (std::abs(all_faces - tolerance) < 0.06) continue;  // the message rounds to 0.1 degree
+        const std::vector<std::string> w = checkGivenContacts(*object, grasp, normalTolerance(tolerance));
+        EXPECT_EQ(!w.empty(), all_faces > tolerance) << "tolerance " << tolerance << ", angle " << all_faces << ": "
+                                                     << (w.empty() ? "" : w[0]);
+        const double own = std::atan2(face.cross(grasp.contacts[0].normal).norm(), face.dot(grasp.contacts[0].normal));
+        (own * 180.0 / kPi <= tolerance ? skipped_lookups : full_lookups) += 1;
+      }
+    }
+  }
+  // Both paths were taken (the closest face may be a neighbour of the one drawn, hence no exact count).
+  EXPECT_GT(skipped_lookups, 100);
+  EXPECT_GT(full_lookups, 100);
+}
+
 TEST(ContactCheck, TrianglesNearAPointAgreeWithAScanOfEveryTriangle) {
   const GraspedObject& object = boxObject();
   const SurfaceLocator& locator = object.surfaceLocator();
