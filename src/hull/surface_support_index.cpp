@@ -7,6 +7,7 @@
 #include <cstring>
 #include <numbers>
 #include <numeric>
+#include <vector>
 
 namespace graspq {
 
@@ -230,6 +231,154 @@ double fieldMaxPaired(const double* arms, const double* edges, Eigen::Index stri
   return fieldMaxIn<true>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
 }
 
+#if defined(__GNUC__)
+// Eight floats (one AVX2 vector; two SSE vectors in the default clone).
+using Lane8f = float __attribute__((vector_size(32)));
+#define GRASPQ_LOAD_LANE8F(name, pointer) \
+  Lane8f name;                            \
+  __builtin_memcpy(&name, (pointer), sizeof(Lane8f))
+
+// The first pass of a filtered scan (filteredFieldMax): fieldMaxIn's lanes in single precision,
+// from the float copies of the field arrays, all 8 vertices of a lane in one vector. Writes each
+// lane's largest value to lane_max (padding masked) and returns the largest.
+template <bool kPaired>
+GRASPQ_INLINE inline float fieldLaneMaximaIn(const float* arms, const float* edges, Eigen::Index m, int d,
+                                             const float* n, Eigen::Index begin, Eigen::Index count, float* lane_max) {
+  const Eigen::Index end = begin + count;
+  const float inf = std::numeric_limits<float>::infinity();
+  const Lane8f vax = {n[0], n[0], n[0], n[0], n[0], n[0], n[0], n[0]};
+  const Lane8f vay = {n[1], n[1], n[1], n[1], n[1], n[1], n[1], n[1]};
+  const Lane8f vaz = {n[2], n[2], n[2], n[2], n[2], n[2], n[2], n[2]};
+  const Lane8f vbx = {n[3], n[3], n[3], n[3], n[3], n[3], n[3], n[3]};
+  const Lane8f vby = {n[4], n[4], n[4], n[4], n[4], n[4], n[4], n[4]};
+  const Lane8f vbz = {n[5], n[5], n[5], n[5], n[5], n[5], n[5], n[5]};
+  float best = -inf;
+  for (Eigen::Index start = begin, lane = 0; start < end; start += kLanes, ++lane) {
+    GRASPQ_LOAD_LANE8F(rx, arms + start);
+    GRASPQ_LOAD_LANE8F(ry, arms + m + start);
+    GRASPQ_LOAD_LANE8F(rz, arms + 2 * m + start);
+    const Lane8f gx = vax + (vby * rz - vbz * ry);
+    const Lane8f gy = vay + (vbz * rx - vbx * rz);
+    const Lane8f gz = vaz + (vbx * ry - vby * rx);
+    const float* e = edges + start;
+    const auto rows = [&](const float* at, Lane8f& v) GRASPQ_INLINE {  // (by reference: no vector ABI)
+      GRASPQ_LOAD_LANE8F(ex, at);
+      GRASPQ_LOAD_LANE8F(ey, at + m);
+      GRASPQ_LOAD_LANE8F(ez, at + 2 * m);
+      v = ex * gx + ey * gy + ez * gz;
+    };
+    Lane8f top;
+    if constexpr (kPaired) {
+      Lane8f c;
+      rows(e, c);
+      Lane8f largest = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+      for (int j = 0; j < d / 2; ++j) {
+        Lane8f v;
+        rows(e + 3 * (1 + j) * m, v);
+        const Lane8f a = v > -v ? v : -v;
+        largest = a > largest ? a : largest;
+      }
+      top = c + largest;
+    } else {
+      top = Lane8f{-inf, -inf, -inf, -inf, -inf, -inf, -inf, -inf};
+      for (int j = 0; j < d; ++j) {
+        Lane8f v;
+        rows(e + 3 * j * m, v);
+        top = v > top ? v : top;
+      }
+    }
+    if (end - start < kLanes) {
+      const float left = static_cast<float>(end - start);
+      const Lane8f index = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
+      const Lane8f none = {-inf, -inf, -inf, -inf, -inf, -inf, -inf, -inf};
+      top = index < left ? top : none;
+    }
+    const float value = std::max(std::max(std::max(top[0], top[1]), std::max(top[2], top[3])),
+                                 std::max(std::max(top[4], top[5]), std::max(top[6], top[7])));
+    lane_max[lane] = value;
+    best = std::max(best, value);
+  }
+  return best;
+}
+
+// fieldMaxIn with a single-precision filter first: the float lanes give every lane's largest
+// value within `error` of its double one (error bounds the rounding of both passes:
+// SurfaceSupportIndex::filterError), so only the lanes whose float maximum is within 2 error of
+// the best float maximum, and within error of `floor`, can hold the double maximum, and only
+// those are scanned in double, in order. The result is fieldMaxIn's, to the bit, whenever the
+// maximum exceeds floor (the same value, vertex and edge: a lane left out holds only values
+// below the maximum); otherwise a value at most floor, with vertex = -1.
+template <bool kPaired>
+GRASPQ_INLINE inline double filteredFieldMaxIn(const double* arms, const double* edges, const float* arms_f,
+                                               const float* edges_f, Eigen::Index m, int d, const double* n,
+                                               double error, Eigen::Index begin, Eigen::Index count, double floor,
+                                               Eigen::Index& vertex, int& edge) {
+  const Eigen::Index lanes = (count + kLanes - 1) / kLanes;
+  constexpr Eigen::Index kStackLanes = 16;  // a leaf has at most 6
+  float stack_max[kStackLanes];
+  thread_local std::vector<float> heap_max;
+  float* lane_max = stack_max;
+  if (lanes > kStackLanes) {
+    if (static_cast<Eigen::Index>(heap_max.size()) < lanes) heap_max.resize(static_cast<std::size_t>(lanes));
+    lane_max = heap_max.data();
+  }
+  const float nf[6] = {static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]),
+                       static_cast<float>(n[3]), static_cast<float>(n[4]), static_cast<float>(n[5])};
+  const double best_f = fieldLaneMaximaIn<kPaired>(arms_f, edges_f, m, d, nf, begin, count, lane_max);
+  vertex = -1;
+  edge = -1;
+  if (best_f + error <= floor) return floor;  // no point above floor
+  const double threshold = std::max(best_f - 2.0 * error, floor - error);
+  // The candidate lanes in order; a lane's maximiser is looked for only when it beats the best
+  // so far (and floor), so the first lane to reach the maximum keeps it, as in fieldMaxIn.
+  double best = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index lane = 0; lane < lanes; ++lane) {
+    if (static_cast<double>(lane_max[lane]) < threshold) continue;
+    const Eigen::Index start = begin + lane * kLanes;
+    Eigen::Index v = -1;
+    int e = -1;
+    const double value =
+        fieldMaxIn<kPaired>(arms, edges, m, d, n, start, std::min(kLanes, begin + count - start), std::max(floor, best), v, e);
+    if (value > best) {
+      best = value;
+      if (v >= 0) {
+        vertex = v;
+        edge = e;
+      }
+    }
+  }
+  if (!(best > floor)) {
+    vertex = -1;
+    edge = -1;
+  }
+  return best;
+}
+#endif
+
+GRASPQ_SCAN_CLONES
+double filteredFieldMax(const double* arms, const double* edges, const float* arms_f, const float* edges_f,
+                        Eigen::Index stride, int d, const double* n, double error, Eigen::Index begin,
+                        Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
+#if defined(__GNUC__)
+  return filteredFieldMaxIn<false>(arms, edges, arms_f, edges_f, stride, d, n, error, begin, count, floor, vertex, edge);
+#else
+  (void)arms_f, (void)edges_f, (void)error;
+  return fieldMaxIn<false>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
+#endif
+}
+
+GRASPQ_SCAN_CLONES
+double filteredFieldMaxPaired(const double* arms, const double* edges, const float* arms_f, const float* edges_f,
+                              Eigen::Index stride, int d, const double* n, double error, Eigen::Index begin,
+                              Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
+#if defined(__GNUC__)
+  return filteredFieldMaxIn<true>(arms, edges, arms_f, edges_f, stride, d, n, error, begin, count, floor, vertex, edge);
+#else
+  (void)arms_f, (void)edges_f, (void)error;
+  return fieldMaxIn<true>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
+#endif
+}
+
 // The search frontier: a binary max-heap on the bound alone (std::pair's ordering would also
 // compare node numbers, which costs without changing anything that matters).
 struct FrontierEntry {
@@ -418,6 +567,20 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
     }
   }
   norm_.torque_scale = std::max(norm_.torque, norm_.force * arm_max);
+  // The float copies of the filter (filterError), when every value is well inside float's range.
+  field_arm_norm_ = arm_max;
+  field_edge_norm_ = 0.0;
+  for (Eigen::Index k = 0; k < vertex_count; ++k) {
+    for (Eigen::Index row = 0; row < field_edges_.rows(); row += 3) {
+      field_edge_norm_ = std::max(field_edge_norm_, field_edges_.block(row, k, 3, 1).norm());
+    }
+  }
+  const double largest = std::max(field_arms_.cwiseAbs().maxCoeff(), field_edges_.cwiseAbs().maxCoeff());
+  filter_ = options_.single_precision_filter && largest < 1e15 && field_edge_norm_ * (1.0 + 2.0 * arm_max) > 1e-15;
+  if (filter_) {
+    field_arms_f_ = field_arms_.cast<float>();
+    field_edges_f_ = field_edges_.cast<float>();
+  }
   const std::size_t flat_bytes =
       static_cast<std::size_t>(vertex_count) * static_cast<std::size_t>(3 + field_edges_.rows()) * sizeof(double);
   // The probe runs on the tree alone (flat_ is still false).
@@ -808,8 +971,29 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
   return result;
 }
 
+double SurfaceSupportIndex::filterError(const double* direction) const {
+  // A value is f . g with g = a + b x r; with every input rounded to float (relative 2^-24) and
+  // about 5 roundings for each coordinate of g and 3 for the dot product, a row's float value is
+  // within 9 sqrt(3) u E (|a| + 2 |b| R) of its exact value (u = 2^-24, E the largest edge row
+  // norm, R the largest arm), the paired form's c + |delta| within twice that plus the last
+  // addition's rounding: under 36 u E (|a| + 2 |b| R). 64 u covers both passes (the double one
+  // is 2^29 times finer) with room; the absolute term covers underflow.
+  const double a = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+  const double b = std::sqrt(direction[3] * direction[3] + direction[4] * direction[4] + direction[5] * direction[5]);
+  const double scale = field_edge_norm_ * (a + 2.0 * b * field_arm_norm_);
+  if (!filter_ || !(scale < 1e15 && scale > 1e-15)) return std::numeric_limits<double>::infinity();
+  return 64.0 * 0x1.0p-24 * scale + 1e-30;
+}
+
 double SurfaceSupportIndex::scanField(const double* direction, Eigen::Index begin, Eigen::Index count, double floor,
                                       Eigen::Index& vertex, int& edge) const {
+  if (const double error = filterError(direction); error < std::numeric_limits<double>::infinity()) {
+    return paired_ ? filteredFieldMaxPaired(field_arms_.data(), field_edges_.data(), field_arms_f_.data(),
+                                            field_edges_f_.data(), field_arms_.cols(), d_, direction, error, begin,
+                                            count, floor, vertex, edge)
+                   : filteredFieldMax(field_arms_.data(), field_edges_.data(), field_arms_f_.data(), field_edges_f_.data(),
+                                      field_arms_.cols(), d_, direction, error, begin, count, floor, vertex, edge);
+  }
   return paired_ ? fieldMaxPaired(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, begin,
                                   count, floor, vertex, edge)
                  : fieldMax(field_arms_.data(), field_edges_.data(), field_arms_.cols(), d_, direction, begin, count,
@@ -823,7 +1007,8 @@ double SurfaceSupportIndex::magnitude() const {
 std::size_t SurfaceSupportIndex::memoryBytes() const {
   return 2 * order_.size() * sizeof(int) + sizeof(Node) + wide_.size() * sizeof(Group) +
          leaves_.size() * sizeof(std::pair<int, int>) +
-         static_cast<std::size_t>(field_arms_.size() + field_edges_.size()) * sizeof(double);
+         static_cast<std::size_t>(field_arms_.size() + field_edges_.size()) * sizeof(double) +
+         static_cast<std::size_t>(field_arms_f_.size() + field_edges_f_.size()) * sizeof(float);
 }
 
 }  // namespace graspq

@@ -258,6 +258,64 @@ TEST(SurfaceSupportIndex, FlatScanAndTreeExactOnDegenerateSets) {
   }
 }
 
+// The single-precision first pass changes nothing: the same value and maximiser, to the bit, as
+// the double scan alone, flat and at the leaves, on meshes in both field forms, on sets of
+// repeated arms where points tie exactly (pure-force directions mirror them), and on a set whose
+// points differ by less than float can tell (1e-9 relative).
+TEST(SurfaceSupportIndex, SinglePrecisionFilterGivesTheDoubleScansBits) {
+  std::mt19937_64 random(43);
+  const auto compare = [&](const WrenchPoints& ows, int d, const Points3& arms, const std::string& what) {
+    WrenchPoints directions = mixedDirections(90, random);
+    for (Eigen::Index j = 0; j < directions.rows(); j += 5) {  // pure forces and pure torques too
+      directions.row(j).tail<3>().setZero();
+      if (j % 10 == 0) directions.row(j) << 0, 0, 0, directions.row(j + 1).tail<3>().normalized();
+      directions.row(j).normalize();
+    }
+    for (std::size_t flat : {std::size_t{0}, std::size_t{1} << 30}) {
+      for (int leaf : {1, 8, 48}) {
+        SCOPED_TRACE(what + ", flat " + std::to_string(flat > 0) + ", leaf " + std::to_string(leaf));
+        SurfaceSupportIndexOptions options{.leaf_vertices = leaf, .flat_scan_points = flat, .flat_probe_bytes = 0};
+        const SurfaceSupportIndex filtered(ows, d, arms, options);
+        options.single_precision_filter = false;
+        const SurfaceSupportIndex plain(ows, d, arms, options);
+        for (Eigen::Index j = 0; j < directions.rows(); ++j) {
+          const Wrench n = directions.row(j).transpose();
+          const SupportBound a = filtered.query(n), b = plain.query(n);
+          ASSERT_EQ(a.upper, b.upper) << "direction " << j;
+          ASSERT_EQ(a.lower, b.lower) << "direction " << j;
+          ASSERT_EQ(a.argmax, b.argmax) << "direction " << j;
+          EXPECT_EQ(a.points_scanned, b.points_scanned) << "the same leaves: the work counts do not change";
+        }
+      }
+    }
+  };
+  const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / "knot1.off").mesh);
+  const double s = object.properties().rho;
+  const Points3 arms = objectWrenchArms(object.mesh(), object.properties(), s);
+  for (int d : {5, 8}) {
+    compare(objectWrenchPoints(object.mesh(), object.properties(), {0.5, d}, s), d, arms, "knot1, d " + std::to_string(d));
+  }
+  for (int kind = 0; kind < 4; ++kind) {
+    const int d = kind == 2 ? 4 : 8;
+    const GroupedSet set = groupedSet(kind, 40, d, random);
+    compare(set.ows, d, set.arms, "grouped set " + std::to_string(kind));
+  }
+  // Near ties: one set of 8 edges repeated at arms 1e-9 apart, so that every lane's float maximum
+  // is the same and only the double pass separates them.
+  const GroupedSet base = groupedSet(0, 1, 8, random);
+  const int copies = 200;
+  Points3 near_arms(copies, 3);
+  WrenchPoints near(copies * 8, 6);
+  for (int k = 0; k < copies; ++k) {
+    near_arms.row(k) = base.arms.row(0) * (1.0 + 1e-9 * static_cast<double>(k % 17) - 5e-10 * static_cast<double>(k % 5));
+    for (int j = 0; j < 8; ++j) {
+      const Eigen::Vector3d f = base.ows.row(j).head<3>().transpose(), r = near_arms.row(k).transpose();
+      near.row(k * 8 + j) << f.transpose(), r.cross(f).transpose();
+    }
+  }
+  compare(near, 8, near_arms, "near ties");
+}
+
 // NormBound: above every value the index computes (and every point's value) on meshes, round and
 // degenerate sets, in the paired and the plain form; never looser than F |a| + T |b| with F and T
 // the points' largest force and torque norms; and equal to a point's value where that point has

@@ -47,6 +47,10 @@ struct SurfaceSupportIndexOptions {
   /// (docs/support-index.md, "Flat or tree by probe queries" and "Leaves in the field form").
   /// 0: by size alone.
   std::size_t flat_probe_bytes = std::size_t{1} << 20;
+  /// Scan the field arrays in single precision first and in double only the lanes of 8 vertices
+  /// that can hold the maximum (docs/support-index.md, "A single-precision first pass"): the same
+  /// values and maximisers to the bit, from about half the memory traffic. false: double only.
+  bool single_precision_filter = true;
 };
 
 class SurfaceSupportIndex final : public SupportQueries {
@@ -120,8 +124,13 @@ class SurfaceSupportIndex final : public SupportQueries {
   bool probeFavoursFlat() const;
   /// The largest point value of `count` vertices from column `begin` of the field arrays (the leaf
   /// or flat kernel of the arrays' form); vertex and edge of the first maximiser when above floor.
+  /// Above floor, the maximum and its first maximiser exactly; otherwise a value at most floor
+  /// and vertex = -1 (a single-precision first pass may skip what cannot exceed floor).
   double scanField(const double* direction, Eigen::Index begin, Eigen::Index count, double floor,
                    Eigen::Index& vertex, int& edge) const;
+  /// A bound on |float value - double value| of every lane maximum of a scan in `direction`, or
+  /// +inf when the filter cannot bound it (values out of float's comfortable range).
+  double filterError(const double* direction) const;
   /// Vertices of the object (columns of the field arrays before the padding).
   Eigen::Index vertexCount() const { return static_cast<Eigen::Index>(order_.size()) / d_; }
 
@@ -142,6 +151,14 @@ class SurfaceSupportIndex final : public SupportQueries {
   // columns of zero padding.
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> field_arms_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> field_edges_;
+  // Their float copies, for the first pass of a scan (filteredFieldMax): each lane of 8 vertices
+  // is bounded in single precision, and only the lanes that may hold the maximum are scanned in
+  // double. `filter_`: the copies exist (the field's values are in float's range); the largest
+  // norms of the edge rows and of the arms give the filter's rounding bound (filterError).
+  Eigen::Matrix<float, 3, Eigen::Dynamic, Eigen::RowMajor> field_arms_f_;
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> field_edges_f_;
+  bool filter_ = false;
+  double field_edge_norm_ = 0.0, field_arm_norm_ = 0.0;
   Eigen::Matrix3Xd mean_edges_;  // during the build only
   bool flat_ = false;            // queries scan every vertex of the field arrays (see scansFlat)
   bool paired_ = false;          // field_edges_ in the paired form (even d, opposite edges)
