@@ -357,7 +357,8 @@ nlohmann::ordered_json planRecord(const PlannedGrasp& grasp, std::size_t rank, c
   spec.cone_edges = options.friction.cone_edges;
   const FrictionModel friction = candidateFriction(options);
   if (friction.contact != ContactModel::kHard) spec.contact_model = friction.contact;
-  if (friction.contact == ContactModel::kSoft) spec.torsional_friction = friction.torsional_friction;  // set: planGrasps
+  // unset unless the front end set it (planRecord in plan.h): eval then gives the same default
+  if (friction.contact == ContactModel::kSoft) spec.torsional_friction = friction.torsional_friction;
   const EvaluationOptions evaluation = planEvaluationOptions(friction, options.ows_model, options.metric, options.gws);
   nlohmann::ordered_json record = qualityRecord(spec.id, grasp.quality, evaluation.metrics, friction, grasp.time_us);
   if (options.ows_model != OwsModel::kVertex) record["ows_model"] = std::string(toString(options.ows_model));

@@ -123,9 +123,9 @@ class SurfaceSupportIndex final : public SupportQueries {
   /// exceeds the flat scan's (the tree and the field arrays must be built, and flat_ false).
   bool probeFavoursFlat() const;
   /// The largest point value of `count` vertices from column `begin` of the field arrays (the leaf
-  /// or flat kernel of the arrays' form); vertex and edge of the first maximiser when above floor.
-  /// Above floor, the maximum and its first maximiser exactly; otherwise a value at most floor
-  /// and vertex = -1 (a single-precision first pass may skip what cannot exceed floor).
+  /// or flat kernel of the arrays' form) and the vertex and edge of its first maximiser, when it
+  /// exceeds floor; otherwise a value at most floor and vertex = -1 (the single-precision first
+  /// pass skips what cannot exceed floor).
   double scanField(const double* direction, Eigen::Index begin, Eigen::Index count, double floor,
                    Eigen::Index& vertex, int& edge) const;
   /// A bound on |float value - double value| of every lane maximum of a scan in `direction`, or
