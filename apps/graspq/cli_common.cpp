@@ -219,7 +219,8 @@ EvalInputs readEvalInputs(const EvalArguments& arguments) {
   validateEvaluationOptions(inputs.options);
   inputs.check = arguments.contact_check.options();
   validateContactCheckOptions(inputs.check);
-  inputs.lines = readGraspFile(arguments.grasps);  // before the mesh: fail fast
+  // Before the mesh, to fail fast; on the threads the evaluation will use.
+  inputs.lines = readGraspFile(arguments.grasps, arguments.threads);
   inputs.object = loadObject(arguments.mesh);
   return inputs;
 }

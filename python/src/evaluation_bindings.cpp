@@ -534,7 +534,8 @@ void bindEvaluation(py::module_& m) {
         return l.error.empty() ? std::nullopt : std::optional<std::string>(l.error);
       }, "'file:line: what is wrong', or None");
 
-  m.def("read_grasp_file", &readGraspFile, py::arg("path"),
+  m.def(
+      "read_grasp_file", [](const std::filesystem::path& path) { return readGraspFile(path); }, py::arg("path"),
         "read_grasp_file(path) -> list[GraspLine]: every non-blank line; a malformed line has .error set and "
         "the rest are still read (as `graspq eval` does). Raises InputError if the file cannot be opened.");
   m.def(

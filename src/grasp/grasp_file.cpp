@@ -12,6 +12,9 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <simdjson.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "graspq/input_file.h"
 #include "graspq/mesh/closest_point.h"
@@ -327,8 +330,6 @@ GraspLine readGraspValue(const std::function<nlohmann::json()>& parse, std::size
   return line;
 }
 
-bool blank(const std::string& text) { return text.find_first_not_of(" \t\r\n") == std::string::npos; }
-
 /// `element` as the value nlohmann-json's own parser makes of its text: the same types (an integer
 /// without a minus sign is unsigned), keys (of repeated keys the last one stays) and bits. Only the
 /// integer "-0" differs (nlohmann-json's signed 0): parseJsonLineFast looks for it in the text.
@@ -383,7 +384,9 @@ std::optional<nlohmann::json> parseJsonLineFast(const std::string& line) {
   return value;
 }
 
-std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name, JsonLineParser json_parser) {
+std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name, JsonLineParser json_parser,
+                                     int threads) {
+  if (threads < 0) throw InputError("readGraspText: threads must be >= 0 (0: every core), got " + std::to_string(threads));
   std::vector<GraspLine> lines;
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return lines;
@@ -417,25 +420,50 @@ std::vector<GraspLine> readGraspText(const std::string& text, const std::string&
     }
     return nlohmann::json::parse(line);  // nlohmann-json's error message, or its reading of a negative zero
   };
-  std::istringstream in(text);
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (blank(line)) continue;
-    lines.push_back(readGraspValue([&] { return parse(line); }, number, name + ":" + std::to_string(number)));
+  // The non-blank lines (what std::getline gives: the text between newlines, a '\r' kept) and
+  // their numbers, then each read on its own, in parallel when asked: a line's reading depends on
+  // nothing else (the simdjson parser is per thread), so the result is the same for any count.
+  struct Text {
+    std::size_t number, begin, end;
+  };
+  std::vector<Text> texts;
+  std::size_t number = 1;
+  for (std::size_t begin = 0; begin < text.size(); ++number) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    if (text.find_first_not_of(" \t\r", begin) < end) texts.push_back({number, begin, end});
+    begin = end + 1;
   }
+  lines.resize(texts.size());
+  const auto read = [&](std::size_t k) {
+    const Text& t = texts[k];
+    const std::string line = text.substr(t.begin, t.end - t.begin);
+    lines[k] = readGraspValue([&] { return parse(line); }, t.number, name + ":" + std::to_string(t.number));
+  };
+  constexpr std::size_t kParallelLines = 512;  // below this, a parallel loop costs more than it saves
+  if (threads == 1 || texts.size() < kParallelLines) {
+    for (std::size_t k = 0; k < texts.size(); ++k) read(k);
+    return lines;
+  }
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, texts.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t k = range.begin(); k != range.end(); ++k) read(k);
+    });
+  });
   return lines;
 }
 
-std::vector<GraspLine> readGraspFile(const std::filesystem::path& path) {
+std::vector<GraspLine> readGraspFile(const std::filesystem::path& path, int threads) {
   if (path == "-") {  // standard input
     std::ostringstream text;
     text << std::cin.rdbuf();
-    return readGraspText(text.str(), "<stdin>");
+    return readGraspText(text.str(), "<stdin>", JsonLineParser::kFast, threads);
   }
   std::ifstream in = openInputFile(path, "grasp file");
   std::ostringstream text;
   text << in.rdbuf();
-  return readGraspText(text.str(), path.string());
+  return readGraspText(text.str(), path.string(), JsonLineParser::kFast, threads);
 }
 
 nlohmann::json graspToJson(const GraspSpec& grasp) {

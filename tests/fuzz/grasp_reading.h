@@ -14,11 +14,13 @@ namespace graspq::testing {
 /// A line of text a GraspLine (its number, id, error, grasp and warnings; graspToJson prints each
 /// double in its shortest round-trip form, so equal text is equal bits, -0.0 included), or the
 /// message of the InputError readGraspText threw (a text that starts as a JSON array but is not
-/// valid JSON: one error for the whole file). `grasps`, if given, counts the lines read as grasps.
-inline std::vector<std::string> describeReading(const std::string& text, JsonLineParser parser, int* grasps = nullptr) {
+/// valid JSON: one error for the whole file). `grasps`, if given, counts the lines read as grasps;
+/// `threads`: readGraspText's.
+inline std::vector<std::string> describeReading(const std::string& text, JsonLineParser parser, int* grasps = nullptr,
+                                                int threads = 1) {
   std::vector<std::string> described;
   try {
-    for (const GraspLine& line : readGraspText(text, "file.jsonl", parser)) {
+    for (const GraspLine& line : readGraspText(text, "file.jsonl", parser, threads)) {
       std::string row = std::to_string(line.line) + " | " + line.id + " | " + line.error;
       if (line.grasp) {
         row += " | " + graspToJson(*line.grasp).dump();

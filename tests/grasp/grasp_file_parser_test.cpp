@@ -188,5 +188,34 @@ TEST(GraspFileParser, MutatedLinesReadTheSameWithBothParsers) {
   EXPECT_GT(errors, 1000);
 }
 
+// Lines read in parallel are read as alone: a file of 3,000 lines (the repository's, mutated ones
+// that are errors or still grasps, blank lines, CRLF endings) reads the same on 1, 2 and every
+// thread, line numbers, ids, errors and grasps; so does a file below the parallel threshold.
+TEST(GraspFileParser, ParallelReadingGivesTheSameLinesInTheSameOrder) {
+  const std::vector<std::string> lines = repositoryLines();
+  ASSERT_FALSE(lines.empty());
+  std::mt19937_64 random(1225);
+  std::string text;
+  for (int k = 0; k < 3000; ++k) {
+    std::string line = lines[random() % lines.size()];
+    if (k % 7 == 3) line.erase(random() % line.size(), 1 + random() % 5);  // most of these are errors
+    if (k % 50 == 0) text += " \t\n";                                   // a blank line
+    text += line + (k % 11 == 0 ? "\r\n" : "\n");
+  }
+  int grasps = 0;
+  const std::vector<std::string> serial = testing::describeReading(text, JsonLineParser::kFast, &grasps, 1);
+  ASSERT_GE(serial.size(), 2900u);  // (a few mutated lines are left blank)
+  EXPECT_GT(grasps, 1000);  // (the corpus has many bad lines of its own)
+  EXPECT_LT(grasps, 3000) << "some lines must be errors";
+  for (int threads : {2, 0}) {
+    EXPECT_EQ(testing::describeReading(text, JsonLineParser::kFast, nullptr, threads), serial) << threads << " threads";
+  }
+  EXPECT_EQ(testing::describeReading(text, JsonLineParser::kNlohmann, nullptr, 2), serial);
+  const std::string small = text.substr(0, text.find('\n', 20000) + 1);  // fewer than 512 lines
+  EXPECT_EQ(testing::describeReading(small, JsonLineParser::kFast, nullptr, 2),
+            testing::describeReading(small, JsonLineParser::kFast, nullptr, 1));
+  EXPECT_THROW(readGraspText(text, "file.jsonl", JsonLineParser::kFast, -1), InputError);
+}
+
 }  // namespace
 }  // namespace graspq

@@ -93,7 +93,9 @@ struct GraspLine {
 /// written over several lines. "-" reads standard input.
 /// @throws InputError when the file cannot be opened, or starts as a JSON array but is not valid
 /// JSON (one message, not one per line).
-std::vector<GraspLine> readGraspFile(const std::filesystem::path& path);
+/// `threads` > 1 (0: every core) parses the lines of JSON Lines in parallel (TBB), each line as
+/// alone; the lines, their order and everything in them are the same for any thread count.
+std::vector<GraspLine> readGraspFile(const std::filesystem::path& path, int threads = 1);
 
 /// How readGraspText() parses the lines of JSON Lines. kFast: parseJsonLineFast, and nlohmann-json
 /// where it gives nothing (so that errors keep nlohmann-json's messages). kNlohmann: nlohmann-json
@@ -110,7 +112,7 @@ std::optional<nlohmann::json> parseJsonLineFast(const std::string& line);
 
 /// readGraspFile() of a file's text; `name` names it in messages.
 std::vector<GraspLine> readGraspText(const std::string& text, const std::string& name,
-                                     JsonLineParser parser = JsonLineParser::kFast);
+                                     JsonLineParser parser = JsonLineParser::kFast, int threads = 1);
 
 /// The JSON form of a grasp (the input format), so that outputs can be fed back to `eval`.
 /// A contact of contacts_without_normal is written without "normal"; a jaw grasp is written with
