@@ -300,6 +300,7 @@ GRASPQ_INLINE inline float fieldLaneMaximaIn(const float* arms, const float* edg
   }
   return best;
 }
+#endif
 
 // fieldMaxIn with a single-precision filter first: the float lanes give every lane's largest
 // value within `error` of its double one (error bounds the rounding of both passes:
@@ -313,6 +314,10 @@ GRASPQ_INLINE inline double filteredFieldMaxIn(const double* arms, const double*
                                                const float* edges_f, Eigen::Index m, int d, const double* n,
                                                double error, Eigen::Index begin, Eigen::Index count, double floor,
                                                Eigen::Index& vertex, int& edge) {
+#if !defined(__GNUC__)  // no vector types: the double scan alone
+  (void)arms_f, (void)edges_f, (void)error;
+  return fieldMaxIn<kPaired>(arms, edges, m, d, n, begin, count, floor, vertex, edge);
+#else
   const Eigen::Index lanes = (count + kLanes - 1) / kLanes;
   constexpr Eigen::Index kStackLanes = 16;  // a leaf has at most 6
   float stack_max[kStackLanes];
@@ -352,31 +357,22 @@ GRASPQ_INLINE inline double filteredFieldMaxIn(const double* arms, const double*
     edge = -1;
   }
   return best;
-}
 #endif
+}
 
 GRASPQ_SCAN_CLONES
 double filteredFieldMax(const double* arms, const double* edges, const float* arms_f, const float* edges_f,
                         Eigen::Index stride, int d, const double* n, double error, Eigen::Index begin,
                         Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
-#if defined(__GNUC__)
   return filteredFieldMaxIn<false>(arms, edges, arms_f, edges_f, stride, d, n, error, begin, count, floor, vertex, edge);
-#else
-  (void)arms_f, (void)edges_f, (void)error;
-  return fieldMaxIn<false>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
-#endif
 }
 
+// filteredFieldMax for the paired form.
 GRASPQ_SCAN_CLONES
 double filteredFieldMaxPaired(const double* arms, const double* edges, const float* arms_f, const float* edges_f,
                               Eigen::Index stride, int d, const double* n, double error, Eigen::Index begin,
                               Eigen::Index count, double floor, Eigen::Index& vertex, int& edge) {
-#if defined(__GNUC__)
   return filteredFieldMaxIn<true>(arms, edges, arms_f, edges_f, stride, d, n, error, begin, count, floor, vertex, edge);
-#else
-  (void)arms_f, (void)edges_f, (void)error;
-  return fieldMaxIn<true>(arms, edges, stride, d, n, begin, count, floor, vertex, edge);
-#endif
 }
 
 // The search frontier: a binary max-heap on the bound alone (std::pair's ordering would also
@@ -551,9 +547,13 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
   // |r|: NormBound's slack with torque_scale F R covers it.
   norm_.force = norm_.torque = 0.0;
   double arm_max = 0.0;
+  field_edge_norm_ = 0.0;  // the largest edge row (f_j, or u and h_j), for filterError
   for (int k = 0; k < vertex_count; ++k) {
     const Eigen::Vector3d r = field_arms_.col(k);
     arm_max = std::max(arm_max, r.norm());
+    for (Eigen::Index row = 0; row < field_edges_.rows(); row += 3) {
+      field_edge_norm_ = std::max(field_edge_norm_, field_edges_.block(row, k, 3, 1).norm());
+    }
     for (int j = 0; j < d_; ++j) {
       Eigen::Vector3d f;
       if (paired_) {
@@ -569,12 +569,6 @@ SurfaceSupportIndex::SurfaceSupportIndex(const Eigen::Ref<const WrenchPoints>& p
   norm_.torque_scale = std::max(norm_.torque, norm_.force * arm_max);
   // The float copies of the filter (filterError), when every value is well inside float's range.
   field_arm_norm_ = arm_max;
-  field_edge_norm_ = 0.0;
-  for (Eigen::Index k = 0; k < vertex_count; ++k) {
-    for (Eigen::Index row = 0; row < field_edges_.rows(); row += 3) {
-      field_edge_norm_ = std::max(field_edge_norm_, field_edges_.block(row, k, 3, 1).norm());
-    }
-  }
   const double largest = std::max(field_arms_.cwiseAbs().maxCoeff(), field_edges_.cwiseAbs().maxCoeff());
   filter_ = options_.single_precision_filter && largest < 1e15 && field_edge_norm_ * (1.0 + 2.0 * arm_max) > 1e-15;
   if (filter_) {
