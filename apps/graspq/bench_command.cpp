@@ -367,27 +367,89 @@ std::vector<std::vector<Contact>> sampleForceClosureGrasps(const GraspedObject& 
   return grasps;
 }
 
+/// The grasps of a grasp file, made ready to time as eval makes them (untimed): read, resolved
+/// against the defaults, checked against the surface, snapped, a jaw grasp's jaws closed. Kept:
+/// the grasps that are force closure (by pqh) under every contact model in `closure`; the others,
+/// the lines that do not parse, the grasps eval would refuse and jaws that do not close are left
+/// out, counted, and told on standard error.
+struct FileGrasps {
+  std::vector<GraspSpec> specs;                // the grasps kept, in file order
+  std::vector<std::vector<Contact>> contacts;  // their contacts as evaluated
+  std::size_t read = 0;                        // grasps (lines) in the file
+  std::size_t errors = 0;                      // lines that did not parse, grasps refused, jaws that did not close
+  std::size_t not_closure = 0;                 // valid grasps that are not force closure
+};
+
+FileGrasps readFileGrasps(const GraspedObject& object, const std::string& path,
+                          const std::vector<EvaluationOptions>& closure, int threads) {
+  FileGrasps out;
+  std::vector<GraspLine> lines = readGraspFile(path, threads);
+  out.read = lines.size();
+  std::vector<std::string> told;
+  std::vector<GraspSpec> specs;
+  for (GraspLine& line : lines) {
+    if (line.grasp) {
+      specs.push_back(std::move(*line.grasp));
+    } else {
+      told.push_back(line.error);
+      ++out.errors;
+    }
+  }
+  std::vector<bool> keep(specs.size(), true);
+  std::vector<std::vector<Contact>> contacts(specs.size());
+  for (std::size_t k = 0; k < closure.size(); ++k) {
+    std::vector<GraspEvaluation> evaluated = evaluateGrasps(object, specs, closure[k], threads);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      if (!keep[i]) continue;
+      GraspEvaluation& e = evaluated[i];
+      if (k == 0) {
+        for (std::string& w : e.warnings) told.push_back(std::move(w));
+      }
+      if (!e.ok()) {
+        told.push_back(e.error);
+        ++out.errors;
+        keep[i] = false;
+      } else if (e.quality.status == QualityStatus::kJawsMiss || e.quality.status == QualityStatus::kJawsCannotClose) {
+        told.push_back("grasp " + e.id + ": " + e.quality.message);
+        ++out.errors;
+        keep[i] = false;
+      } else if (!e.quality.force_closure) {
+        ++out.not_closure;
+        keep[i] = false;
+      } else if (k == 0) {
+        contacts[i] = std::move(e.contacts);  // the same under every contact model
+      }
+    }
+  }
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (!keep[i]) continue;
+    out.specs.push_back(std::move(specs[i]));
+    out.contacts.push_back(std::move(contacts[i]));
+  }
+  constexpr std::size_t kShown = 20;
+  for (std::size_t i = 0; i < told.size() && i < kShown; ++i) warn(told[i]);
+  if (told.size() > kShown) warn(std::to_string(told.size() - kShown) + " more warnings like these");
+  return out;
+}
+
 /// Phase 3: every method on every grasp. In grasp order (the default) the methods are
 /// interleaved grasp by grasp, the method order rotating, so that machine drift hits all methods
 /// alike; repeats go round the methods too. In method order each method runs over all the grasps
 /// in a row, as a planner calling one method does, with warm code and branch predictors; each of
 /// the `repeat` passes rotates the method order. Each cell keeps its fastest run (the result and
 /// counters are the same every time). cells[g * methods + j].
+/// options[g * width + j]: method j's options on grasp g.
 std::vector<Cell> timeMethods(const GraspedObject& object, const std::vector<std::vector<Contact>>& grasps,
-                              const std::vector<BenchMethod>& methods, const FrictionModel& model, GwsNorm gws,
-                              std::size_t max_facets, int threads, int repeat, bool method_order, double& wall_s) {
-  const std::size_t count = grasps.size(), width = methods.size();
-  std::vector<EvaluationOptions> options;
-  for (const BenchMethod& m : methods) {
-    options.push_back(optionsOf(m, model, gws, max_facets));
-    object.prepare(options.back());  // object structures built before timing
-  }
+                              std::size_t width, const std::vector<EvaluationOptions>& options, int threads,
+                              int repeat, bool method_order, double& wall_s) {
+  const std::size_t count = grasps.size();
+  for (const EvaluationOptions& o : options) object.prepare(o);  // object structures built before timing
   std::vector<Cell> cells(count * width);
   const auto time_cell = [&](std::size_t g, std::size_t j, int r) {
     SupportStats stats;
     const SupportStatsScope scope(stats);
     const auto t0 = Clock::now();
-    GraspQuality q = object.evaluate(grasps[g], options[j]);
+    GraspQuality q = object.evaluate(grasps[g], options[g * width + j]);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
     Cell& cell = cells[g * width + j];
     if (r == 0 || us < cell.time_us) cell = {us, std::move(q), stats};
@@ -513,7 +575,8 @@ int runBench(const BenchArguments& a) {
   if (order != "grasp" && order != "method") {
     throw InputError("--order must be grasp or method, got '" + order + "'");
   }
-  const std::vector<ContactModel> contact_models = parseContactModels(a.contact_model);
+  const bool from_file = !a.grasp_file.empty();
+  const std::vector<ContactModel> contact_models = parseContactModels(a.contact_model.empty() ? "hard" : a.contact_model);
   FrictionModel model{a.friction, a.cone_edges};
   model.torsional_friction = a.torsional_friction;
   for (ContactModel contact : contact_models) {
@@ -545,14 +608,18 @@ int runBench(const BenchArguments& a) {
   report["vertices"] = object.mesh().vertices.rows();
   report["triangles"] = object.mesh().triangles.rows();
   report["ows_points"] = object.properties().normal_vertices.size() * static_cast<std::size_t>(a.cone_edges);
-  report["contacts"] = a.contacts;
+  if (from_file) {
+    report["grasp_file"] = a.grasp_file;
+  } else {
+    report["contacts"] = a.contacts;
+  }
   report["friction"] = a.friction;
   report["cone_edges"] = a.cone_edges;
-  report["contact_model"] = a.contact_model;
+  report["contact_model"] = a.contact_model.empty() ? "hard" : a.contact_model;
   if (std::find(contact_models.begin(), contact_models.end(), ContactModel::kSoft) != contact_models.end()) {
     report["torsional_friction"] = *model.torsional_friction;
   }
-  report["seed"] = a.seed;
+  if (!from_file) report["seed"] = a.seed;
   report["threads"] = a.threads;
   report["repeat"] = a.repeat;
   report["order"] = a.order;
@@ -564,14 +631,46 @@ int runBench(const BenchArguments& a) {
     return m.metric == Metric::kQows || m.metric == Metric::kQellipsoid;
   });
   if (a.setup && any_ows) report["setup"] = compareSetup(object, model, a);
+  // Each method's options; a grasp file's grasps resolve them with their own parameters, as eval.
+  std::vector<EvaluationOptions> method_options;
+  for (const BenchMethod& m : methods) {
+    method_options.push_back(optionsOf(m, model, gws, a.max_facets));
+    if (!a.contact_model.empty()) method_options.back().jaw_contact_model = m.contact;  // named: jaws too
+  }
   int candidates = 0;
-  const std::vector<std::vector<Contact>> grasps = sampleForceClosureGrasps(object, model, contact_models, a, candidates);
+  std::vector<std::vector<Contact>> grasps;
+  std::vector<EvaluationOptions> options;  // options[g * width + j]
+  FileGrasps file;
+  if (from_file) {
+    std::vector<EvaluationOptions> closure;  // pqh's Q1 under each contact model timed
+    for (ContactModel contact : contact_models) {
+      BenchMethod pqh{"pqh", Method::kPqh, Metric::kQ1};
+      pqh.contact = contact;
+      closure.push_back(optionsOf(pqh, model));
+      if (!a.contact_model.empty()) closure.back().jaw_contact_model = contact;
+    }
+    file = readFileGrasps(object, a.grasp_file, closure, a.threads);
+    report["grasps_read"] = file.read;
+    report["grasps_not_force_closure"] = file.not_closure;
+    report["grasps_with_errors"] = file.errors;
+    if (file.specs.empty()) {
+      throw InputError(a.grasp_file + ": no force-closure grasp to time among its " + std::to_string(file.read) +
+                       " grasps (" + std::to_string(file.not_closure) + " not force closure, " +
+                       std::to_string(file.errors) + " with errors)");
+    }
+    grasps = std::move(file.contacts);
+    for (const GraspSpec& spec : file.specs) {
+      for (const EvaluationOptions& o : method_options) options.push_back(resolveGraspOptions(spec, o, object));
+    }
+  } else {
+    grasps = sampleForceClosureGrasps(object, model, contact_models, a, candidates);
+    for (std::size_t g = 0; g < grasps.size(); ++g) options.insert(options.end(), method_options.begin(), method_options.end());
+  }
   report["grasps"] = grasps.size();
-  report["candidates"] = candidates;
+  if (!from_file) report["candidates"] = candidates;
   double wall_s = 0.0;
-  const std::vector<Cell> cells = timeMethods(object, grasps, methods, model, gws, a.max_facets, a.threads, a.repeat,
-                                              order == "method", wall_s);
   const std::size_t count = grasps.size(), width = methods.size();
+  const std::vector<Cell> cells = timeMethods(object, grasps, width, options, a.threads, a.repeat, order == "method", wall_s);
   report["wall_seconds"] = wall_s;
   // every evaluation counts, the repeats too
   const double evaluated = static_cast<double>(count) * static_cast<double>(a.repeat);
@@ -639,8 +738,13 @@ int runBench(const BenchArguments& a) {
   report["exact_methods_agree"] = !disagree;
 
   std::cout << a.mesh.mesh << ": " << object.mesh().vertices.rows() << " vertices, " << report["ows_points"].get<std::size_t>()
-            << " OWS points; " << count << " force-closure grasps of " << a.contacts << " contacts (" << candidates
-            << " candidates), mu = " << a.friction << ", d = " << a.cone_edges << (gws == GwsNorm::kLinf ? ", GWS linf" : "") << ", " << a.threads
+            << " OWS points; " << count << " force-closure grasps of "
+            << (from_file ? a.grasp_file + " (of its " + std::to_string(file.read) + " grasps; " +
+                                std::to_string(file.not_closure) + " not force closure, " + std::to_string(file.errors) +
+                                " with errors; a grasp's own friction and cone edges apply, else"
+                          : std::to_string(a.contacts) + " contacts (" + std::to_string(candidates) + " candidates),")
+            << " mu = " << a.friction << ", d = " << a.cone_edges << (from_file ? ")" : "")
+            << (gws == GwsNorm::kLinf ? ", GWS linf" : "") << ", " << a.threads
             << " thread(s), " << a.order << " order"
             << (a.repeat > 1 ? ", the fastest of " + std::to_string(a.repeat) + " runs a cell" : std::string())
             << "\n";

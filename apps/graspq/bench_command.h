@@ -1,6 +1,6 @@
 // graspq bench: the timing experiment (Fig. 5) of Liu and Carpin's OWS paper (CASE 2015), every method
-// side by side on the same sampled force-closure grasps, and the object set-up against the paper's
-// CH(OWS).
+// side by side on the same force-closure grasps (sampled, or the user's own from a grasp file), and
+// the object set-up against the paper's CH(OWS).
 #pragma once
 
 #include <cstdint>
@@ -15,9 +15,12 @@ struct BenchArguments {
   MeshArguments mesh;
   int grasps = 100;
   int contacts = 4;
+  /// A grasp file (as eval reads): time the methods on its force-closure grasps instead of sampled
+  /// ones, each grasp with its own friction, cone edges, contact model and gamma when it sets them.
+  std::string grasp_file;
   double friction = 0.5;
   int cone_edges = 8;
-  std::string contact_model = "hard";
+  std::string contact_model;  // comma-separated; empty: hard (and soft for a grasp file's jaw grasps)
   std::optional<double> torsional_friction;  // not given: the object's default
   std::string methods = "brute,ellipsoid-qhull,ellipsoid-partial,paper,support,qhull-q1,pqh";
   std::string ows_models = "vertex";  // comma-separated: each OWS method once per model

@@ -83,8 +83,10 @@ void addContactModelOptions(CLI::App* command, std::string& contact_model, std::
       std::string(several ? "comma-separated contact models, each timed on the same grasps: " : "") +
           "hard (point contact with friction), soft (adds a torsional moment about the normal, |tau| <= "
           "--torsional-friction times the normal force) or frictionless (normal force only; --friction 0 allowed); " +
-          // several: bench, which samples point contacts and no jaw grasps
-          std::string(several ? "default hard" : "default hard, and soft for jaw grasps") + overrides);
+          // several: bench, whose jaw grasps come only from --grasp-file
+          std::string(several ? "default hard, and soft for the jaw grasps of --grasp-file"
+                              : "default hard, and soft for jaw grasps") +
+          overrides);
   if (!several) model->check(CLI::IsMember({"hard", "soft", "frictionless"}));
   command
       ->add_option("--torsional-friction", torsional_friction,

@@ -31,11 +31,20 @@ int main(int argc, char** argv) {
 
   BenchArguments bench;
   CLI::App* bench_command = addMeshCommand(app, "bench",
-                                           "time every method side by side on sampled force-closure grasps (Fig. 5 of "
-                                           "Liu and Carpin's OWS paper, CASE 2015)",
+                                           "time every method side by side on force-closure grasps, sampled or from a "
+                                           "grasp file (Fig. 5 of Liu and Carpin's OWS paper, CASE 2015)",
                                            bench.mesh);
-  bench_command->add_option("--grasps", bench.grasps, "force-closure grasps to sample and time")->default_val(100);
-  bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
+  CLI::Option* bench_grasps =
+      bench_command->add_option("--grasps", bench.grasps, "force-closure grasps to sample and time")->default_val(100);
+  CLI::Option* bench_contacts =
+      bench_command->add_option("--contacts", bench.contacts, "contacts per grasp")->default_val(4);
+  bench_command
+      ->add_option("--grasp-file,-g", bench.grasp_file,
+                   "time the methods on the force-closure grasps of this grasp file (as eval reads: JSON Lines or "
+                   "a JSON array, contacts or jaws; - reads standard input) instead of sampled ones; a grasp's "
+                   "\"friction\", \"cone_edges\", \"contact_model\" and \"torsional_friction\" override, as in eval")
+      ->excludes(bench_grasps)
+      ->excludes(bench_contacts);
   bench_command->add_option("--friction,--mu", bench.friction, "friction coefficient mu > 0")->default_val(0.5);
   bench_command->add_option("--cone-edges,-d", bench.cone_edges, "friction cone edges d >= 3")->default_val(8);
   addContactModelOptions(bench_command, bench.contact_model, bench.torsional_friction, /*per_grasp=*/false,
@@ -55,7 +64,9 @@ int main(int argc, char** argv) {
                             "hull facets a method may create per grasp (as eval; qhull's full hull of the L-infinity GWS "
                             "of 4 contacts at d = 8 has about 460,000)")
       ->default_val(200000);
-  bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")->default_val(1);
+  bench_command->add_option("--seed", bench.seed, "random seed of the grasp sampler")
+      ->default_val(1)
+      ->excludes("--grasp-file");
   bench_command->add_option("--threads", bench.threads, "grasps timed in parallel")->default_val(1);
   bench_command
       ->add_option("--repeat", bench.repeat,
@@ -76,8 +87,10 @@ int main(int argc, char** argv) {
   bench_command->add_flag("!--no-setup", bench.setup, "skip the object set-up comparison with CH(OWS) by qhull");
   bench_command->add_option("--setup-timeout", bench.setup_timeout_s, "seconds allowed for CH(OWS) by qhull")->default_val(60);
   bench_command->add_option("--setup-memory", bench.setup_memory_mib, "MiB allowed for CH(OWS) by qhull")->default_val(8192);
-  bench_command->add_option("--max-candidates", bench.max_candidates,
-                            "stop sampling after this many candidates (default 1000 per grasp)");
+  bench_command
+      ->add_option("--max-candidates", bench.max_candidates,
+                   "stop sampling after this many candidates (default 1000 per grasp)")
+      ->excludes("--grasp-file");
 
   PlanArguments plan;
   CLI::App* plan_command = addPlanCommand(app, plan);

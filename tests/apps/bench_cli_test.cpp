@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "support/cli.h"
 #include "support/paths.h"
@@ -152,6 +155,95 @@ TEST_F(BenchCli, BadArgumentsAreOneLineErrors) {
   const auto none = runCli("bench --mesh " + example("ellipsoid.off") + " --no-setup --contacts 2 --grasps 2 --max-candidates 50");
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.err.find("no force-closure grasp among 50"), std::string::npos) << none.err;
+}
+
+TEST_F(BenchCli, AGraspFileIsTimedOnItsForceClosureGraspsWithEvalsValues) {
+  // The bundled ellipsoid's hand-made grasps, several with their own friction and cone edges:
+  // bench times the force-closure ones and computes what eval computes for them.
+  const std::string grasps = example("ellipsoid.grasps.jsonl");
+  const auto eval = runCli("eval --mesh " + example("ellipsoid.off") + " --grasps " + grasps);
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  std::vector<nlohmann::json> closure;
+  std::size_t lines = 0;
+  for (const nlohmann::json& record : testing::jsonLines(eval.out)) {
+    ++lines;
+    if (record["force_closure"].get<bool>()) closure.push_back(record);
+  }
+  ASSERT_GE(closure.size(), 3u);
+  ASSERT_LT(closure.size(), lines);  // some are not force closure: they are left out
+  const std::string json = path("file.json"), csv = path("file.csv");
+  const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --grasp-file " + grasps +
+                          " --methods support,pqh --no-setup --json " + json + " --csv " + csv);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("force-closure grasps of " + grasps), std::string::npos) << run.out;
+  const nlohmann::json summary = readJson(json);
+  EXPECT_EQ(summary["grasp_file"], grasps);
+  EXPECT_EQ(summary["grasps"], closure.size());
+  EXPECT_EQ(summary["grasps_read"], lines);
+  EXPECT_EQ(summary["grasps_not_force_closure"], lines - closure.size());
+  EXPECT_EQ(summary["grasps_with_errors"], 0);
+  EXPECT_FALSE(summary.contains("seed"));
+  EXPECT_TRUE(summary["exact_methods_agree"].get<bool>());
+  // grasp,method,time_us,facets_built,force_closure,q1,qows,qellipsoid,status
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 9u) << line;
+    const std::size_t g = std::stoul(cells[0]);
+    ASSERT_LT(g, closure.size());
+    SCOPED_TRACE(closure[g]["id"].get<std::string>() + " " + cells[1]);
+    EXPECT_EQ(cells[4], "1");
+    const double expected = cells[1] == "support" ? closure[g]["qows"].get<double>() : closure[g]["q1"].get<double>();
+    const double got = std::stod(cells[1] == "support" ? cells[6] : cells[5]);
+    EXPECT_NEAR(got, expected, 1e-12 * expected);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2 * closure.size());
+}
+
+TEST_F(BenchCli, AGraspFileSLinesThatCannotBeTimedAreLeftOutAndTold) {
+  const std::string file = path("mixed.jsonl");
+  {
+    std::ifstream examples(example("ellipsoid.grasps.jsonl"));
+    std::ofstream out(file);
+    out << "not json\n";
+    // a normal pointing into the object: eval refuses the grasp
+    out << R"({"id": "inward", "contacts": [{"position": [0.06, 0, 0], "normal": [-1, 0, 0]}, )"
+           R"({"position": [-0.06, 0, 0], "normal": [1, 0, 0]}]})" << "\n";
+    for (std::string line; std::getline(examples, line);) out << line << "\n";
+  }
+  const std::string json = path("mixed.json");
+  const auto run = runCli("bench --mesh " + example("ellipsoid.off") + " --grasp-file " + file +
+                          " --methods pqh --no-setup --json " + json);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("mixed.jsonl:1: not valid JSON"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("grasp inward: contact 0: normal (-1, 0, 0) points into the object"), std::string::npos) << run.err;
+  const nlohmann::json summary = readJson(json);
+  EXPECT_EQ(summary["grasps_with_errors"], 2);
+  EXPECT_GT(summary["grasps"].get<int>(), 0);
+
+  // Nothing to time is an error that says why; the sampler's options do not go with a file.
+  const std::string open = path("open.jsonl");
+  std::ofstream(open) << R"({"id": "two", "contacts": [{"position": [0.06, 0, 0], "normal": [1, 0, 0]}, )"
+                         R"({"position": [-0.06, 0, 0], "normal": [-1, 0, 0]}]})" << "\n";
+  const auto none = runCli("bench --mesh " + example("ellipsoid.off") + " --no-setup --grasp-file " + open);
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("no force-closure grasp to time among its 1 grasps (1 not force closure, 0 with errors)"),
+            std::string::npos)
+      << none.err;
+  for (const std::string& sampler : {std::string("--grasps 3"), std::string("--contacts 3"), std::string("--seed 2"),
+                                     std::string("--max-candidates 9")}) {
+    SCOPED_TRACE(sampler);
+    const auto both = runCli("bench --mesh " + example("ellipsoid.off") + " --no-setup --grasp-file " + open + " " + sampler);
+    EXPECT_NE(both.exit_code, 0);
+    EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+    EXPECT_NE(both.err.find("--grasp-file"), std::string::npos) << both.err;
+  }
 }
 
 }  // namespace
