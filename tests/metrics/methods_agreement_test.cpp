@@ -2,9 +2,12 @@
 // fast slice of the exactness sweep (tests/soak/soak_main.cpp runs the whole one).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <random>
 
+#include "graspq/grasp/evaluation.h"
+#include "graspq/grasp/grasp_file.h"
 #include "graspq/grasp/grasped_object.h"
 #include "graspq/mesh/load_mesh.h"
 #include "graspq/mesh/surface_sampling.h"
@@ -99,6 +102,44 @@ TEST(MethodsAgreement, DataMeshes) {
     const GraspedObject object(loadMesh(testing::dataDir() / "meshes" / name).mesh);
     force_closure += sweep(object, 60, seed++, kExactMethods).force_closure;
   }
+  EXPECT_GE(force_closure, 60);
+}
+
+// The held-out convex shapes (data/heldout/) and their symmetric grasps, each grasp with its own
+// friction and cone edges where it sets them: support (Q_OWS and Q1) and pqh (Q1) equal brute.
+// Symmetric grasps on round and flat objects are where near-ties in the hull and in the support
+// queries are everywhere.
+TEST(MethodsAgreement, HeldOutShapesAndTheirSymmetricGrasps) {
+  int force_closure = 0, grasps = 0;
+  for (const char* name : {"soap", "can", "capsule", "geosphere", "frustum", "hexprism", "bipyramid", "tilted-ellipsoid"}) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path folder = testing::dataDir() / "heldout";
+    const GraspedObject object(loadMesh(folder / (std::string(name) + ".off")).mesh);
+    for (const GraspLine& line : readGraspFile(folder / (std::string(name) + ".grasps.jsonl"))) {
+      ASSERT_TRUE(line.grasp) << line.error;
+      SCOPED_TRACE(line.grasp->id);
+      ++grasps;
+      EvaluationOptions options;
+      options.method = Method::kBrute;
+      const GraspEvaluation reference = evaluateGrasp(object, *line.grasp, options);
+      ASSERT_TRUE(reference.ok()) << reference.error;
+      EXPECT_TRUE(reference.warnings.empty()) << reference.warnings.front();
+      if (reference.quality.force_closure) ++force_closure;
+      for (const Method method : {Method::kSupport, Method::kPqh}) {
+        options.method = method;
+        options.metrics = methodMetrics(method);
+        options.metrics.qtws = false;
+        const GraspQuality q = evaluateGrasp(object, *line.grasp, options).quality;
+        EXPECT_EQ(q.force_closure, reference.quality.force_closure) << toString(method);
+        if (!q.force_closure || !reference.quality.force_closure) continue;
+        EXPECT_LE(relativeDifference(q.q1, reference.quality.q1), 1e-9) << toString(method);
+        if (options.metrics.qows) {
+          EXPECT_LE(relativeDifference(q.qows, reference.quality.qows), 1e-9) << toString(method);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(grasps, 72);
   EXPECT_GE(force_closure, 60);
 }
 
