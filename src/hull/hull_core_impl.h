@@ -329,6 +329,28 @@ void HullCore<Derived>::setKey(const FacetKey& key) {
 }
 
 template <class Derived>
+bool HullCore<Derived>::coplanarSeesApex(FacetId visible, FacetId kept, double kept_distance) const {
+  // The new facet on the ridge of V = `visible` and N = `kept` has the normal
+  // m = d_V n_N - d_N n_V (rotatePlane) and passes through the ridge and the apex; the vertex x
+  // of N across the ridge then lies d_N |dist_V(x)| / |m| above it. Both d_N and |m| are tiny
+  // when V and N are nearly coplanar and the apex is barely above both: the quotient can pass
+  // the consistency tolerance although d_N is within eps (docs/design.md, "Nearly coplanar
+  // neighbours").
+  const HullFacet& vf = facets_[static_cast<std::size_t>(visible)];
+  const HullFacet& nf = facets_[static_cast<std::size_t>(kept)];
+  int back = -1;
+  for (int j = 0; j < detail::kDim; ++j) {
+    if (nf.neighbors[static_cast<std::size_t>(j)] == visible) back = j;
+  }
+  if (back < 0) return false;  // (addApex reports the broken adjacency)
+  const Wrench& x = points_[static_cast<std::size_t>(nf.vertices[static_cast<std::size_t>(back)])];
+  const double below_v = vf.offset - vf.normal.dot(x);  // >= 0 up to rounding: V is a hull facet
+  const double d_v = visit_distance_[static_cast<std::size_t>(visible)];
+  const double length = (d_v * nf.normal - kept_distance * vf.normal).norm();
+  return kept_distance * std::abs(below_v) > eps_ * length;
+}
+
+template <class Derived>
 PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
   constexpr int kDim = detail::kDim;
   const Wrench& p = points_[static_cast<std::size_t>(apex)];
@@ -351,6 +373,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
   }
   visible_.push_back(start);
   stack_.push_back(start);
+  bool reclassified = false;  // a hidden facet became visible: its earlier horizon ridges go
   while (!stack_.empty()) {
     const FacetId v = stack_.back();
     stack_.pop_back();
@@ -370,8 +393,20 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
         }
         mark = mark_hidden;
       }
+      // (every ridge of a hidden facet with a visible one: which visible facet decides)
+      const double d = visit_distance_[static_cast<std::size_t>(g)];
+      if (d > 0.0 && coplanarSeesApex(v, g, d)) {
+        mark = mark_visible;
+        visible_.push_back(g);
+        stack_.push_back(g);
+        reclassified = true;
+        continue;
+      }
       horizon_.push_back({v, k, g});
     }
+  }
+  if (reclassified) {
+    std::erase_if(horizon_, [&](const Horizon& h) { return visit_mark_[static_cast<std::size_t>(h.kept)] == mark_visible; });
   }
   if (horizon_.empty()) {
     return fail(PartialHullStatus::kNumericalFailure, "every facet is visible from the new point");

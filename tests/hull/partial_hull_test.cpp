@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "graspq/hull/convex_hull.h"
+#include "graspq/wrench/wrench_space.h"
 
 namespace graspq {
 namespace {
@@ -481,6 +482,36 @@ TEST(PartialHull, GwsLikeSetsGrowWithoutNumericalFailure) {
   }
   EXPECT_GT(built, 100);
   EXPECT_EQ(failures, 0);
+}
+
+// Two pairs of contacts pressing one flat side each, their normals tilted apart by t: the GWS has
+// facets that are coplanar but for t, and a new point barely above two of them (by less than
+// the distance tolerance above one). Taking that neighbour as hidden left a ridge concave by far
+// more than the tolerance (1.6e-7 at t = 1e-6), and the engine failed where qhull did not. The
+// engine must build the hull, to qhull's smallest offset, for every tilt, exact ties included.
+TEST(PartialHull, NearlyCoplanarNeighboursOfTheVisibleFacetsKeepTheHullConvex) {
+  const double x = 0.032994795633228, z = 0.006598959126646, rho = 0.065;
+  PartialHull hull;
+  for (const double t : {0.0, 1e-12, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4}) {
+    SCOPED_TRACE("tilt " + std::to_string(t));
+    std::vector<Contact> contacts;
+    for (const double side : {1.0, -1.0}) {
+      for (const double up : {1.0, -1.0}) {
+        contacts.push_back({Eigen::Vector3d(side * x, 0.0, up * z), Eigen::Vector3d(side, 0.0, up * t).normalized()});
+      }
+    }
+    const WrenchPoints points = graspWrenchPoints(contacts, Eigen::Vector3d::Zero(), FrictionModel{0.5, 8}, rho);
+    const ConvexHull reference = convexHull6(points);
+    ASSERT_EQ(reference.status, ConvexHullStatus::kOk);
+    ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
+    ASSERT_EQ(hull.containOrigin(1e-10), PartialHullStatus::kOk);
+    const MinimizeResult r = hull.minimize(OffsetKey{});
+    ASSERT_EQ(r.status, PartialHullStatus::kOk) << hull.message();
+    ASSERT_TRUE(r.converged);
+    EXPECT_NEAR(r.key, reference.offsets.minCoeff(), 1e-12);
+    EXPECT_EQ(hull.growToCompletion(), PartialHullStatus::kOk) << hull.message();
+    EXPECT_EQ(hull.validate(), "");
+  }
 }
 
 }  // namespace

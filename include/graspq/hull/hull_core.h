@@ -331,6 +331,12 @@ class HullCore {
   /// facets it sees are deleted, the horizon ridges coned to it, the new facets' points found by
   /// the engine (fillNewFacet) and queued.
   PartialHullStatus addApex(FacetId start, std::int32_t apex);
+  /// Whether addApex() takes `kept`, a neighbour of the visible facet `visible` that the apex
+  /// is above by kept_distance in (0, eps], as visible too: when the new facet on their ridge
+  /// would leave kept's far vertex more than eps above it (nearly coplanar facets, where the
+  /// quotient of two tiny numbers decides). The apex is above kept's plane, so taking it as
+  /// visible is what exact arithmetic would do.
+  bool coplanarSeesApex(FacetId visible, FacetId kept, double kept_distance) const;
   double distance(FacetId id, std::int32_t point) const {
     const HullFacet& f = facets_[static_cast<std::size_t>(id)];
     return f.normal.dot(points_[static_cast<std::size_t>(point)]) - f.offset;
