@@ -84,6 +84,10 @@ double SupportIndex::bound(const Node& node, const Wrench& n) const {
   return b + 1e-14 * (std::abs(b) + n.cwiseAbs().dot(node.hi.cwiseAbs().cwiseMax(node.lo.cwiseAbs())));
 }
 
+double SupportIndex::pointValue(int point, const Wrench& direction) const {
+  return points_.col(position_[static_cast<std::size_t>(point)]).dot(direction);
+}
+
 SupportBound SupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {

@@ -771,6 +771,17 @@ int SurfaceSupportIndex::fold(int index) {
   return group;
 }
 
+double SurfaceSupportIndex::pointValue(int point, const Wrench& n) const {
+  // in the field form, as a leaf or the flat scan computes it
+  const double direction[6] = {n(0), n(1), n(2), n(3), n(4), n(5)};
+  const Eigen::Index p = position_[static_cast<std::size_t>(point)], m = field_arms_.cols(), i = p / d_;
+  const int j = static_cast<int>(p % d_);
+  double gx, gy, gz;
+  fieldAt(field_arms_.data(), m, direction, i, gx, gy, gz);
+  return paired_ ? pairedEdgeValue(field_edges_.data(), m, i, j, d_, gx, gy, gz)
+                 : edgeValue(field_edges_.data(), m, i, j, gx, gy, gz);
+}
+
 SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget, int hint) const {
   SupportBound result{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   // The last exact answers on this thread: a facet whose bound came out exact asks again, with the
@@ -805,13 +816,7 @@ SupportBound SurfaceSupportIndex::query(const Wrench& n, std::size_t node_budget
     return result;
   }
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size()) {
-    // the hint's value in the field form, as a leaf or the flat scan computes it
-    const Eigen::Index p = position_[static_cast<std::size_t>(hint)], m = field_arms_.cols(), i = p / d_;
-    const int j = static_cast<int>(p % d_);
-    double gx, gy, gz;
-    fieldAt(field_arms_.data(), m, direction, i, gx, gy, gz);
-    result.lower = paired_ ? pairedEdgeValue(field_edges_.data(), m, i, j, d_, gx, gy, gz)
-                           : edgeValue(field_edges_.data(), m, i, j, gx, gy, gz);
+    result.lower = pointValue(hint, n);
     result.argmax = hint;
   }
   const Eigen::Vector3d a = n.head<3>(), b = n.tail<3>();

@@ -729,5 +729,46 @@ TEST(SupportMethod, SupportBoundsDoNotLeakBetweenKeys) {
   EXPECT_GE(checked, 10);
 }
 
+// A direction within IndexedPointSupport::kNearDuplicate of one of its last 16 exact answers
+// takes that answer's point, without a search: the value at the new direction, within
+// 2 S kNearDuplicate of h there. One further off, or older than 16 answers, is searched.
+TEST(SupportMethod, NearlyIdenticalNormalsTakeARecentAnswersPoint) {
+  std::mt19937_64 random(41);
+  const int d = 8;
+  const RoundOws ows = roundOws(400, d, random);
+  const SurfaceSupportIndexOptions tree{.flat_scan_points = 0, .flat_probe_bytes = 0};
+  const SurfaceSupportIndex index(ows.points, d, ows.arms, tree);
+  ASSERT_FALSE(index.scansFlat());
+  const PointSetSupport scan(ows.points);
+  const IndexedPointSupport indexed(index);
+  const double slack = 2.0 * index.magnitude() * IndexedPointSupport::kNearDuplicate;
+  std::vector<Wrench> directions;
+  for (int j = 0; j < 20; ++j) directions.push_back(testing::randomDirection(random));
+  SupportStats stats;
+  const SupportStatsScope scope(stats);
+  for (int j = 0; j < 16; ++j) EXPECT_NEAR(indexed(directions[j]), scan(directions[j]), 1e-13);
+  const std::size_t visited = stats.nodes_visited;
+  for (int j = 0; j < 16; ++j) {
+    SCOPED_TRACE(j);
+    Wrench near = directions[j];
+    near(j % 6) += (j % 2 == 0 ? 1.0 : -1.0) * IndexedPointSupport::kNearDuplicate;  // as a rounded normal differs
+    const double h = scan(near), got = indexed(near);
+    EXPECT_LE(got, h + 1e-13) << "a point's value: never above h";
+    EXPECT_GE(got, h - slack);
+    EXPECT_EQ(stats.nodes_visited, visited) << "no search";
+  }
+  // Farther than kNearDuplicate: a search, exact.
+  Wrench apart = directions[3];
+  apart(0) += 1e3 * IndexedPointSupport::kNearDuplicate;
+  EXPECT_NEAR(indexed(apart), scan(apart), 1e-13);
+  EXPECT_GT(stats.nodes_visited, visited);
+  // 17 answers later, the first is forgotten: searched again.
+  for (int j = 16; j < 20; ++j) indexed(directions[j]);
+  for (int j = 0; j < 12; ++j) indexed(directions[(j + 5) % 16] * 0.5 + directions[(j + 7) % 16] * 0.5);
+  const std::size_t before = stats.nodes_visited;
+  EXPECT_NEAR(indexed(directions[0]), scan(directions[0]), 1e-13);
+  EXPECT_GT(stats.nodes_visited, before);
+}
+
 }  // namespace
 }  // namespace graspq

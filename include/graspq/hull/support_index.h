@@ -63,6 +63,9 @@ class SupportQueries {
   virtual SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const = 0;
   /// The exact support h(n) = max_v v . n.
   double support(const Wrench& direction) const { return query(direction).upper; }
+  /// v . n for the point `point` (an index as query() returns in SupportBound::argmax), computed
+  /// as query() computes it, so that it is the bits query() returns when that point is the argmax.
+  virtual double pointValue(int point, const Wrench& direction) const = 0;
   /// Number of points indexed.
   virtual std::size_t size() const = 0;
   /// Memory held by the index, in bytes.
@@ -84,6 +87,7 @@ class SupportIndex final : public SupportQueries {
   explicit SupportIndex(const Eigen::Ref<const WrenchPoints>& points, const SupportIndexOptions& options = {});
 
   SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
+  double pointValue(int point, const Wrench& direction) const override;
 
   /// A cheap upper bound: the largest node bound over a fixed cut of the tree (about 64 nodes).
   double upperBound(const Wrench& direction) const;

@@ -67,6 +67,7 @@ class SurfaceSupportIndex final : public SupportQueries {
   /// its budget is kept (per thread, the last 4) and resumed by the next query of the same
   /// direction with a larger budget or none: the budget then counts the visits of both, and
   /// nodes_visited only the new ones.
+  double pointValue(int point, const Wrench& direction) const override;
   SupportBound query(const Wrench& direction, std::size_t node_budget = 0, int hint = -1) const override;
   std::size_t size() const override { return order_.size(); }
   std::size_t memoryBytes() const override;

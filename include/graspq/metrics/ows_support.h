@@ -19,7 +19,12 @@ class IndexedPointSupport final : public SupportFunction {
       : index_(index), bound_budgets_(std::move(bound_budgets)) {}
   /// Exact. The previous answer's point seeds the search (facets queried in a row are neighbours
   /// with close normals, so it is usually near the maximum and prunes most of the tree at once).
-  double operator()(const Wrench& direction) const override { return search(direction, 0); }
+  /// A direction within kNearDuplicate (in every coordinate) of one of this object's last
+  /// kRecent exact answers takes that answer's point, whose value at the new direction is within
+  /// 2 S kNearDuplicate of h (S = magnitude()), and no search: the simplices of one facet of a
+  /// hull that is not simplicial share its plane up to rounding, and each is asked for
+  /// (docs/support-index.md, "Nearly identical normals").
+  double operator()(const Wrench& direction) const override;
   /// A search stopped after bound_budgets[level] nodes: its upper end bounds h from above.
   /// Measured (instruction counts) on sphere.off, oblong.off, the bundled ellipsoid, elephant.off
   /// and bunny-70k.stl, a 1-node bound (the root's two children) orders facets well enough, and a
@@ -33,8 +38,19 @@ class IndexedPointSupport final : public SupportFunction {
   double normBound(const Wrench& direction) const override { return index_.normBound(direction); }
   const SupportQueries& index() const { return index_; }
 
+  /// The largest coordinate difference of two unit normals taken as the same plane: about 10
+  /// units in the last place of a coordinate near 1, far below any difference between two
+  /// planes of a hull (docs/support-index.md).
+  static constexpr double kNearDuplicate = 2e-15;
+  static constexpr int kRecent = 16;
+
  private:
-  double search(const Wrench& direction, std::size_t budget) const {
+  struct Answer {
+    Wrench direction;
+    int argmax = -1;
+  };
+  double search(const Wrench& direction, std::size_t budget) const { return searchBound(direction, budget).upper; }
+  SupportBound searchBound(const Wrench& direction, std::size_t budget) const {
     thread_local int hint = -1;
     const SupportBound result = index_.query(direction, budget, hint);
     hint = result.argmax;
@@ -42,10 +58,29 @@ class IndexedPointSupport final : public SupportFunction {
       stats->nodes_visited += result.nodes_visited;
       stats->points_scanned += result.points_scanned;
     }
-    return result.upper;
+    return result;
   }
   const SupportQueries& index_;
   std::vector<std::size_t> bound_budgets_;
+  // This evaluation's last exact answers (an object lives for one evaluation on one thread, so
+  // what it answers depends on that evaluation's queries alone).
+  mutable Answer recent_[kRecent];
+  mutable int recent_next_ = 0;    // the slot the next answer takes
+  mutable int recent_filled_ = 0;  // answers kept, <= kRecent
 };
+
+inline double IndexedPointSupport::operator()(const Wrench& direction) const {
+  for (int back = 1; back <= recent_filled_; ++back) {  // the most recent first
+    const Answer& a = recent_[(recent_next_ + kRecent - back) % kRecent];
+    if ((a.direction - direction).cwiseAbs().maxCoeff() <= kNearDuplicate) return index_.pointValue(a.argmax, direction);
+  }
+  const SupportBound result = searchBound(direction, 0);
+  if (result.argmax >= 0) {
+    recent_[recent_next_] = {direction, result.argmax};
+    recent_next_ = (recent_next_ + 1) % kRecent;
+    if (recent_filled_ < kRecent) ++recent_filled_;
+  }
+  return result.upper;
+}
 
 }  // namespace graspq
