@@ -352,6 +352,41 @@ bool HullCore<Derived>::coplanarSeesApex(FacetId visible, FacetId kept, double k
 
 template <class Derived>
 PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
+  retryable_ = false;
+  const PartialHullStatus first = addApexWith(start, apex, eps_);
+  if (first != PartialHullStatus::kNumericalFailure || !retryable_) return first;
+  // The tolerance's decisions on nearly coplanar facets made a horizon that is not convex or not
+  // closed. Undo the new facets (the visible ones are still there) and decide again with other
+  // thresholds for the neighbours of visible facets: every one the apex is above at all (as exact
+  // arithmetic would), then every one it is within eps of, then only those it is clearly above
+  // (docs/design.md, "Nearly coplanar neighbours").
+  std::string message = std::move(message_);
+  PartialHullStatus again = first;
+  for (const double threshold : {0.0, -eps_, 4.0 * eps_}) {
+    for (std::size_t i = 0; i < new_facets_.size(); ++i) {
+      const FacetId id = new_facets_[i];
+      HullFacet& kf = facets_[static_cast<std::size_t>(horizon_[i].kept)];
+      for (FacetId& n : kf.neighbors) {
+        if (n == id) n = horizon_[i].visible;
+      }
+      freeFacet(id);
+    }
+    new_facets_.clear();
+    status_ = PartialHullStatus::kOk;
+    message_.clear();
+    ++visibility_retries_;
+    retryable_ = false;
+    again = addApexWith(start, apex, threshold);
+    if (again != PartialHullStatus::kNumericalFailure || !retryable_) break;
+  }
+  if (again == PartialHullStatus::kNumericalFailure) {
+    message_ = message + "; again with other visibility thresholds: " + message_;
+  }
+  return again;
+}
+
+template <class Derived>
+PartialHullStatus HullCore<Derived>::addApexWith(FacetId start, std::int32_t apex, double visible_above) {
   constexpr int kDim = detail::kDim;
   const Wrench& p = points_[static_cast<std::size_t>(apex)];
 
@@ -385,7 +420,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
         const HullFacet& gf = facets_[static_cast<std::size_t>(g)];
         const double d = gf.normal.dot(p) - gf.offset;
         visit_distance_[static_cast<std::size_t>(g)] = d;
-        if (d > eps_) {
+        if (d > visible_above) {
           mark = mark_visible;
           visible_.push_back(g);
           stack_.push_back(g);
@@ -441,6 +476,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
   bool overmatched = false;
   const bool check_convexity = options_.check_convexity;
   auto concave = [this](double d) {
+    retryable_ = true;
     std::ostringstream os;
     os << "concave ridge: a neighbour's vertex lies " << d << " above a new facet (tolerance " << consistency_eps_
        << ")";
@@ -565,6 +601,7 @@ PartialHullStatus HullCore<Derived>::addApex(FacetId start, std::int32_t apex) {
     }
   }
   if (unmatched != 0 || overmatched) {
+    retryable_ = true;
     return fail(PartialHullStatus::kNumericalFailure, "the horizon is not a closed ridge cycle (inconsistent visibility)");
   }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -488,12 +489,17 @@ TEST(PartialHull, GwsLikeSetsGrowWithoutNumericalFailure) {
 // facets that are coplanar but for t, and a new point barely above two of them (by less than
 // the distance tolerance above one). Taking that neighbour as hidden left a ridge concave by far
 // more than the tolerance (1.6e-7 at t = 1e-6), and the engine failed where qhull did not. The
-// engine must build the hull, to qhull's smallest offset, for every tilt, exact ties included.
+// engine must build the hull, to qhull's smallest offset, for every tilt here, exact ties
+// included. (With t about the distance tolerance, 1e-11 to 2e-11, it may still fail, depending on
+// the rest of the geometry, and the methods then fall back to qhull:
+// SupportMethod.NearlyDegenerateInputFailsSafelyOrFallsBackToQhull.)
 TEST(PartialHull, NearlyCoplanarNeighboursOfTheVisibleFacetsKeepTheHullConvex) {
   const double x = 0.032994795633228, z = 0.006598959126646, rho = 0.065;
   PartialHull hull;
-  for (const double t : {0.0, 1e-12, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4}) {
-    SCOPED_TRACE("tilt " + std::to_string(t));
+  for (const double t : {0.0, 1e-12, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4}) {
+    char tilt[32];
+    std::snprintf(tilt, sizeof tilt, "tilt %g", t);
+    SCOPED_TRACE(tilt);
     std::vector<Contact> contacts;
     for (const double side : {1.0, -1.0}) {
       for (const double up : {1.0, -1.0}) {

@@ -285,6 +285,30 @@ TEST(LinfGws, Q1AgainstLpRayExits) {
   EXPECT_GE(checked, 3);
 }
 
+// A symmetric pinch on the held-out can (data/heldout/can.grasps.jsonl, "pinch-x": two contacts
+// on each flat side, normals 1.9e-7 apart): the L-infinity GWS's hull has nearly coplanar facets,
+// and an expansion made two new facets concave to each other. The engine now makes such an
+// expansion again with other visibility thresholds; before, it failed and qhull's fallback passed
+// the facet limit (limit_exceeded). The values are qhull's full hull of the same GWS (brute with
+// max_facets 5,000,000: 456,158 facets, 9.7 s), written here because brute takes that long.
+TEST(LinfGws, NearlyParallelNormalsOnAFlatSideBuildThePartialHull) {
+  const GraspedObject object(loadMesh(testing::dataDir() / "heldout" / "can.off").mesh);
+  const std::vector<Contact> contacts = {
+      {{0.032994795633228, 0.0, 0.006598959126646}, {0.999999999999996, 0.0, 9.3903722e-08}},
+      {{0.032994795633228, 0.0, -0.006598959126646}, {0.999999999999996, 0.0, -9.3903722e-08}},
+      {{-0.032994795633228, 0.0, 0.006598959126646}, {-0.999999999999996, 0.0, 9.3903722e-08}},
+      {{-0.032994795633228, 0.0, -0.006598959126646}, {-0.999999999999996, 0.0, -9.3903722e-08}}};
+  EvaluationOptions options;
+  options.method = Method::kSupport;
+  options.gws = GwsNorm::kLinf;
+  const GraspQuality q = object.evaluate(contacts, options);
+  ASSERT_EQ(q.status, QualityStatus::kOk) << q.message;
+  EXPECT_TRUE(q.message.empty()) << q.message;  // no fallback
+  EXPECT_TRUE(q.force_closure);
+  EXPECT_NEAR(q.q1, 0.1775524759269899, 1e-9 * 0.1775524759269899);
+  EXPECT_NEAR(q.qows, 0.18351974289727904, 1e-9 * 0.18351974289727904);
+}
+
 TEST(LinfGwsSweep, SupportAgreesWithEnumerationAndTheSandwichHolds) {
   const std::size_t total = testing::sweepSize("GRASPQ_LINF_GRASPS", 18);
   const std::vector<std::string> names = {"joint.off", "oblong.off", "anchor.off", "spool.off", "rotor.off", "sphere.off"};

@@ -253,6 +253,9 @@ class HullCore {
   std::size_t iterations() const { return iterations_; }
   /// New facets whose plane had to be recomputed from the vertices (see plane_tolerance).
   std::size_t planeRecomputations() const { return plane_recomputations_; }
+  /// Expansion attempts made again with other visibility thresholds (addApex()) since this engine
+  /// was constructed.
+  std::size_t visibilityRetries() const { return visibility_retries_; }
   /// eps = distance_tolerance * scale, the absolute distance tolerance in use.
   double distanceTolerance() const { return eps_; }
   double scale() const { return scale_; }
@@ -330,7 +333,13 @@ class HullCore {
   /// One QuickHull step: adds points_[apex] (above `start` by more than eps) to the hull. The
   /// facets it sees are deleted, the horizon ridges coned to it, the new facets' points found by
   /// the engine (fillNewFacet) and queued.
+  /// When the expansion finds a concave ridge or a horizon that is not a closed ridge cycle, it
+  /// is undone and made again with other visibility thresholds for the neighbours of visible
+  /// facets (0, -eps, 4 eps instead of eps); only when every one fails does the engine fail.
   PartialHullStatus addApex(FacetId start, std::int32_t apex);
+  /// addApex() once: a facet next to a visible one is visible when the apex is more than
+  /// `visible_above` above it (the start facet: more than eps).
+  PartialHullStatus addApexWith(FacetId start, std::int32_t apex, double visible_above);
   /// Whether addApex() takes `kept`, a neighbour of the visible facet `visible` that the apex
   /// is above by kept_distance in (0, eps], as visible too: when the new facet on their ridge
   /// would leave kept's far vertex more than eps above it (nearly coplanar facets, where the
@@ -408,6 +417,8 @@ class HullCore {
   std::vector<FacetId> new_facets_;
   std::vector<SubRidge> sub_ridges_;  // open-addressing hash table, power-of-two size
   std::uint32_t ridge_stamp_ = 0;     // < 2^29; kept across reset() (stale tags never match)
+  bool retryable_ = false;            // addApexWith() failed in a way exact visibility may avoid
+  std::size_t visibility_retries_ = 0;  // expansions made again with other thresholds, since construction
 };
 
 template <class Derived>
