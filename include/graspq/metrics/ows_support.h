@@ -6,6 +6,10 @@
 #include "graspq/hull/support_index.h"
 #include "graspq/metrics/support_method.h"
 
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace graspq {
@@ -20,7 +24,7 @@ class IndexedPointSupport final : public SupportFunction {
   /// Exact. The previous answer's point seeds the search (facets queried in a row are neighbours
   /// with close normals, so it is usually near the maximum and prunes most of the tree at once).
   /// A direction within kNearDuplicate (in every coordinate) of one of this object's last
-  /// kRecent exact answers takes that answer's point, whose value at the new direction is within
+  /// kRecent exact answers on this thread takes that answer's point, whose value at the new direction is within
   /// 2 S kNearDuplicate of h (S = magnitude()), and no search: the simplices of one facet of a
   /// hull that is not simplicial share its plane up to rounding, and each is asked for
   /// (docs/support-index.md, "Nearly identical normals").
@@ -46,9 +50,22 @@ class IndexedPointSupport final : public SupportFunction {
 
  private:
   struct Answer {
-    Wrench direction;
-    int argmax = -1;
+    double direction[6];
+    int argmax;
   };
+  // A thread's last exact answers of one object (`owner`, its serial): each thread keeps its own,
+  // so concurrent calls stay safe, and what an object answers on a thread depends on the queries
+  // it was asked there alone. (Plain members: constant-initialized, no guard at each access.)
+  struct RecentAnswers {
+    std::uint64_t owner = 0;
+    Answer answers[kRecent];
+    int next = 0;    // the slot the next answer takes
+    int filled = 0;  // answers kept, <= kRecent
+  };
+  static std::uint64_t nextSerial() {
+    static std::atomic<std::uint64_t> serials{0};
+    return ++serials;
+  }
   double search(const Wrench& direction, std::size_t budget) const { return searchBound(direction, budget).upper; }
   SupportBound searchBound(const Wrench& direction, std::size_t budget) const {
     thread_local int hint = -1;
@@ -62,23 +79,29 @@ class IndexedPointSupport final : public SupportFunction {
   }
   const SupportQueries& index_;
   std::vector<std::size_t> bound_budgets_;
-  // This evaluation's last exact answers (an object lives for one evaluation on one thread, so
-  // what it answers depends on that evaluation's queries alone).
-  mutable Answer recent_[kRecent];
-  mutable int recent_next_ = 0;    // the slot the next answer takes
-  mutable int recent_filled_ = 0;  // answers kept, <= kRecent
+  std::uint64_t serial_ = nextSerial();  // tells objects apart in RecentAnswers (addresses are reused)
 };
 
 inline double IndexedPointSupport::operator()(const Wrench& direction) const {
-  for (int back = 1; back <= recent_filled_; ++back) {  // the most recent first
-    const Answer& a = recent_[(recent_next_ + kRecent - back) % kRecent];
-    if ((a.direction - direction).cwiseAbs().maxCoeff() <= kNearDuplicate) return index_.pointValue(a.argmax, direction);
+  thread_local RecentAnswers recent;
+  if (recent.owner != serial_) {  // another object's answers: forget them
+    recent.owner = serial_;
+    recent.next = 0;
+    recent.filled = 0;
+  }
+  for (int back = 1; back <= recent.filled; ++back) {  // the most recent first
+    const Answer& a = recent.answers[(recent.next + kRecent - back) % kRecent];
+    double apart = 0.0;
+    for (int k = 0; k < 6; ++k) apart = std::max(apart, std::abs(a.direction[k] - direction(k)));
+    if (apart <= kNearDuplicate) return index_.pointValue(a.argmax, direction);
   }
   const SupportBound result = searchBound(direction, 0);
   if (result.argmax >= 0) {
-    recent_[recent_next_] = {direction, result.argmax};
-    recent_next_ = (recent_next_ + 1) % kRecent;
-    if (recent_filled_ < kRecent) ++recent_filled_;
+    Answer& a = recent.answers[recent.next];
+    for (int k = 0; k < 6; ++k) a.direction[k] = direction(k);
+    a.argmax = result.argmax;
+    recent.next = (recent.next + 1) % kRecent;
+    if (recent.filled < kRecent) ++recent.filled;
   }
   return result.upper;
 }
