@@ -271,6 +271,60 @@ if plan_rates:
         md.append(f"| {t} | {fmt(rate, 0)} |")
     md.append("\nCommands: " + "; ".join(f"`{command(f'plan-{t}')}`" for t in sorted(plan_rates)) + "\n")
 
+# --- held-out objects
+def grasp_ratios(name, numerator, denominator):
+    """The median over the force-closure grasps of numerator's time over denominator's (the CSV of a run)."""
+    path = os.path.join(results, name + ".csv")
+    if not os.path.exists(path):
+        return None
+    times = {}
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        for line in f:
+            row = dict(zip(header, line.strip().split(",")))
+            if row.get("force_closure") == "1" and row.get("status") == "ok":
+                times.setdefault(row["grasp"], {})[row["method"]] = float(row["time_us"])
+    ratios = sorted(t[numerator] / t[denominator] for t in times.values()
+                    if numerator in t and denominator in t and t[denominator] > 0)
+    if not ratios:
+        return None
+    middle = len(ratios) // 2
+    return ratios[middle] if len(ratios) % 2 else (ratios[middle - 1] + ratios[middle]) / 2
+
+
+heldout = sorted(os.path.basename(p)[len("heldout-sampled-"):-len(".json")]
+                 for p in glob.glob(os.path.join(results, "heldout-sampled-*.json")))
+if heldout:
+    md.append("## Held-out convex objects: sampled and symmetric grasps\n")
+    md.append("The objects of `data/heldout/` (`data/make_heldout.py`), written after the speed work was tuned on the "
+              "meshes above: for each, sampled force-closure grasps (n = 4, d = 8, mu = 0.5) and its own symmetric "
+              "grasps (opposite pairs, tripods, rings and an antiprism of contacts, some with their own friction or "
+              "cone edges). Every method runs over all the grasps in a row (`--order method`, as a planner calls one "
+              "method), 3 times, keeping each grasp's fastest run. `support` and `paper` compute Q_OWS, `pqh` and "
+              "`qhull-q1` Q1; ratios are medians of grasp-by-grasp ratios, `worst` the slowest grasp's ratio.\n")
+    for kind, title in (("sampled", "Sampled grasps"), ("symmetric", "Each object's symmetric grasps")):
+        md.append(f"{title}:\n")
+        md.append("| mesh | grasps | support median us | p90 / median | x brute | x paper | worst x brute | "
+                  "pqh median us | pqh x qhull-q1 | support / pqh | max rel. diff |")
+        md.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        for stem in heldout:
+            name = f"heldout-{kind}-{stem}"
+            r = load(name)
+            if not r:
+                md.append(f"| {stem} | not measured: {failure(name)} |||||||||")
+                continue
+            s, q = r["methods"].get("support", {}), r["methods"].get("pqh", {})
+            p90 = s["p90_us"] / s["median_us"] if s.get("median_us") else None
+            worst_diff = max((m.get("max_rel_diff", 0.0) for m in r["methods"].values()), default=None)
+            md.append(f"| {stem} | {r['grasps']} | {fmt(s.get('median_us'), 0)} | {fmt(p90, 1)} | "
+                      f"{fmt(s.get('median_speedup_vs_brute'), 0)} | {fmt(s.get('median_speedup_vs_paper'), 1)} | "
+                      f"{fmt(s.get('worst_speedup_vs_brute'), 0)} | {fmt(q.get('median_us'), 0)} | "
+                      f"{fmt(q.get('median_speedup_vs_qhull_q1'), 0)} | {fmt(grasp_ratios(name, 'support', 'pqh'), 2)} | "
+                      f"{worst_diff:.1e} |")
+        md.append("")
+    md.append("Commands: " + "; ".join(f"`{command(f'heldout-{kind}-{stem}')}`" for stem in heldout[:1]
+                                       for kind in ("sampled", "symmetric")) + "; the same for every object.\n")
+
 # --- targets
 md.append("## Speed targets\n")
 md.append("| target | measured | met |")
@@ -297,6 +351,13 @@ if "support" in exponents:
     md.append(f"| `support` time grows far slower than vertices | exponent {exponents['support']:.2f} | "
               f"{'yes' if exponents['support'] < 0.5 else 'no'} |")
 target("2 threads >= 1.8x the throughput of 1", scaling, 1.8)
+for kind in ("sampled", "symmetric"):
+    runs = [r for r in (load(f"heldout-{kind}-{stem}") for stem in heldout) if r]
+    if runs:
+        support = [r["methods"].get("support", {}).get("median_speedup_vs_brute", math.nan) for r in runs]
+        pqh = [r["methods"].get("pqh", {}).get("median_speedup_vs_qhull_q1", math.nan) for r in runs]
+        target(f"held-out objects, {kind} grasps: `support` Q_OWS >= 150x `brute` on each (the smallest)", min(support), 150)
+        target(f"held-out objects, {kind} grasps: `pqh` Q1 >= 100x qhull's full hull on each (the smallest)", min(pqh), 100)
 md.append("")
 
 with open(output, "w") as f:

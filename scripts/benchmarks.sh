@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/benchmarks.md and its figures: sets up and builds graspq, runs every benchmark
 # (each a `graspq bench` run, all methods side by side in one process), then writes the page.
-# Takes about 30-40 minutes on 2 cores. Usage: scripts/benchmarks.sh [--quick]
+# Takes about 35-45 minutes on 2 cores. Usage: scripts/benchmarks.sh [--quick]
 #   --quick  fewer grasps per run (for trying the pipeline; the numbers are then noisier)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,6 +54,16 @@ for t in 1 2; do
   cut -d' ' -f1 /proc/loadavg > "$out/plan-$t.load"
   "$graspq" plan --mesh "$meshes/elephant.off" --contacts 4 --samples $((grasps * 50)) --threads "$t" --seed 6 \
       > /dev/null 2> "$out/plan-$t.err" || echo "   (plan exit $?)" >&2
+done
+# 7. The held-out convex objects (data/heldout, written after the speed work was tuned): sampled
+#    grasps and each object's own symmetric grasps, every method, each over all grasps in a row.
+for path in data/heldout/*.off; do
+  stem=$(basename "${path%.off}")
+  for kind in sampled symmetric; do
+    if [ "$kind" = sampled ]; then grasp_args=(--grasps $((grasps * 3 / 10)) --seed 5); else grasp_args=(--grasp-file "${path%.off}.grasps.jsonl"); fi
+    run "heldout-$kind-$stem" --mesh "$path" "${grasp_args[@]}" --no-setup --methods brute,paper,support,qhull-q1,pqh \
+        --repeat 3 --order method --csv "$out/heldout-$kind-$stem.csv"
+  done
 done
 /usr/bin/python3 scripts/benchmarks.py "$out" docs/benchmarks.md
 echo "wrote docs/benchmarks.md" >&2

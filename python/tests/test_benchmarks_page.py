@@ -52,3 +52,35 @@ def test_the_committed_page_keeps_its_studies(tmp_path):
     page = regenerate(tmp_path, committed)
     assert page.endswith(studies)
     assert page.index(marker()) < page.index(HAND_SECTION)
+
+
+def test_the_held_out_tables_come_from_the_runs_json_and_csv(tmp_path):
+    import json
+
+    results = tmp_path / "results"
+    results.mkdir()
+
+    def method(median, p90, **ratios):
+        return dict(median_us=median, p90_us=p90, max_rel_diff=2e-15, **ratios)
+
+    for kind, brute_ratio in (("sampled", 210.0), ("symmetric", 31.0)):
+        name = f"heldout-{kind}-can"
+        (results / f"{name}.json").write_text(json.dumps({"grasps": 3, "methods": {
+            "support": method(100.0, 250.0, median_speedup_vs_brute=brute_ratio, median_speedup_vs_paper=12.5,
+                              worst_speedup_vs_brute=9.0),
+            "pqh": method(40.0, 60.0, median_speedup_vs_qhull_q1=120.0)}}))
+        (results / f"{name}.cmd").write_text(f"graspq bench --mesh data/heldout/can.off ({kind})")
+        # support / pqh grasp by grasp: 2, 3 and 5 (a grasp that is not force closure is left out)
+        rows = ["grasp,method,time_us,facets_built,force_closure,q1,qows,qellipsoid,status"]
+        for grasp, (support, pqh, closure) in enumerate([(80, 40, 1), (90, 30, 1), (100, 20, 1), (900, 10, 0)]):
+            rows.append(f"{grasp},support,{support},1,{closure},0,0.1,0,ok")
+            rows.append(f"{grasp},pqh,{pqh},1,{closure},0.1,0,0,ok")
+        (results / f"{name}.csv").write_text("\n".join(rows) + "\n")
+    page = tmp_path / "benchmarks.md"
+    subprocess.run([sys.executable, str(SCRIPT), str(results), str(page)], check=True, capture_output=True, text=True)
+    text = page.read_text()
+    assert "## Held-out convex objects: sampled and symmetric grasps" in text
+    assert "| can | 3 | 100 | 2.5 | 210 | 12.5 | 9 | 40 | 120 | 3.00 | 2.0e-15 |" in text
+    assert "| can | 3 | 100 | 2.5 | 31 | 12.5 | 9 | 40 | 120 | 3.00 | 2.0e-15 |" in text
+    assert "sampled grasps: `support` Q_OWS >= 150x `brute` on each (the smallest) | 210.0x | yes |" in text
+    assert "symmetric grasps: `support` Q_OWS >= 150x `brute` on each (the smallest) | 31.0x | no |" in text
