@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates docs/benchmarks.md and its figures: sets up and builds graspq, runs every benchmark
 # (each a `graspq bench` run, all methods side by side in one process), then writes the page.
-# Takes about 35-45 minutes on 2 cores. Usage: scripts/benchmarks.sh [--quick]
+# Takes about 6 minutes on 2 cores once graspq is built (317 s on 2026-12-25), plus the build.
+# Usage: scripts/benchmarks.sh [--quick]
 #   --quick  fewer grasps per run (for trying the pipeline; the numbers are then noisier)
 set -euo pipefail
 cd "$(dirname "$0")/.."
