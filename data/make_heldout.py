@@ -265,17 +265,9 @@ def grasps_of(vertices, faces, normal, turn=None):
     return lines
 
 
-def write_off(path, vertices, faces, comment):
-    with open(path, "w") as out:
-        out.write(f"OFF\n# {comment} (data/make_heldout.py)\n{len(vertices)} {len(faces)} 0\n")
-        for p in vertices:
-            out.write(" ".join(f"{x:.17g}" for x in p) + "\n")
-        for face in faces:
-            out.write("3 " + " ".join(str(i) for i in face) + "\n")
-
-
 def main():
     os.makedirs(OUT, exist_ok=True)
+    make_shapes = load("tests/soak/make_shapes.py", "make_shapes")  # its write_off
     turn = rotation((1, 2, 3), 40)
     shapes = [
         ("soap", "superellipsoid 0.045 x 0.03 x 0.015 m, exponents 0.4", superquadric(0.045, 0.03, 0.015, 0.4, 0.4), None),
@@ -290,7 +282,7 @@ def main():
          ellipsoid((0.05, 0.035, 0.02), turn), turn),
     ]
     for name, comment, (v, f, normal), grasp_turn in shapes:
-        write_off(os.path.join(OUT, name + ".off"), v, f, comment)
+        make_shapes.write_off(os.path.join(OUT, name + ".off"), v, f, comment, source="data/make_heldout.py")
         with open(os.path.join(OUT, name + ".grasps.jsonl"), "w") as out:
             out.write("\n".join(grasps_of(v, f, normal, grasp_turn)) + "\n")
         print(f"{name}: {len(v)} vertices, {len(f)} triangles, {len(GRASPS)} grasps")

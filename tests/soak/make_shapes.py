@@ -11,9 +11,10 @@ import os
 import sys
 
 
-def write_off(path, vertices, faces, comment):
+def write_off(path, vertices, faces, comment, source="tests/soak/make_shapes.py"):
+    """Writes an OFF file of triangles, its comment naming the script that made it (`source`)."""
     with open(path, "w") as out:
-        out.write(f"OFF\n# {comment} (tests/soak/make_shapes.py)\n{len(vertices)} {len(faces)} 0\n")
+        out.write(f"OFF\n# {comment} ({source})\n{len(vertices)} {len(faces)} 0\n")
         for v in vertices:
             out.write(" ".join(f"{x:.17g}" for x in v) + "\n")
         for f in faces:
