@@ -24,6 +24,20 @@ PartialHullStatus buildCompletely(PartialHull& hull, const WrenchPoints& points)
   return status == PartialHullStatus::kOk ? hull.growToCompletion() : status;
 }
 
+/// Starts `hull` on `points`, puts the origin inside and minimizes the offset: the minimum must be
+/// qhull's smallest facet offset (to 1e-12). `qhull_facets`, if given, receives qhull's facet count.
+void expectQhullsSmallestOffset(PartialHull& hull, const WrenchPoints& points, std::size_t* qhull_facets = nullptr) {
+  const ConvexHull reference = convexHull6(points);
+  ASSERT_EQ(reference.status, ConvexHullStatus::kOk);
+  if (qhull_facets != nullptr) *qhull_facets = reference.facetCount();
+  ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
+  ASSERT_EQ(hull.containOrigin(1e-10), PartialHullStatus::kOk);
+  const MinimizeResult r = hull.minimize(OffsetKey{});
+  ASSERT_EQ(r.status, PartialHullStatus::kOk) << hull.message();
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.key, reference.offsets.minCoeff(), 1e-12);
+}
+
 WrenchPoints gaussianPoints(int n, std::mt19937_64& random) {
   std::normal_distribution<double> g;
   WrenchPoints p(n, 6);
@@ -304,15 +318,9 @@ TEST(PartialHull, MinimumOffsetWithEarlyStopIsQhullsSmallestOffset) {
   PartialHull hull;
   for (int trial = 0; trial < 20; ++trial) {
     const WrenchPoints points = gaussianPoints(30 + trial, random);  // around the origin
-    const ConvexHull reference = convexHull6(points);
-    ASSERT_EQ(reference.status, ConvexHullStatus::kOk);
-    ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
-    ASSERT_EQ(hull.containOrigin(1e-10), PartialHullStatus::kOk);
-    const MinimizeResult r = hull.minimize(OffsetKey{});
-    ASSERT_EQ(r.status, PartialHullStatus::kOk) << hull.message();
-    ASSERT_TRUE(r.converged);
-    EXPECT_NEAR(r.key, reference.offsets.minCoeff(), 1e-12);
-    EXPECT_LT(hull.facetsBuilt(), 2 * reference.facetCount());
+    std::size_t qhull_facets = 0;
+    ASSERT_NO_FATAL_FAILURE(expectQhullsSmallestOffset(hull, points, &qhull_facets));
+    EXPECT_LT(hull.facetsBuilt(), 2 * qhull_facets);
     EXPECT_EQ(hull.validate(), "");
   }
 }
@@ -507,14 +515,7 @@ TEST(PartialHull, NearlyCoplanarNeighboursOfTheVisibleFacetsKeepTheHullConvex) {
       }
     }
     const WrenchPoints points = graspWrenchPoints(contacts, Eigen::Vector3d::Zero(), FrictionModel{0.5, 8}, rho);
-    const ConvexHull reference = convexHull6(points);
-    ASSERT_EQ(reference.status, ConvexHullStatus::kOk);
-    ASSERT_EQ(hull.reset(points), PartialHullStatus::kOk);
-    ASSERT_EQ(hull.containOrigin(1e-10), PartialHullStatus::kOk);
-    const MinimizeResult r = hull.minimize(OffsetKey{});
-    ASSERT_EQ(r.status, PartialHullStatus::kOk) << hull.message();
-    ASSERT_TRUE(r.converged);
-    EXPECT_NEAR(r.key, reference.offsets.minCoeff(), 1e-12);
+    ASSERT_NO_FATAL_FAILURE(expectQhullsSmallestOffset(hull, points));
     EXPECT_EQ(hull.growToCompletion(), PartialHullStatus::kOk) << hull.message();
     EXPECT_EQ(hull.validate(), "");
   }
