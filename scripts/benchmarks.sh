@@ -13,6 +13,7 @@ graspq=build/apps/graspq/graspq
 meshes=data/meshes
 out=build/benchmarks
 rm -rf "$out"; mkdir -p "$out" docs/figures
+git rev-parse --short HEAD > "$out/commit" 2>/dev/null || true  # the commit measured, for the page
 run() {  # name, then graspq bench arguments; a run that finds no grasp is recorded, not fatal
   local name="$1"; shift
   echo "== $name: graspq bench $*" >&2

@@ -84,3 +84,30 @@ def test_the_held_out_tables_come_from_the_runs_json_and_csv(tmp_path):
     assert "| can | 3 | 100 | 2.5 | 31 | 12.5 | 9 | 40 | 120 | 3.00 | 2.0e-15 |" in text
     assert "sampled grasps: `support` Q_OWS >= 150x `brute` on each (the smallest) | 210.0x | yes |" in text
     assert "symmetric grasps: `support` Q_OWS >= 150x `brute` on each (the smallest) | 31.0x | no |" in text
+
+
+def test_a_set_up_ratio_against_a_stopped_qhull_is_a_lower_bound_and_the_date_and_commit_are_the_runs(tmp_path):
+    import json
+    import os
+
+    results = tmp_path / "results"
+    results.mkdir()
+    support = dict(metric="qows", median_us=100.0, p90_us=150.0, median_facets=300, max_rel_diff=1e-15,
+                   median_speedup_vs_brute=250.0, median_speedup_vs_paper=80.0)
+    for stem, ratio in (("bunny", 1500.0), ("bunny-70k", 932.3), ("elephant", 640.0)):
+        lower_bound = stem != "elephant"  # qhull stopped on the bunnies, finished on the elephant
+        setup = dict(speedup=ratio, speedup_is_lower_bound=lower_bound, graspq_seconds=0.05, graspq_mib=12.0,
+                     qhull_status="timeout" if lower_bound else "ok", qhull_seconds=60.0, qhull_timeout_s=60,
+                     qhull_memory_mib=8192, qhull_peak_mib=900.0, qhull_detail="")
+        (results / f"fig5-{stem}.json").write_text(json.dumps(dict(
+            mesh=f"data/meshes/{stem}.off", vertices=1000, ows_points=8000, methods={"support": support}, setup=setup)))
+        os.utime(results / f"fig5-{stem}.json", (1798700000, 1798700000))  # 2026-12-31 06:53:20 UTC
+    (results / "commit").write_text("abc1234\n")
+    page = tmp_path / "benchmarks.md"
+    subprocess.run([sys.executable, str(SCRIPT), str(results), str(page)], check=True, capture_output=True, text=True)
+    text = page.read_text()
+    assert "| bunny-70k: object set-up >= 1000x CH(OWS) by qhull (qhull did not finish: lower bound) | at least 932.3x | not known |" in text
+    assert "| bunny: object set-up >= 1000x CH(OWS) by qhull (qhull did not finish: lower bound) | at least 1,500.0x | yes |" in text
+    assert "| elephant: object set-up >= 1000x CH(OWS) by qhull | 640.0x | no |" in text
+    assert "- date: 2026-12-31 06:53 UTC (the last run)" in text
+    assert "- graspq commit measured: abc1234;" in text
