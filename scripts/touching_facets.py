@@ -12,7 +12,6 @@ touches each such facet; a generic grasp has one, a symmetric one has many.
 Prints a markdown table of medians. Usage, after a build (which puts the compiled module in
 python/graspq): /usr/bin/python3 scripts/touching_facets.py
 """
-import os
 import pathlib
 import statistics
 import sys
@@ -20,8 +19,11 @@ import sys
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(pathlib.Path(os.environ.get("GRASPQ_SOURCE_DIR", ROOT)) / "python"))
-import graspq  # noqa: E402
+try:  # PYTHONPATH=python, the graspq.pth of scripts/setup.sh, or an installed package
+    import graspq
+except ImportError:  # the checkout's own package, where the build puts the compiled module
+    sys.path.insert(0, str(ROOT / "python"))
+    import graspq
 
 TOUCH = 1e-9  # relative to Q1: a facet this close to Q1 touches the ball (ties of symmetric grasps)
 
