@@ -1,5 +1,7 @@
 """scripts/benchmarks.py regenerates the generated sections of docs/benchmarks.md and keeps the
 sections measured by hand, which start at its marker line."""
+import json
+import os
 import re
 import subprocess
 import sys
@@ -10,6 +12,12 @@ SCRIPT = SOURCE_DIR / "scripts" / "benchmarks.py"
 HAND_SECTION = "## Support on every shape, convex ones included"
 
 
+def write_page(results, page):
+    """benchmarks.py on the runs in `results`, writing `page`; returns the page's text."""
+    subprocess.run([sys.executable, str(SCRIPT), str(results), str(page)], check=True, capture_output=True, text=True)
+    return page.read_text()
+
+
 def regenerate(tmp_path, page_text):
     results = tmp_path / "results"  # no runs: every generated table says "not measured"
     results.mkdir(parents=True, exist_ok=True)
@@ -17,8 +25,7 @@ def regenerate(tmp_path, page_text):
     page.parent.mkdir(exist_ok=True)
     if page_text is not None:
         page.write_text(page_text)
-    subprocess.run([sys.executable, str(SCRIPT), str(results), str(page)], check=True, capture_output=True, text=True)
-    return page.read_text()
+    return write_page(results, page)
 
 
 def marker():
@@ -55,8 +62,6 @@ def test_the_committed_page_keeps_its_studies(tmp_path):
 
 
 def test_the_held_out_tables_come_from_the_runs_json_and_csv(tmp_path):
-    import json
-
     results = tmp_path / "results"
     results.mkdir()
 
@@ -76,9 +81,7 @@ def test_the_held_out_tables_come_from_the_runs_json_and_csv(tmp_path):
             rows.append(f"{grasp},support,{support},1,{closure},0,0.1,0,ok")
             rows.append(f"{grasp},pqh,{pqh},1,{closure},0.1,0,0,ok")
         (results / f"{name}.csv").write_text("\n".join(rows) + "\n")
-    page = tmp_path / "benchmarks.md"
-    subprocess.run([sys.executable, str(SCRIPT), str(results), str(page)], check=True, capture_output=True, text=True)
-    text = page.read_text()
+    text = write_page(results, tmp_path / "benchmarks.md")
     assert "## Held-out convex objects: sampled and symmetric grasps" in text
     assert "| can | 3 | 100 | 2.5 | 210 | 12.5 | 9 | 40 | 120 | 3.00 | 2.0e-15 |" in text
     assert "| can | 3 | 100 | 2.5 | 31 | 12.5 | 9 | 40 | 120 | 3.00 | 2.0e-15 |" in text
@@ -87,9 +90,6 @@ def test_the_held_out_tables_come_from_the_runs_json_and_csv(tmp_path):
 
 
 def test_a_set_up_ratio_against_a_stopped_qhull_is_a_lower_bound_and_the_date_and_commit_are_the_runs(tmp_path):
-    import json
-    import os
-
     results = tmp_path / "results"
     results.mkdir()
     support = dict(metric="qows", median_us=100.0, p90_us=150.0, median_facets=300, max_rel_diff=1e-15,
@@ -103,9 +103,7 @@ def test_a_set_up_ratio_against_a_stopped_qhull_is_a_lower_bound_and_the_date_an
             mesh=f"data/meshes/{stem}.off", vertices=1000, ows_points=8000, methods={"support": support}, setup=setup)))
         os.utime(results / f"fig5-{stem}.json", (1798700000, 1798700000))  # 2026-12-31 06:53:20 UTC
     (results / "commit").write_text("abc1234\n")
-    page = tmp_path / "benchmarks.md"
-    subprocess.run([sys.executable, str(SCRIPT), str(results), str(page)], check=True, capture_output=True, text=True)
-    text = page.read_text()
+    text = write_page(results, tmp_path / "benchmarks.md")
     assert "| bunny-70k: object set-up >= 1000x CH(OWS) by qhull (qhull did not finish: lower bound) | at least 932.3x | not known |" in text
     assert "| bunny: object set-up >= 1000x CH(OWS) by qhull (qhull did not finish: lower bound) | at least 1,500.0x | yes |" in text
     assert "| elephant: object set-up >= 1000x CH(OWS) by qhull | 640.0x | no |" in text
